@@ -1,0 +1,38 @@
+# tiago::common — config, logging, clock, shutdown, request book-keeping.
+# Knows nothing of DDS.
+add_library(tiago_common STATIC
+  config.cpp
+  logging.cpp
+  main.cpp
+  request_tracker.cpp
+  shutdown.cpp)
+add_library(tiago::common ALIAS tiago_common)
+target_include_directories(tiago_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(tiago_common PUBLIC yaml-cpp spdlog::spdlog fmt::fmt CLI11::CLI11 Threads::Threads)
+target_compile_features(tiago_common PUBLIC cxx_std_20)
+tiago_warnings(tiago_common)
+
+# tiago::dds — the typed DDS layer over Fast DDS.
+add_library(tiago_dds STATIC
+  dds/action.cpp
+  dds/node.cpp
+  dds/qos.cpp
+  dds/sim_clock.cpp)
+add_library(tiago::dds ALIAS tiago_dds)
+target_link_libraries(tiago_dds PUBLIC tiago::common tiago::msgs fastrtps fastcdr)
+target_compile_definitions(tiago_dds PRIVATE
+  TIAGO_DDS_PROFILES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/deploy/dds")
+tiago_warnings(tiago_dds)
+
+add_subdirectory(topic)
+
+if(TIAGO_BUILD_TESTS)
+  tiago_add_gtest(common_unit_tests
+    SOURCES test/config_test.cpp test/request_tracker_test.cpp test/clock_test.cpp
+    LIBS tiago::common
+    LABELS "unit;common" TIMEOUT 30)
+  tiago_add_gtest(dds_unit_tests
+    SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp
+    LIBS tiago::dds
+    LABELS "unit;common" TIMEOUT 60)
+endif()

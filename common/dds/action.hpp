@@ -1,0 +1,279 @@
+#pragma once
+/// @file
+/// The goal/feedback/result/cancel request pattern over DDS, used by plan,
+/// navigate and manipulate. For an action "navigate" the topics are
+/// rt/navigate/goal, rt/navigate/feedback, rt/navigate/result (latched, so
+/// a result is not lost when the server answers before it has matched the
+/// client's reader) and rt/navigate/cancel.
+///
+/// Every Goal, Feedback and Result type has a `goal_id` (tiago_msgs GoalId);
+/// every Result has `error_code` and `message`. A client's timeouts run on
+/// the Clock it is given (simulation time in the stack): a goal that no
+/// server takes, or that gets no result in time, ends with a TIMEOUT result
+/// whose message says which.
+
+#include "common/clock.hpp"
+#include "common/dds/types.hpp"
+#include "common/request_tracker.hpp"
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace tiago::dds {
+
+using tiago_msgs::msg::GoalCancel;
+using tiago_msgs::msg::GoalId;
+namespace ErrorCode = tiago_msgs::msg::ErrorCode_Constants;
+
+inline std::string to_string(const GoalId& id) { return fmt::format("{}#{}", id.client(), id.seq()); }
+inline bool operator==(const GoalId& a, const GoalId& b) { return a.seq() == b.seq() && a.client() == b.client(); }
+
+/// A name for a client that differs between processes and runs, so that a
+/// latched result of an earlier run is never taken for one of ours.
+std::string unique_client_name(const std::string& node_name);
+
+template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
+ public:
+  ActionClient(Node& node, const std::string& action, const Clock& clock)
+      : action_(action),
+        client_(unique_client_name(node.name())),
+        clock_(clock),
+        goal_pub_(node.publisher<GoalT>(action + "/goal", Qos::reliable())),
+        cancel_pub_(node.publisher<GoalCancel>(action + "/cancel", Qos::reliable())),
+        feedback_sub_(node.subscribe<FeedbackT>(action + "/feedback", Qos::sensor(10),
+                                                [this](const FeedbackT& f) { on_feedback(f); })),
+        result_sub_(node.subscribe<ResultT>(action + "/result", Qos::latched(kResultHistory),
+                                            [this](const ResultT& r) { on_result(r); })) {}
+
+  /// Starts a goal (its goal_id is filled in) that must finish within
+  /// `timeout` on the client's clock. Never blocks: a goal is held back
+  /// until a server has matched, and sent then.
+  std::uint64_t send(GoalT goal, Nanos timeout) {
+    std::uint64_t seq = 0;
+    {
+      std::lock_guard lock(mutex_);
+      seq = tracker_.start(clock_.now(), timeout);
+      goal.goal_id().client(client_);
+      goal.goal_id().seq(seq);
+      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt};
+    }
+    update();
+    return seq;
+  }
+
+  /// The goal's state now (sends held-back goals and applies timeouts first).
+  GoalState state(std::uint64_t seq) {
+    update();
+    std::lock_guard lock(mutex_);
+    return tracker_.state(seq);
+  }
+
+  std::optional<FeedbackT> feedback(std::uint64_t seq) {
+    std::lock_guard lock(mutex_);
+    auto it = pending_.find(seq);
+    return it == pending_.end() ? std::nullopt : it->second.feedback;
+  }
+
+  /// The result once the goal is final: the server's, or a TIMEOUT result
+  /// made by the client.
+  std::optional<ResultT> result(std::uint64_t seq) {
+    update();
+    std::lock_guard lock(mutex_);
+    auto it = pending_.find(seq);
+    return it == pending_.end() ? std::nullopt : it->second.result;
+  }
+
+  /// Asks the server to cancel; the goal ends with the server's CANCELLED
+  /// result (or a timeout). A goal not yet sent ends at once.
+  void cancel(std::uint64_t seq) {
+    GoalCancel c;
+    {
+      std::lock_guard lock(mutex_);
+      auto state = tracker_.state(seq);
+      if (is_final(state)) return;
+      auto& p = pending_.at(seq);
+      if (state == GoalState::kWaitingForServer) {
+        tracker_.on_result(seq);
+        p.result = make_result(seq, ErrorCode::CANCELLED, "cancelled before any server took it");
+        return;
+      }
+      c.goal_id() = p.goal.goal_id();
+      tracker_.mark_cancelling(seq);
+    }
+    cancel_pub_->publish(c);
+  }
+
+  /// Drops the records of a final goal.
+  void forget(std::uint64_t seq) {
+    std::lock_guard lock(mutex_);
+    pending_.erase(seq);
+    tracker_.forget(seq);
+  }
+
+  /// Sends a goal and waits for its result. Waits on the client's clock,
+  /// and at most `wall_limit` of wall time in case that clock stalls.
+  ResultT call(GoalT goal, Nanos timeout, std::chrono::milliseconds wall_limit = std::chrono::seconds(60)) {
+    const auto seq = send(std::move(goal), timeout);
+    const auto wall_end = std::chrono::steady_clock::now() + wall_limit;
+    while (!is_final(state(seq))) {
+      if (std::chrono::steady_clock::now() >= wall_end) {
+        cancel(seq);
+        forget(seq);
+        return make_result(seq, ErrorCode::TIMEOUT,
+                           fmt::format("'{}': no result within {} s of wall time (is the clock running?)", action_,
+                                       std::chrono::duration<double>(wall_limit).count()));
+      }
+      std::unique_lock lock(mutex_);
+      cv_.wait_for(lock, std::chrono::milliseconds(5));
+    }
+    auto r = *result(seq);
+    forget(seq);
+    return r;
+  }
+
+  const std::string& client_name() const { return client_; }
+  /// Servers matched on the goal topic right now.
+  int servers() const { return goal_pub_->matched(); }
+
+ private:
+  static constexpr int kResultHistory = 20;
+  struct Pending {
+    GoalT goal;
+    Nanos timeout;
+    std::optional<FeedbackT> feedback;
+    std::optional<ResultT> result;
+  };
+
+  ResultT make_result(std::uint64_t seq, std::uint16_t code, const std::string& message) const {
+    ResultT r;
+    r.goal_id().client(client_);
+    r.goal_id().seq(seq);
+    r.error_code(code);
+    r.message(message);
+    return r;
+  }
+
+  /// Sends held-back goals once a server matched and applies timeouts.
+  /// Publishes outside the lock: DDS delivers within one process
+  /// synchronously, so a server here may answer before publish() returns.
+  void update() {
+    std::vector<GoalT> to_send;
+    {
+      std::lock_guard lock(mutex_);
+      if (goal_pub_->matched() > 0) {
+        for (auto seq : tracker_.waiting_for_server()) {
+          to_send.push_back(pending_.at(seq).goal);
+          tracker_.mark_sent(seq);
+        }
+      }
+      expire_locked();
+    }
+    for (const auto& g : to_send) goal_pub_->publish(g);
+  }
+
+  void expire_locked() {
+    for (auto [seq, was] : tracker_.expire(clock_.now())) {
+      auto& p = pending_.at(seq);
+      const double t = to_seconds(p.timeout);
+      std::string why = was == GoalState::kWaitingForServer
+                            ? fmt::format("no server for '{}' within {} s: is the service running?", action_, t)
+                            : fmt::format("'{}' gave no result within {} s (the goal was {})", action_, t, to_string(was));
+      p.result = make_result(seq, ErrorCode::TIMEOUT, why);
+    }
+  }
+
+  bool ours(const GoalId& id) const { return id.client() == client_; }
+
+  void on_feedback(const FeedbackT& f) {
+    if (!ours(f.goal_id())) return;
+    std::lock_guard lock(mutex_);
+    auto it = pending_.find(f.goal_id().seq());
+    if (it == pending_.end()) return;
+    tracker_.on_feedback(it->first);
+    it->second.feedback = f;
+  }
+
+  void on_result(const ResultT& r) {
+    if (!ours(r.goal_id())) return;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = pending_.find(r.goal_id().seq());
+      if (it == pending_.end() || !tracker_.on_result(it->first)) return;
+      it->second.result = r;
+    }
+    cv_.notify_all();
+  }
+
+  std::string action_;
+  std::string client_;
+  const Clock& clock_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  RequestTracker tracker_;
+  std::map<std::uint64_t, Pending> pending_;
+  std::unique_ptr<Publisher<GoalT>> goal_pub_;
+  std::unique_ptr<Publisher<GoalCancel>> cancel_pub_;
+  std::unique_ptr<Subscriber<FeedbackT>> feedback_sub_;
+  std::unique_ptr<Subscriber<ResultT>> result_sub_;
+};
+
+/// The serving side: calls `on_goal` for each new goal and `on_cancel` for
+/// each cancel request (both on a DDS thread: queue the work), and sends
+/// feedback and results. A goal id seen before is ignored.
+template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
+ public:
+  using GoalCallback = std::function<void(const GoalT&)>;
+  using CancelCallback = std::function<void(const GoalId&)>;
+
+  ActionServer(Node& node, const std::string& action, GoalCallback on_goal, CancelCallback on_cancel = {})
+      : on_goal_(std::move(on_goal)),
+        on_cancel_(std::move(on_cancel)),
+        feedback_pub_(node.publisher<FeedbackT>(action + "/feedback", Qos::sensor(10))),
+        result_pub_(node.publisher<ResultT>(action + "/result", Qos::latched(20))),
+        goal_sub_(node.subscribe<GoalT>(action + "/goal", Qos::reliable(), [this](const GoalT& g) { take(g); })),
+        cancel_sub_(node.subscribe<GoalCancel>(action + "/cancel", Qos::reliable(), [this](const GoalCancel& c) {
+          if (on_cancel_) on_cancel_(c.goal_id());
+        })) {}
+
+  void publish_feedback(const FeedbackT& f) { feedback_pub_->publish(f); }
+  void send_result(const ResultT& r) { result_pub_->publish(r); }
+  /// Clients matched on the goal topic right now.
+  int clients() const { return goal_sub_->matched(); }
+
+ private:
+  void take(const GoalT& g) {
+    {
+      std::lock_guard lock(mutex_);
+      auto key = to_string(g.goal_id());
+      if (!seen_.insert(key).second) return;
+    }
+    on_goal_(g);
+  }
+
+  GoalCallback on_goal_;
+  CancelCallback on_cancel_;
+  std::mutex mutex_;
+  std::set<std::string> seen_;
+  std::unique_ptr<Publisher<FeedbackT>> feedback_pub_;
+  std::unique_ptr<Publisher<ResultT>> result_pub_;
+  std::unique_ptr<Subscriber<GoalT>> goal_sub_;
+  std::unique_ptr<Subscriber<GoalCancel>> cancel_sub_;
+};
+
+using PlanClient = ActionClient<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;
+using PlanServer = ActionServer<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;
+using NavigateClient =
+    ActionClient<tiago_msgs::msg::NavigateGoal, tiago_msgs::msg::NavigateFeedback, tiago_msgs::msg::NavigateResult>;
+using NavigateServer =
+    ActionServer<tiago_msgs::msg::NavigateGoal, tiago_msgs::msg::NavigateFeedback, tiago_msgs::msg::NavigateResult>;
+using ManipulateClient = ActionClient<tiago_msgs::msg::ManipulateGoal, tiago_msgs::msg::ManipulateFeedback,
+                                      tiago_msgs::msg::ManipulateResult>;
+using ManipulateServer = ActionServer<tiago_msgs::msg::ManipulateGoal, tiago_msgs::msg::ManipulateFeedback,
+                                      tiago_msgs::msg::ManipulateResult>;
+
+}  // namespace tiago::dds

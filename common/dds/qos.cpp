@@ -1,0 +1,51 @@
+#include "common/dds/qos.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace tiago::dds {
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<double>(ms.count()) / 1000.0);
+}
+
+template <class DdsQos> void apply_common(const Qos& preset, DdsQos& qos) {
+  if (preset.depth < 1) throw std::invalid_argument(fmt::format("QoS depth must be >= 1, got {}", preset.depth));
+  qos.reliability().kind = preset.reliability == Qos::Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = preset.durability == Qos::Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                                : fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = preset.depth;
+  // Keep-last history bounds what a reader may hold; the resource limits
+  // must not be smaller or the endpoint is refused.
+  if (qos.resource_limits().max_samples_per_instance > 0 && qos.resource_limits().max_samples_per_instance < preset.depth)
+    qos.resource_limits().max_samples_per_instance = preset.depth;
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = to_duration(kLivelinessLease);
+}
+
+}  // namespace
+
+std::string Qos::describe() const {
+  return fmt::format("{}, {}, keep last {}", reliability == Reliability::kReliable ? "reliable" : "best effort",
+                     durability == Durability::kTransientLocal ? "transient local" : "volatile", depth);
+}
+
+void apply(const Qos& preset, fdds::DataWriterQos& qos) {
+  apply_common(preset, qos);
+  // Announce well inside the lease (Fast DDS advises < 0.7 x lease).
+  qos.liveliness().announcement_period = to_duration(kLivelinessLease / 4);
+  if (preset.reliability == Qos::Reliability::kReliable) {
+    // Fast heartbeats: a lost fragment of a large sample is repaired quickly.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  }
+}
+
+void apply(const Qos& preset, fdds::DataReaderQos& qos) { apply_common(preset, qos); }
+
+}  // namespace tiago::dds
