@@ -1,1 +1,19 @@
+# Support code for tests that start processes.
+add_library(tiago_test_support STATIC support/process.cpp)
+add_library(tiago::test_support ALIAS tiago_test_support)
+target_link_libraries(tiago_test_support PUBLIC tiago::common)
+tiago_warnings(tiago_test_support)
 
+# The remote side of the DDS integration tests.
+add_executable(tiago_dds_peer integration/dds_peer.cpp)
+target_link_libraries(tiago_dds_peer PRIVATE tiago::dds)
+tiago_warnings(tiago_dds_peer)
+
+tiago_add_gtest(dds_integration_tests
+  SOURCES integration/dds_process_test.cpp
+  LIBS tiago::dds tiago::test_support
+  LABELS "integration;common" TIMEOUT 60)
+target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>")
+add_dependencies(dds_integration_tests tiago_dds_peer)
+
+add_subdirectory(bench)

@@ -2,9 +2,16 @@
 /// @file
 /// The goal/feedback/result/cancel request pattern over DDS, used by plan,
 /// navigate and manipulate. For an action "navigate" the topics are
-/// rt/navigate/goal, rt/navigate/feedback, rt/navigate/result (latched, so
-/// a result is not lost when the server answers before it has matched the
-/// client's reader) and rt/navigate/cancel.
+/// rt/navigate/goal, rt/navigate/status, rt/navigate/feedback,
+/// rt/navigate/result and rt/navigate/cancel.
+///
+/// Two DDS races are handled here. A reliable volatile reader that matches
+/// a writer a moment after the writer matched it misses what was written
+/// in between, so a client repeats a goal (every kResendPeriod of wall
+/// time) until the server's status, feedback or result shows it arrived;
+/// the server ignores copies but acknowledges each. Results are latched
+/// (transient local), so one sent before the client's reader matched still
+/// arrives.
 ///
 /// Every Goal, Feedback and Result type has a `goal_id` (tiago_msgs GoalId);
 /// every Result has `error_code` and `message`. A client's timeouts run on
@@ -28,6 +35,7 @@ namespace tiago::dds {
 
 using tiago_msgs::msg::GoalCancel;
 using tiago_msgs::msg::GoalId;
+using tiago_msgs::msg::GoalStatus;
 namespace ErrorCode = tiago_msgs::msg::ErrorCode_Constants;
 
 inline std::string to_string(const GoalId& id) { return fmt::format("{}#{}", id.client(), id.seq()); }
@@ -45,6 +53,8 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
         clock_(clock),
         goal_pub_(node.publisher<GoalT>(action + "/goal", Qos::reliable())),
         cancel_pub_(node.publisher<GoalCancel>(action + "/cancel", Qos::reliable())),
+        status_sub_(node.subscribe<GoalStatus>(action + "/status", Qos::reliable(),
+                                               [this](const GoalStatus& s) { on_status(s); })),
         feedback_sub_(node.subscribe<FeedbackT>(action + "/feedback", Qos::sensor(10),
                                                 [this](const FeedbackT& f) { on_feedback(f); })),
         result_sub_(node.subscribe<ResultT>(action + "/result", Qos::latched(kResultHistory),
@@ -60,7 +70,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
       seq = tracker_.start(clock_.now(), timeout);
       goal.goal_id().client(client_);
       goal.goal_id().seq(seq);
-      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt};
+      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {}};
     }
     update();
     return seq;
@@ -142,11 +152,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
  private:
   static constexpr int kResultHistory = 20;
+  static constexpr std::chrono::milliseconds kResendPeriod{100};
   struct Pending {
     GoalT goal;
     Nanos timeout;
     std::optional<FeedbackT> feedback;
     std::optional<ResultT> result;
+    std::chrono::steady_clock::time_point last_sent{};
   };
 
   ResultT make_result(std::uint64_t seq, std::uint16_t code, const std::string& message) const {
@@ -165,10 +177,14 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     std::vector<GoalT> to_send;
     {
       std::lock_guard lock(mutex_);
+      const auto wall = std::chrono::steady_clock::now();
       if (goal_pub_->matched() > 0) {
-        for (auto seq : tracker_.waiting_for_server()) {
-          to_send.push_back(pending_.at(seq).goal);
-          tracker_.mark_sent(seq);
+        for (auto seq : tracker_.waiting_for_server()) tracker_.mark_sent(seq);
+        for (auto& [seq, p] : pending_) {
+          if (tracker_.state(seq) == GoalState::kSent && wall - p.last_sent >= kResendPeriod) {
+            to_send.push_back(p.goal);
+            p.last_sent = wall;
+          }
         }
       }
       expire_locked();
@@ -188,6 +204,12 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   }
 
   bool ours(const GoalId& id) const { return id.client() == client_; }
+
+  void on_status(const GoalStatus& s) {
+    if (!ours(s.goal_id())) return;
+    std::lock_guard lock(mutex_);
+    tracker_.on_feedback(s.goal_id().seq());
+  }
 
   void on_feedback(const FeedbackT& f) {
     if (!ours(f.goal_id())) return;
@@ -218,26 +240,29 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   std::map<std::uint64_t, Pending> pending_;
   std::unique_ptr<Publisher<GoalT>> goal_pub_;
   std::unique_ptr<Publisher<GoalCancel>> cancel_pub_;
+  std::unique_ptr<Subscriber<GoalStatus>> status_sub_;
   std::unique_ptr<Subscriber<FeedbackT>> feedback_sub_;
   std::unique_ptr<Subscriber<ResultT>> result_sub_;
 };
 
 /// The serving side: calls `on_goal` for each new goal and `on_cancel` for
 /// each cancel request (both on a DDS thread: queue the work), and sends
-/// feedback and results. A goal id seen before is ignored.
+/// feedback and results. A goal id seen before is ignored. The callbacks
+/// get the server itself: a goal may arrive before the constructor returns.
 template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
  public:
-  using GoalCallback = std::function<void(const GoalT&)>;
-  using CancelCallback = std::function<void(const GoalId&)>;
+  using GoalCallback = std::function<void(ActionServer&, const GoalT&)>;
+  using CancelCallback = std::function<void(ActionServer&, const GoalId&)>;
 
   ActionServer(Node& node, const std::string& action, GoalCallback on_goal, CancelCallback on_cancel = {})
       : on_goal_(std::move(on_goal)),
         on_cancel_(std::move(on_cancel)),
+        status_pub_(node.publisher<GoalStatus>(action + "/status", Qos::reliable())),
         feedback_pub_(node.publisher<FeedbackT>(action + "/feedback", Qos::sensor(10))),
         result_pub_(node.publisher<ResultT>(action + "/result", Qos::latched(20))),
         goal_sub_(node.subscribe<GoalT>(action + "/goal", Qos::reliable(), [this](const GoalT& g) { take(g); })),
         cancel_sub_(node.subscribe<GoalCancel>(action + "/cancel", Qos::reliable(), [this](const GoalCancel& c) {
-          if (on_cancel_) on_cancel_(c.goal_id());
+          if (on_cancel_) on_cancel_(*this, c.goal_id());
         })) {}
 
   void publish_feedback(const FeedbackT& f) { feedback_pub_->publish(f); }
@@ -247,18 +272,23 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
 
  private:
   void take(const GoalT& g) {
+    bool first = false;
     {
       std::lock_guard lock(mutex_);
-      auto key = to_string(g.goal_id());
-      if (!seen_.insert(key).second) return;
+      first = seen_.insert(to_string(g.goal_id())).second;
     }
-    on_goal_(g);
+    GoalStatus s;
+    s.goal_id() = g.goal_id();
+    s.accepted(true);
+    status_pub_->publish(s);
+    if (first) on_goal_(*this, g);
   }
 
   GoalCallback on_goal_;
   CancelCallback on_cancel_;
   std::mutex mutex_;
   std::set<std::string> seen_;
+  std::unique_ptr<Publisher<GoalStatus>> status_pub_;
   std::unique_ptr<Publisher<FeedbackT>> feedback_pub_;
   std::unique_ptr<Publisher<ResultT>> result_pub_;
   std::unique_ptr<Subscriber<GoalT>> goal_sub_;

@@ -142,6 +142,13 @@ template <class T> class Publisher {
     return true;
   }
 
+  /// Waits up to `timeout` until every reliable reader acknowledged all
+  /// samples written so far.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count() / 1000.0)) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+
   const std::string& topic() const { return topic_; }
 
  private:

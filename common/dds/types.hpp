@@ -41,6 +41,7 @@ TIAGO_DDS_TYPE(tiago_msgs::msg, ClockAck);
 TIAGO_DDS_TYPE(tiago_msgs::msg, GroundTruth);
 TIAGO_DDS_TYPE(tiago_msgs::msg, Blob);
 TIAGO_DDS_TYPE(tiago_msgs::msg, GoalCancel);
+TIAGO_DDS_TYPE(tiago_msgs::msg, GoalStatus);
 TIAGO_DDS_TYPE(tiago_msgs::msg, PlanGoal);
 TIAGO_DDS_TYPE(tiago_msgs::msg, PlanFeedback);
 TIAGO_DDS_TYPE(tiago_msgs::msg, PlanResult);

@@ -51,18 +51,17 @@ TEST(ActionClient, GoalWithoutServerTimesOutOnTheClientsClock) {
 TEST(ActionClient, RoundTripWithFeedbackAndResult) {
   Node server_node("server", test_domain(2));
   Node client_node("client", test_domain(2));
-  std::unique_ptr<PlanServer> server;
-  server = std::make_unique<PlanServer>(server_node, "plan", [&](const PlanGoal& g) {
+  PlanServer server(server_node, "plan", [](PlanServer& server, const PlanGoal& g) {
     tiago_msgs::msg::PlanFeedback f;
     f.goal_id() = g.goal_id();
     f.stage("searching");
-    server->publish_feedback(f);
+    server.publish_feedback(f);
     PlanResult r;
     r.goal_id() = g.goal_id();
     r.error_code(ErrorCode::OK);
     r.message("planned with " + g.planner());
     r.length(g.goal().x() - g.start().x());
-    server->send_result(r);
+    server.send_result(r);
   });
   SteadyClock clock;
   PlanClient client(client_node, "plan", clock);
@@ -81,19 +80,18 @@ TEST(ActionClient, CancelReachesTheServerAndEndsTheGoal) {
   Node client_node("client", test_domain(3));
   std::mutex m;
   std::optional<GoalId> active;
-  std::unique_ptr<PlanServer> server;
-  server = std::make_unique<PlanServer>(
+  PlanServer server(
       server_node, "plan",
-      [&](const PlanGoal& g) {
+      [&](PlanServer&, const PlanGoal& g) {
         std::lock_guard lock(m);
         active = g.goal_id();  // keeps running until cancelled
       },
-      [&](const GoalId& id) {
+      [](PlanServer& server, const GoalId& id) {
         PlanResult r;
         r.goal_id() = id;
         r.error_code(ErrorCode::CANCELLED);
         r.message("cancelled");
-        server->send_result(r);
+        server.send_result(r);
       });
   SteadyClock clock;
   PlanClient client(client_node, "plan", clock);

@@ -1,0 +1,162 @@
+// The DDS layer across process boundaries, over shared memory only: each
+// test starts tiago_dds_peer as a separate process on a domain of its own.
+#include "common/dds/action.hpp"
+#include "tests/support/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+
+#ifndef TIAGO_DDS_PEER
+#error "TIAGO_DDS_PEER must name the peer executable"
+#endif
+
+namespace tiago::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+
+constexpr const char* kPeer = TIAGO_DDS_PEER;
+
+std::map<std::string, std::string> env_for(int domain) {
+  return {{"TIAGO_DOMAIN_ID", std::to_string(domain)}, {"TIAGO_DDS_PROFILE", "shm"}, {"TIAGO_LOG_LEVEL", "warn"}};
+}
+
+NodeOptions shm(int domain) { return NodeOptions{"shm", domain}; }
+
+template <class Pred> bool eventually(Pred pred, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+std::string log_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("tiago_" + name + "_" + std::to_string(::getpid()) + ".log"))
+      .string();
+}
+
+TEST(DdsProcesses, LargeImagesArriveWholeOverSharedMemoryWithoutUdp) {
+  const int domain = test::test_domain(10);
+  Node node("image_reader", shm(domain));
+  std::mutex m;
+  std::vector<int> seqs;
+  int bad = 0;
+  auto sub = node.subscribe<sensor_msgs::msg::Image>("test/image", Qos::reliable(20), [&](const auto& img) {
+    int seq = std::stoi(img.header().frame_id());
+    bool ok = img.data().size() == 640u * 480 * 3 && img.width() == 640 && img.encoding() == "rgb8";
+    for (std::size_t i = 0; ok && i < img.data().size(); i += 997)
+      ok = img.data()[i] == static_cast<std::uint8_t>((i * 7 + seq * 13) & 0xff);
+    std::lock_guard lock(m);
+    seqs.push_back(seq);
+    bad += ok ? 0 : 1;
+  });
+  ChildProcess peer({kPeer, "images", "--count", "20"}, env_for(domain), log_path("images"));
+  ASSERT_TRUE(sub->wait_for_publishers(1, 10s));
+  // While both run: neither process has a UDP socket.
+  EXPECT_EQ(test::udp_socket_count(peer.pid()), 0);
+  EXPECT_EQ(test::udp_socket_count(::getpid()), 0);
+  auto rc = peer.wait(30s);
+  ASSERT_TRUE(rc) << "peer did not finish";
+  EXPECT_EQ(*rc, 0);
+  ASSERT_TRUE(eventually([&] { std::lock_guard l(m); return seqs.size() >= 20; }, 5s));
+  std::lock_guard lock(m);
+  EXPECT_EQ(bad, 0);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(seqs[i], i) << "images arrive once each, in order";
+}
+
+TEST(DdsProcesses, LateJoinerReceivesTheLatchedMap) {
+  const int domain = test::test_domain(11);
+  const auto log = log_path("map");
+  ChildProcess peer({kPeer, "latched-map"}, env_for(domain), log);
+  // Join only after the map was published (and give discovery no head start).
+  ASSERT_TRUE(eventually([&] {
+    std::ifstream f(log);
+    std::string s((std::istreambuf_iterator<char>(f)), {});
+    return s.find("PUBLISHED") != std::string::npos;
+  }, 10s));
+  std::this_thread::sleep_for(300ms);
+  Node node("late_joiner", shm(domain));
+  auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", Qos::latched());
+  ASSERT_TRUE(map->wait_for(1, 10s)) << "the latched map never arrived";
+  auto m = *map->get();
+  EXPECT_EQ(m.info().width(), 180u);
+  EXPECT_EQ(m.data().size(), 180u * 150);
+  EXPECT_EQ(m.data()[42], 100);
+  peer.signal(SIGTERM);
+  EXPECT_EQ(peer.wait(10s), std::optional<int>(0));
+}
+
+TEST(DdsProcesses, RequestReplyRoundTrip) {
+  const int domain = test::test_domain(12);
+  ChildProcess peer({kPeer, "plan-server"}, env_for(domain), log_path("plan"));
+  Node node("planner_client", shm(domain));
+  SteadyClock clock;
+  PlanClient client(node, "plan", clock);
+  tiago_msgs::msg::PlanGoal goal;
+  goal.start().x(0.5);
+  goal.goal().x(2.0);
+  auto r = client.call(goal, 10s);
+  EXPECT_EQ(r.error_code(), ErrorCode::OK) << r.message();
+  EXPECT_EQ(r.message(), "from pid " + std::to_string(peer.pid()));
+  ASSERT_EQ(r.path().poses().size(), 2u);
+  EXPECT_DOUBLE_EQ(r.length(), 1.5);
+  // A second request on the same client is independent of the first.
+  goal.goal().x(4.0);
+  EXPECT_DOUBLE_EQ(client.call(goal, 10s).length(), 3.5);
+  peer.signal(SIGTERM);
+  EXPECT_EQ(peer.wait(10s), std::optional<int>(0));
+}
+
+TEST(DdsProcesses, RequestToAServiceThatIsNotRunningTimesOutClearly) {
+  const int domain = test::test_domain(13);
+  Node node("lonely_client", shm(domain));
+  SteadyClock clock;
+  NavigateClient client(node, "navigate", clock);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = client.call(tiago_msgs::msg::NavigateGoal{}, 1500ms);
+  const auto waited = std::chrono::steady_clock::now() - start;
+  EXPECT_EQ(r.error_code(), ErrorCode::TIMEOUT);
+  EXPECT_NE(r.message().find("no server for 'navigate'"), std::string::npos) << r.message();
+  EXPECT_GE(waited, 1500ms);
+  EXPECT_LT(waited, 5s);
+}
+
+TEST(DdsProcesses, KilledPublisherIsNoticedThroughLiveliness) {
+  const int domain = test::test_domain(14);
+  Node node("watcher", shm(domain));
+  std::atomic<int> alive{0};
+  auto sub = node.subscribe<tiago_msgs::msg::Blob>(
+      "test/heartbeat", Qos::sensor(), [](const auto&) {}, [&](int n) { alive = n; });
+  ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("heartbeat"));
+  ASSERT_TRUE(eventually([&] { return alive.load() == 1 && sub->received() > 3; }, 10s));
+  const auto killed = std::chrono::steady_clock::now();
+  peer.signal(SIGKILL);
+  ASSERT_TRUE(eventually([&] { return alive.load() == 0; }, 5s)) << "a dead publisher stayed alive";
+  const auto noticed = std::chrono::steady_clock::now() - killed;
+  EXPECT_LT(noticed, 2500ms) << "noticed after " << std::chrono::duration<double>(noticed).count() << " s";
+}
+
+TEST(DdsProcesses, SigtermLeavesNoSharedMemoryBehind) {
+  const int domain = test::test_domain(15);
+  Node node("observer", shm(domain));
+  auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
+  ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("sigterm"));
+  ASSERT_TRUE(eventually([&] { return sub->received() > 3; }, 10s));
+  // The peer's own segments: mapped by it, not by us.
+  auto theirs = test::shm_files_mapped(peer.pid());
+  for (const auto& f : test::shm_files_mapped(::getpid())) theirs.erase(f);
+  ASSERT_FALSE(theirs.empty()) << "the peer maps no shared memory of its own";
+  peer.signal(SIGTERM);
+  ASSERT_EQ(peer.wait(10s), std::optional<int>(0)) << "SIGTERM must end the peer cleanly";
+  for (const auto& f : theirs) EXPECT_FALSE(std::filesystem::exists(f)) << f << " was left behind";
+}
+
+}  // namespace
+}  // namespace tiago::dds

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Child processes for tests and benchmarks that cross process boundaries:
+/// spawn with extra environment, signal, wait with a deadline, and the
+/// inspection of what a process holds (UDP sockets, shared-memory files).
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tiago::test {
+
+class ChildProcess {
+ public:
+  /// Starts `argv[0]` with `argv`, the current environment plus `env`, and
+  /// its stdout/stderr going to `log_file` (inherited when empty).
+  /// @throws std::runtime_error if it cannot be started.
+  ChildProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
+               const std::string& log_file = "");
+  /// Kills (SIGKILL) and reaps a child still running.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const;
+  /// Waits up to `timeout` for the child to end; its exit code, or
+  /// 128 + signal number if a signal ended it; nullopt if still running.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
+  bool running();
+
+ private:
+  pid_t pid_{-1};
+  std::optional<int> status_;
+};
+
+/// Number of UDP (v4 and v6) sockets the process `pid` has open.
+int udp_socket_count(pid_t pid);
+
+/// The /dev/shm files that process `pid` has mapped.
+std::set<std::string> shm_files_mapped(pid_t pid);
+
+/// A DDS domain for one test: TIAGO_TEST_DOMAIN_BASE (default 100) + offset,
+/// so that tests, and test runs of several checkouts, never see each other.
+int test_domain(int offset);
+
+}  // namespace tiago::test
