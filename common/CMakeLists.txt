@@ -33,6 +33,6 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;common" TIMEOUT 30)
   tiago_add_gtest(dds_unit_tests
     SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp
-    LIBS tiago::dds
+    LIBS tiago::dds tiago::test_support
     LABELS "unit;common" TIMEOUT 60)
 endif()

@@ -99,6 +99,19 @@ struct OneOf {
   }
 };
 
+/// A list of exactly `n` numbers, each in [lo, hi].
+struct Numbers {
+  std::size_t n;
+  double lo{-std::numeric_limits<double>::infinity()};
+  double hi{std::numeric_limits<double>::infinity()};
+  std::optional<std::string> check(const std::vector<double>& v) const {
+    if (v.size() != n) return fmt::format("expected a list of {} numbers, got {}", n, v.size());
+    for (double x : v)
+      if (!(x >= lo && x <= hi)) return fmt::format("expected numbers in [{}, {}], got {}", lo, hi, x);
+    return std::nullopt;
+  }
+};
+
 namespace detail {
 
 template <class T> struct is_vector : std::false_type {};

@@ -17,7 +17,6 @@ namespace tiago::dds {
 namespace {
 
 constexpr int kMaxDomain = 232;
-constexpr const char* kParticipantProfile = "tiago_participant";
 
 /// Loads each XML file once per process; Fast DDS keeps the profiles.
 void load_profiles_once(const std::string& file) {
@@ -77,13 +76,16 @@ Participant::Participant(const std::string& name, const NodeOptions& options) : 
 
   const auto file = profile_file(profile_);
   load_profiles_once(file);
+  // Each file names its participant profile after itself, so that one
+  // process may load several files.
+  const auto participant_profile = "tiago_" + std::filesystem::path(file).stem().string();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Start from the XML's participant QoS and change only the name.
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
-    throw config::ConfigError(file, kParticipantProfile, "the file has no participant profile of this name");
+  if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw config::ConfigError(file, participant_profile, "the file has no participant profile of this name");
   qos.name(name);
-  participant_ = factory->create_participant(domain_, qos);
+  participant_ = factory->create_participant(domain_, qos, options.listener, fdds::StatusMask::none());
   if (!participant_) throw DdsError(fmt::format("cannot create participant '{}' on domain {} with {}", name, domain_, file));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -54,11 +54,15 @@ class DdsError : public std::runtime_error {
 struct NodeOptions {
   /// Transport profile: "shm" (shared memory only, one machine), "udp"
   /// (several machines), "discovery_client" (a discovery server), or a path
-  /// to a Fast DDS XML file whose participant profile is "tiago_participant".
+  /// to a Fast DDS XML file NAME.xml whose participant profile is "tiago_NAME".
   /// Empty: TIAGO_DDS_PROFILE, else "shm".
   std::string profile;
   /// DDS domain; unset: TIAGO_DOMAIN_ID, else 0.
   std::optional<int> domain;
+  /// Told of discovered participants, readers and writers from the moment
+  /// the participant exists (Fast DDS calls these whatever the status mask);
+  /// entity status callbacks are not routed to it. Must outlive the Node.
+  fdds::DomainParticipantListener* listener{nullptr};
 };
 
 /// The DDS domain from TIAGO_DOMAIN_ID (0 when unset).

@@ -8,17 +8,17 @@
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
-        <transport_id>tiago_udp</transport_id>
+        <transport_id>tiago_dsc_udp</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="tiago_participant">
+    <participant profile_name="tiago_discovery_client">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>tiago_udp</transport_id>
+          <transport_id>tiago_dsc_udp</transport_id>
         </userTransports>
         <builtin>
           <discovery_config>
@@ -41,10 +41,10 @@
         </builtin>
       </rtps>
     </participant>
-    <data_writer profile_name="tiago_writer" is_default_profile="true">
+    <data_writer profile_name="tiago_dsc_writer" is_default_profile="true">
       <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_writer>
-    <data_reader profile_name="tiago_reader" is_default_profile="true">
+    <data_reader profile_name="tiago_dsc_reader" is_default_profile="true">
       <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_reader>
   </profiles>

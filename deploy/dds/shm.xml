@@ -14,7 +14,7 @@
         <maxMessageSize>2097152</maxMessageSize>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="tiago_participant">
+    <participant profile_name="tiago_shm">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>

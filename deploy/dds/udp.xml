@@ -14,7 +14,7 @@
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="tiago_participant">
+    <participant profile_name="tiago_udp">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
@@ -28,10 +28,10 @@
         </builtin>
       </rtps>
     </participant>
-    <data_writer profile_name="tiago_writer" is_default_profile="true">
+    <data_writer profile_name="tiago_udp_writer" is_default_profile="true">
       <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_writer>
-    <data_reader profile_name="tiago_reader" is_default_profile="true">
+    <data_reader profile_name="tiago_udp_reader" is_default_profile="true">
       <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
     </data_reader>
   </profiles>

@@ -19,6 +19,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using test::ChildProcess;
+using test::eventually;
 
 constexpr const char* kPeer = TIAGO_DDS_PEER;
 
@@ -27,15 +28,6 @@ std::map<std::string, std::string> env_for(int domain) {
 }
 
 NodeOptions shm(int domain) { return NodeOptions{"shm", domain}; }
-
-template <class Pred> bool eventually(Pred pred, std::chrono::milliseconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 std::string log_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("tiago_" + name + "_" + std::to_string(::getpid()) + ".log"))

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <map>
+#include <thread>
 #include <optional>
 #include <set>
 #include <string>
@@ -48,5 +49,16 @@ std::set<std::string> shm_files_mapped(pid_t pid);
 /// A DDS domain for one test: TIAGO_TEST_DOMAIN_BASE (default 100) + offset,
 /// so that tests, and test runs of several checkouts, never see each other.
 int test_domain(int offset);
+
+/// Polls `pred` every few milliseconds until it holds or `limit` of wall
+/// time passed; returns its last value.
+template <class Pred> bool eventually(Pred pred, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
 
 }  // namespace tiago::test

@@ -3,10 +3,9 @@
 #include "common/dds/action.hpp"
 #include "common/dds/sim_clock.hpp"
 
-#include <gtest/gtest.h>
+#include "tests/support/process.hpp"
 
-#include <cstdlib>
-#include <thread>
+#include <gtest/gtest.h>
 
 namespace tiago::dds {
 namespace {
@@ -16,20 +15,9 @@ using tiago_msgs::msg::PlanGoal;
 using tiago_msgs::msg::PlanResult;
 
 /// Each test its own DDS domain, so tests may run in parallel.
-NodeOptions test_domain(int offset) {
-  const char* base = std::getenv("TIAGO_TEST_DOMAIN_BASE");
-  return NodeOptions{"shm", (base ? std::atoi(base) : 100) + offset};
-}
+NodeOptions test_domain(int offset) { return NodeOptions{"shm", test::test_domain(offset)}; }
 
-/// Waits (wall time) until `pred` holds, up to `limit`.
-template <class Pred> bool eventually(Pred pred, std::chrono::milliseconds limit = 5s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
-}
+using test::eventually;
 
 TEST(ActionClient, GoalWithoutServerTimesOutOnTheClientsClock) {
   Node node("client", test_domain(1));
@@ -100,9 +88,9 @@ TEST(ActionClient, CancelReachesTheServerAndEndsTheGoal) {
     std::lock_guard lock(m);
     client.state(id);
     return active.has_value();
-  }));
+  }, 5s));
   client.cancel(id);
-  ASSERT_TRUE(eventually([&] { return client.state(id) == GoalState::kDone; }));
+  ASSERT_TRUE(eventually([&] { return client.state(id) == GoalState::kDone; }, 5s));
   EXPECT_EQ(client.result(id)->error_code(), ErrorCode::CANCELLED);
 }
 
@@ -119,7 +107,7 @@ TEST(SimClock, FollowsTheClockTopic) {
   EXPECT_EQ(clock.now(), 1500ms);
   c.clock(to_msg(1000ms));  // an old sample never moves it back
   pub->publish(c);
-  ASSERT_TRUE(eventually([&] { return clock.ticks() == 2; }));
+  ASSERT_TRUE(eventually([&] { return clock.ticks() == 2; }, 5s));
   EXPECT_EQ(clock.now(), 1500ms);
 }
 
