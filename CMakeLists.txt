@@ -18,6 +18,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 # Warnings for the project's own code (generated code is left alone).
@@ -59,6 +60,7 @@ endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(simulator)
 if(TIAGO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -24,6 +24,15 @@ target_compile_definitions(tiago_dds PRIVATE
   TIAGO_DDS_PROFILES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/deploy/dds")
 tiago_warnings(tiago_dds)
 
+# tiago::robot — the robot description and its forward kinematics.
+add_library(tiago_robot STATIC
+  robot/kinematics.cpp
+  robot/robot_description.cpp)
+add_library(tiago::robot ALIAS tiago_robot)
+target_link_libraries(tiago_robot PUBLIC tiago::common Eigen3::Eigen)
+target_compile_definitions(tiago_robot PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(tiago_robot)
+
 add_subdirectory(topic)
 
 if(TIAGO_BUILD_TESTS)
@@ -31,6 +40,10 @@ if(TIAGO_BUILD_TESTS)
     SOURCES test/config_test.cpp test/request_tracker_test.cpp test/clock_test.cpp
     LIBS tiago::common
     LABELS "unit;common" TIMEOUT 30)
+  tiago_add_gtest(robot_unit_tests
+    SOURCES robot/test/kinematics_test.cpp
+    LIBS tiago::robot
+    LABELS "unit;common;simulator" TIMEOUT 30)
   tiago_add_gtest(dds_unit_tests
     SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp
     LIBS tiago::dds tiago::test_support

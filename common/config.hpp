@@ -23,6 +23,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -116,6 +117,8 @@ namespace detail {
 
 template <class T> struct is_vector : std::false_type {};
 template <class T> struct is_vector<std::vector<T>> : std::true_type {};
+template <class T> struct is_map : std::false_type {};
+template <class T> struct is_map<std::map<std::string, T>> : std::true_type {};
 
 template <class T, class = void> struct has_visit : std::false_type {};
 template <class T>
@@ -128,6 +131,7 @@ template <class T> std::string type_name() {
   else if constexpr (std::is_floating_point_v<T>) return "a number";
   else if constexpr (std::is_same_v<T, std::string>) return "a string";
   else if constexpr (is_vector<T>::value) return "a list";
+  else if constexpr (is_map<T>::value) return "a mapping";
   else return "a mapping";
 }
 
@@ -179,6 +183,16 @@ class Reader {
       Reader sub(file_, n, path);
       out.visit(sub);
       sub.reject_unknown_keys();
+    } else if constexpr (detail::is_map<T>::value) {
+      if (!n.IsMap()) throw ConfigError(file_, path, "expected a mapping");
+      T result;
+      for (const auto& kv : n) {
+        const auto key = kv.first.as<std::string>();
+        typename T::mapped_type item{};
+        read(kv.second, path + "." + key, item);
+        result[key] = std::move(item);
+      }
+      out = std::move(result);
     } else if constexpr (detail::is_vector<T>::value) {
       if (!n.IsSequence()) throw ConfigError(file_, path, "expected a list");
       T result;

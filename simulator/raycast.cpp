@@ -1,0 +1,200 @@
+#include "simulator/raycast.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tiago::sim {
+namespace {
+
+constexpr double kEps = 1e-9;
+
+}  // namespace
+
+bool Aabb::hit(const Eigen::Vector3d& o, const Eigen::Vector3d& inv, double t_max) const {
+  double t0 = 0, t1 = t_max;
+  for (int a = 0; a < 3; ++a) {
+    double n = (lo[a] - o[a]) * inv[a];
+    double f = (hi[a] - o[a]) * inv[a];
+    if (n > f) std::swap(n, f);
+    t0 = std::max(t0, n);
+    t1 = std::min(t1, f);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+Aabb Primitive::bounds() const {
+  // Corners of the local bounding box, moved to the world. Spheres and
+  // cylinders use half.x() as their radius whatever the other entries say.
+  Eigen::Vector3d e = half;
+  if (shape == Shape::kSphere) e = Eigen::Vector3d::Constant(half.x());
+  if (shape == Shape::kCylinder) e = Eigen::Vector3d(half.x(), half.x(), half.z());
+  Aabb b;
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Vector3d c((i & 1) ? e.x() : -e.x(), (i & 2) ? e.y() : -e.y(), (i & 4) ? e.z() : -e.z());
+    Eigen::Vector3d w = pose * c;
+    b.lo = b.lo.cwiseMin(w);
+    b.hi = b.hi.cwiseMax(w);
+  }
+  return b;
+}
+
+std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect(const Eigen::Vector3d& origin,
+                                                                       const Eigen::Vector3d& dir,
+                                                                       double t_max) const {
+  const Eigen::Isometry3d inv = pose.inverse();
+  const Eigen::Vector3d o = inv * origin;
+  const Eigen::Vector3d d = inv.linear() * dir;
+  double best = t_max;
+  Eigen::Vector3d n_local;
+  bool found = false;
+  auto take = [&](double t, const Eigen::Vector3d& n) {
+    if (t > kEps && t <= best) {
+      best = t;
+      n_local = n;
+      found = true;
+    }
+  };
+  switch (shape) {
+    case Shape::kBox: {
+      double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+      int axis0 = 0, axis1 = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(d[a]) < kEps) {
+          if (o[a] < -half[a] || o[a] > half[a]) return std::nullopt;
+          continue;
+        }
+        double n = (-half[a] - o[a]) / d[a];
+        double f = (half[a] - o[a]) / d[a];
+        if (n > f) std::swap(n, f);
+        if (n > t0) { t0 = n; axis0 = a; }
+        if (f < t1) { t1 = f; axis1 = a; }
+        if (t0 > t1) return std::nullopt;
+      }
+      // From outside the box the hit is the entry; from inside, the exit.
+      if (t0 > kEps) {
+        Eigen::Vector3d n = Eigen::Vector3d::Zero();
+        n[axis0] = d[axis0] > 0 ? -1 : 1;
+        take(t0, n);
+      } else {
+        Eigen::Vector3d n = Eigen::Vector3d::Zero();
+        n[axis1] = d[axis1] > 0 ? 1 : -1;
+        take(t1, n);
+      }
+      break;
+    }
+    case Shape::kCylinder: {
+      const double r = half.x(), h = half.z();
+      const double a = d.x() * d.x() + d.y() * d.y();
+      if (a > kEps) {
+        const double b = 2 * (o.x() * d.x() + o.y() * d.y());
+        const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+        const double disc = b * b - 4 * a * c;
+        if (disc >= 0) {
+          const double sq = std::sqrt(disc);
+          for (double t : {(-b - sq) / (2 * a), (-b + sq) / (2 * a)}) {
+            const double z = o.z() + t * d.z();
+            if (std::abs(z) <= h) {
+              Eigen::Vector3d p = o + t * d;
+              take(t, Eigen::Vector3d(p.x(), p.y(), 0).normalized());
+            }
+          }
+        }
+      }
+      if (std::abs(d.z()) > kEps) {
+        for (double zc : {-h, h}) {
+          const double t = (zc - o.z()) / d.z();
+          const Eigen::Vector3d p = o + t * d;
+          if (p.x() * p.x() + p.y() * p.y() <= r * r) take(t, Eigen::Vector3d(0, 0, zc > 0 ? 1 : -1));
+        }
+      }
+      break;
+    }
+    case Shape::kSphere: {
+      const double r = half.x();
+      const double b = o.dot(d);
+      const double c = o.squaredNorm() - r * r;
+      const double disc = b * b - c;
+      if (disc < 0) return std::nullopt;
+      const double sq = std::sqrt(disc);
+      for (double t : {-b - sq, -b + sq}) take(t, (o + t * d).normalized());
+      break;
+    }
+  }
+  if (!found) return std::nullopt;
+  return std::make_pair(best, (pose.linear() * n_local).normalized());
+}
+
+int Scene::add(const Primitive& p) {
+  prims_.push_back(p);
+  return static_cast<int>(prims_.size()) - 1;
+}
+
+void Scene::set_pose(int index, const Eigen::Isometry3d& pose) { prims_.at(index).pose = pose; }
+
+void Scene::build() {
+  bounds_.resize(prims_.size());
+  order_.resize(prims_.size());
+  for (std::size_t i = 0; i < prims_.size(); ++i) {
+    bounds_[i] = prims_[i].bounds();
+    order_[i] = static_cast<int>(i);
+  }
+  nodes_.clear();
+  nodes_.reserve(2 * prims_.size() + 1);
+  if (!prims_.empty()) build_node(0, static_cast<int>(prims_.size()));
+}
+
+int Scene::build_node(int first, int count) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back(Node{});
+  Aabb box;
+  for (int i = first; i < first + count; ++i) box.grow(bounds_[order_[i]]);
+  nodes_[index].box = box;
+  constexpr int kLeafSize = 2;
+  if (count <= kLeafSize) {
+    nodes_[index].first = first;
+    nodes_[index].count = count;
+    return index;
+  }
+  // Split at the median of the centres along the longest axis.
+  int axis = 0;
+  (box.hi - box.lo).maxCoeff(&axis);
+  auto mid = order_.begin() + first + count / 2;
+  std::nth_element(order_.begin() + first, mid, order_.begin() + first + count, [&](int a, int b) {
+    return bounds_[a].lo[axis] + bounds_[a].hi[axis] < bounds_[b].lo[axis] + bounds_[b].hi[axis];
+  });
+  const int left = build_node(first, count / 2);
+  const int right = build_node(first + count / 2, count - count / 2);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
+  if (nodes_.empty()) return std::nullopt;
+  const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+  std::optional<Hit> best;
+  double limit = t_max;
+  int stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (!n.box.hit(origin, inv, limit)) continue;
+    if (n.left < 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const int p = order_[i];
+        if (auto h = prims_[p].intersect(origin, dir, limit)) {
+          limit = h->first;
+          best = Hit{h->first, h->second, p};
+        }
+      }
+    } else {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+  return best;
+}
+
+}  // namespace tiago::sim

@@ -1,0 +1,91 @@
+#include "simulator/sensors.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace tiago::sim {
+
+WorldScene make_world_scene(const World& world) {
+  WorldScene ws;
+  auto add = [&](Primitive p, const Rgb& c) {
+    p.tag = static_cast<int>(ws.scene.size());
+    ws.scene.add(p);
+    ws.colours.push_back(c);
+  };
+  for (const auto& f : world.fixtures) add(Primitive{Primitive::Shape::kBox, f.pose, f.size / 2, 0}, f.colour);
+  ws.first_jar = static_cast<int>(ws.scene.size());
+  for (const auto& j : world.jars) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(j.base + Eigen::Vector3d(0, 0, j.height / 2));
+    T.rotate(Eigen::AngleAxisd(j.yaw, Eigen::Vector3d::UnitZ()));
+    add(Primitive{Primitive::Shape::kCylinder, T, Eigen::Vector3d(j.radius, j.radius, j.height / 2), 0}, j.colour);
+  }
+  ws.first_box = static_cast<int>(ws.scene.size());
+  for (const auto& b : world.boxes) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(b.base + Eigen::Vector3d(0, 0, b.size.z() / 2));
+    T.rotate(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()));
+    add(Primitive{Primitive::Shape::kBox, T, b.size / 2, 0}, b.colour);
+  }
+  ws.scene.build();
+  return ws;
+}
+
+std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, const Eigen::Isometry3d& pose,
+                              std::mt19937& rng) {
+  std::vector<float> ranges(static_cast<std::size_t>(spec.beams));
+  std::normal_distribution<double> noise(0.0, spec.noise_sigma > 0 ? spec.noise_sigma : 1.0);
+  const double step = spec.beams > 1 ? spec.field_of_view / (spec.beams - 1) : 0.0;
+  const Eigen::Vector3d origin = pose.translation();
+  for (int i = 0; i < spec.beams; ++i) {
+    const double a = -spec.field_of_view / 2 + i * step;
+    const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+    auto hit = scene.cast(origin, dir, spec.range_max);
+    double r = hit ? hit->distance : std::numeric_limits<double>::infinity();
+    if (hit && spec.noise_sigma > 0) r = std::max(0.0, r + noise(rng));
+    ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
+  }
+  return ranges;
+}
+
+Pinhole pinhole(const robot::Camera& spec) {
+  const double fx = (spec.width / 2.0) / std::tan(spec.horizontal_fov / 2);
+  return {spec.width, spec.height, fx, fx, (spec.width - 1) / 2.0, (spec.height - 1) / 2.0};
+}
+
+RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& cam) {
+  const Pinhole p = pinhole(spec);
+  RgbdImage img;
+  img.width = p.width;
+  img.height = p.height;
+  img.rgb.assign(static_cast<std::size_t>(p.width * p.height * 3), 0);
+  img.depth.assign(static_cast<std::size_t>(p.width * p.height), std::numeric_limits<float>::quiet_NaN());
+  const Eigen::Vector3d origin = cam.translation();
+  const Eigen::Matrix3d R = cam.linear();
+  const Eigen::Vector3d light = (R * Eigen::Vector3d(-0.3, 0.2, 1.0)).normalized();
+  const Rgb sky{0.62, 0.66, 0.70};
+  for (int v = 0; v < p.height; ++v) {
+    for (int u = 0; u < p.width; ++u) {
+      // Optical ray through pixel (u, v): right is -y, down is -z.
+      const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
+      const Eigen::Vector3d dir = (R * ray_cam).normalized();
+      const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)));
+      const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
+      Rgb c = sky;
+      double shade = 1.0;
+      if (hit) {
+        const double z = hit->distance * dir.dot(R.col(0));
+        if (z >= spec.depth_min) img.depth[idx] = static_cast<float>(z);
+        c = ws.colours[static_cast<std::size_t>(hit->primitive)];
+        // Ambient plus Lambertian light: faces turned away are darker.
+        shade = 0.45 + 0.55 * std::max(0.0, hit->normal.dot(light));
+      }
+      img.rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
+      img.rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
+      img.rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
+    }
+  }
+  return img;
+}
+
+}  // namespace tiago::sim

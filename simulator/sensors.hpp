@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Ray-cast sensors over a Scene: the planar lidar and the RGB-D camera.
+/// Pure functions of the scene and the sensor's pose; the simulator calls
+/// them at each sensor's rate.
+
+#include "common/robot/robot_description.hpp"
+#include "simulator/raycast.hpp"
+#include "simulator/world.hpp"
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace tiago::sim {
+
+/// The scene of a world's fixed geometry and movable objects (jars as
+/// cylinders, boxes as boxes). Tags: fixtures 0..F-1, then jars, then boxes.
+struct WorldScene {
+  Scene scene;
+  int first_jar{0};
+  int first_box{0};
+  std::vector<Rgb> colours;  ///< per primitive
+};
+WorldScene make_world_scene(const World& world);
+
+/// One lidar sweep, counter-clockwise from -fov/2 (ROS LaserScan order).
+/// Beams that hit nothing within range_max read +infinity. With noise_sigma
+/// > 0, Gaussian noise from `rng` is added to each hit.
+std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, const Eigen::Isometry3d& sensor_in_world,
+                              std::mt19937& rng);
+
+/// Intrinsics of a pinhole camera with square pixels.
+struct Pinhole {
+  int width, height;
+  double fx, fy, cx, cy;
+};
+Pinhole pinhole(const robot::Camera& spec);
+
+struct RgbdImage {
+  int width{0}, height{0};
+  std::vector<std::uint8_t> rgb;  ///< row-major, 3 bytes a pixel
+  std::vector<float> depth;       ///< m along the optical axis; NaN where nothing is in range
+};
+
+/// Renders colour and depth. `camera_in_world`: x forward, y left, z up
+/// (the head_camera_link convention). Colours are shaded by the angle to a
+/// light from above and slightly behind the camera, so a surface's colour
+/// varies as it would in a real image.
+RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& camera_in_world);
+
+}  // namespace tiago::sim
