@@ -170,7 +170,8 @@ int Scene::build_node(int first, int count) {
   return index;
 }
 
-std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const {
+std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
+                               int skip) const {
   if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
   std::optional<Hit> best;
@@ -184,6 +185,7 @@ std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vecto
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const int p = order_[i];
+        if (p == skip) continue;
         if (auto h = prims_[p].intersect(origin, dir, limit)) {
           limit = h->first;
           best = Hit{h->first, h->second, p};

@@ -52,8 +52,10 @@ class Scene {
   void set_pose(int index, const Eigen::Isometry3d& pose);
   /// (Re)builds the hierarchy over the current poses.
   void build();
-  /// The nearest hit of the ray from `origin` along unit `dir` within t_max.
-  std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max) const;
+  /// The nearest hit of the ray from `origin` along unit `dir` within t_max,
+  /// ignoring primitive `skip`.
+  std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
+                          int skip = -1) const;
 
   const std::vector<Primitive>& primitives() const { return prims_; }
   std::size_t size() const { return prims_.size(); }

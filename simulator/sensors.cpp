@@ -32,7 +32,7 @@ WorldScene make_world_scene(const World& world) {
 }
 
 std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, const Eigen::Isometry3d& pose,
-                              std::mt19937& rng) {
+                              std::mt19937& rng, int skip) {
   std::vector<float> ranges(static_cast<std::size_t>(spec.beams));
   std::normal_distribution<double> noise(0.0, spec.noise_sigma > 0 ? spec.noise_sigma : 1.0);
   const double step = spec.beams > 1 ? spec.field_of_view / (spec.beams - 1) : 0.0;
@@ -40,7 +40,7 @@ std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, cons
   for (int i = 0; i < spec.beams; ++i) {
     const double a = -spec.field_of_view / 2 + i * step;
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    auto hit = scene.cast(origin, dir, spec.range_max);
+    auto hit = scene.cast(origin, dir, spec.range_max, skip);
     double r = hit ? hit->distance : std::numeric_limits<double>::infinity();
     if (hit && spec.noise_sigma > 0) r = std::max(0.0, r + noise(rng));
     ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// The robot's motion as the actuators allow it, without contact physics:
+/// the differential-drive base under wheel-speed commands with the wheel
+/// acceleration and speed limits, and rate-limited position servos for the
+/// torso, arm, head and fingers. Prescribed motion of this kind is what
+/// facts/simbody.md found exact and fastest for the base; contact physics
+/// of the jars and the grasp come on top of it.
+
+#include "common/robot/kinematics.hpp"
+#include "simulator/world.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tiago::sim {
+
+class DiffDrive {
+ public:
+  DiffDrive(const robot::Base& base, Pose2 start);
+
+  /// Target wheel speeds (rad/s), clamped to the wheel's maximum speed as
+  /// the motor driver would. Returns a reason and changes nothing if a value
+  /// is not finite.
+  std::optional<std::string> command(double left, double right);
+  /// Moves the wheels toward their targets within the acceleration limit
+  /// and the base along the resulting arc.
+  void step(double dt);
+  /// Stops at once (a collision).
+  void halt();
+
+  const Pose2& pose() const { return pose_; }
+  void set_pose(const Pose2& p) { pose_ = p; }
+  double left_speed() const { return left_; }    ///< rad/s
+  double right_speed() const { return right_; }  ///< rad/s
+  double linear_velocity() const;   ///< m/s
+  double angular_velocity() const;  ///< rad/s
+  double distance_travelled() const { return distance_; }  ///< m, path length
+
+ private:
+  robot::Base base_;
+  Pose2 pose_;
+  double left_{0}, right_{0};
+  double target_left_{0}, target_right_{0};
+  double distance_{0};
+};
+
+/// Position servos on every moving joint of the description.
+class JointServos {
+ public:
+  explicit JointServos(const robot::Kinematics& kinematics);
+
+  /// Sets targets by name. Rejects, changing nothing, a command with an
+  /// unknown joint, a non-finite value, mismatched lengths or a target
+  /// outside the joint's range; max_velocity (optional, one per joint) is
+  /// clamped to the joint's limit.
+  std::optional<std::string> command(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                     const std::vector<double>& max_velocity);
+  void step(double dt);
+
+  const Eigen::VectorXd& positions() const { return q_; }
+  const Eigen::VectorXd& velocities() const { return qd_; }
+  const Eigen::VectorXd& targets() const { return target_; }
+  void set_positions(const Eigen::VectorXd& q);
+
+ private:
+  const robot::Kinematics& kinematics_;
+  Eigen::VectorXd q_, qd_, target_, speed_, lower_, upper_, max_speed_;
+};
+
+}  // namespace tiago::sim

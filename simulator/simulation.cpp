@@ -1,0 +1,164 @@
+#include "simulator/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tiago::sim {
+namespace {
+
+/// The robot's body as two vertical cylinders for collisions with fixed
+/// geometry: the base, and the torso column above it (offset back).
+struct BodyCylinder {
+  double x_offset, radius, z_lo, z_hi;
+};
+
+bool circle_hits_box(double cx, double cy, double r, const Fixture& f) {
+  // Fixtures turn about z only: test in the box's own x/y.
+  const Eigen::Vector3d local = f.pose.inverse() * Eigen::Vector3d(cx, cy, f.pose.translation().z());
+  const double dx = std::max(std::abs(local.x()) - f.size.x() / 2, 0.0);
+  const double dy = std::max(std::abs(local.y()) - f.size.y() / 2, 0.0);
+  return dx * dx + dy * dy < r * r;
+}
+
+Eigen::Isometry3d shape_offset(const robot::Shape& s) {
+  return robot::from_xyz_rpy(s.xyz, s.rpy);
+}
+
+}  // namespace
+
+Simulation::Simulation(World world, robot::RobotDescription description, SimulationOptions options)
+    : world_(std::move(world)),
+      kinematics_(description),
+      options_(options),
+      base_(description.base, world_.robot_start),
+      servos_(kinematics_),
+      scene_(make_world_scene(world_)),
+      rng_(options.seed) {
+  // The robot's links join the scene so that sensors see the robot itself.
+  // The base body is left out of the lidar's scene: the scanner looks out
+  // through a slot in it.
+  const auto& d = kinematics_.description();
+  {
+    Primitive body{Primitive::Shape::kCylinder, Eigen::Isometry3d::Identity(),
+                   Eigen::Vector3d(d.base.footprint_radius, d.base.footprint_radius, d.base.height / 2), 0};
+    base_prim_ = scene_.scene.add(body);
+    scene_.colours.push_back(Rgb{0.3, 0.3, 0.32});
+  }
+  for (const auto& j : d.joints) {
+    const int link = kinematics_.link_index(j.child);
+    for (const auto& s : j.shapes) {
+      Primitive p;
+      p.shape = s.kind == robot::Shape::Kind::kBox        ? Primitive::Shape::kBox
+                : s.kind == robot::Shape::Kind::kCylinder ? Primitive::Shape::kCylinder
+                                                          : Primitive::Shape::kSphere;
+      p.half = s.kind == robot::Shape::Kind::kBox ? Eigen::Vector3d(s.size[0], s.size[1], s.size[2]) / 2
+               : s.kind == robot::Shape::Kind::kCylinder ? Eigen::Vector3d(s.size[0], s.size[0], s.size[2] / 2)
+                                                         : Eigen::Vector3d::Constant(s.size[0]);
+      p.tag = scene_.scene.add(p);
+      scene_.colours.push_back(Rgb{0.85, 0.85, 0.85});
+      robot_prims_.emplace_back(p.tag, link);
+      robot_shape_offsets_.push_back(shape_offset(s));
+    }
+  }
+  update_robot_in_scene();
+  gripper_force_limit_ = d.joint(d.gripper.finger_joints.empty() ? d.joints.back().name : d.gripper.finger_joints[0]).effort;
+}
+
+std::optional<std::string> Simulation::command_gripper(double position, double max_force) {
+  const auto& fingers = description().gripper.finger_joints;
+  if (fingers.empty()) return "this robot has no gripper";
+  if (!std::isfinite(max_force) || max_force < 0 || max_force > gripper_force_limit_)
+    return fmt::format("gripper force {} outside [0, {}] N", max_force, gripper_force_limit_);
+  // A parallel gripper's driver clamps the opening to its travel.
+  const auto& j = description().joint(fingers[0]);
+  if (!std::isfinite(position)) return fmt::format("gripper position {} is not finite", position);
+  const double p = std::clamp(position, j.lower, j.upper);
+  return servos_.command(fingers, std::vector<double>(fingers.size(), p), {});
+}
+
+void Simulation::step(double dt) {
+  if (!(dt > 0)) throw std::invalid_argument("Simulation::step: dt must be positive");
+  const Pose2 before = base_.pose();
+  base_.step(dt);
+  if (base_collides(base_.pose())) {
+    base_.set_pose(before);
+    base_.halt();
+    if (!in_contact_) ++collisions_;
+    in_contact_ = true;
+  } else {
+    in_contact_ = false;
+  }
+  servos_.step(dt);
+  time_ += dt;
+}
+
+bool Simulation::base_collides(const Pose2& p) const {
+  const auto& b = description().base;
+  const BodyCylinder body[] = {{0.0, b.footprint_radius, 0.0, b.height}, {-0.062, 0.2, b.height, 1.6}};
+  for (const auto& c : body) {
+    const double cx = p.x + c.x_offset * std::cos(p.yaw), cy = p.y + c.x_offset * std::sin(p.yaw);
+    for (const auto& f : world_.fixtures) {
+      const double z = f.pose.translation().z(), h = f.size.z() / 2;
+      if (z + h < c.z_lo || z - h > c.z_hi) continue;
+      if (circle_hits_box(cx, cy, c.radius, f)) return true;
+    }
+  }
+  return false;
+}
+
+Eigen::Isometry3d Simulation::base_footprint() const {
+  const auto& p = base_.pose();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(Eigen::Vector3d(p.x, p.y, 0));
+  T.rotate(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()));
+  return T;
+}
+
+Eigen::Isometry3d Simulation::frame_in_world(const std::string& name) const {
+  Eigen::Isometry3d base_link = base_footprint();
+  base_link.translate(Eigen::Vector3d(0, 0, description().base.base_link_height));
+  return base_link * kinematics_.pose(name, servos_.positions());
+}
+
+void Simulation::update_robot_in_scene() {
+  Eigen::Isometry3d base_link = base_footprint();
+  base_link.translate(Eigen::Vector3d(0, 0, description().base.base_link_height));
+  const auto links = kinematics_.link_poses(servos_.positions());
+  Eigen::Isometry3d body = base_footprint();
+  body.translate(Eigen::Vector3d(0, 0, description().base.height / 2));
+  scene_.scene.set_pose(base_prim_, body);
+  for (std::size_t i = 0; i < robot_prims_.size(); ++i) {
+    const auto [prim, link] = robot_prims_[i];
+    scene_.scene.set_pose(prim, base_link * links[static_cast<std::size_t>(link)] * robot_shape_offsets_[i]);
+  }
+  scene_.scene.build();
+}
+
+std::vector<float> Simulation::lidar_scan() {
+  update_robot_in_scene();
+  auto spec = description().lidar;
+  if (options_.lidar_noise_sigma > 0) spec.noise_sigma = options_.lidar_noise_sigma;
+  return scan_lidar(scene_.scene, spec, frame_in_world(spec.frame), rng_, base_prim_);
+}
+
+RgbdImage Simulation::camera_image() {
+  update_robot_in_scene();
+  return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame));
+}
+
+std::vector<ObjectState> Simulation::objects() const {
+  std::vector<ObjectState> out;
+  auto pose = [](const Eigen::Vector3d& p, double yaw) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(p);
+    T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    return T;
+  };
+  for (const auto& j : world_.jars) out.push_back({j.name, pose(j.base, j.yaw)});
+  for (const auto& b : world_.boxes) out.push_back({b.name, pose(b.base, b.yaw)});
+  return out;
+}
+
+}  // namespace tiago::sim

@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The simulated robot in its world, as a plain object advanced step by
+/// step: actuator commands in, sensor readings and ground truth out. No DDS
+/// (the node in sim_node.hpp is the adapter) and no wall clock.
+///
+/// What is simulated today: the base (wheel-speed commands, acceleration
+/// limit, exact arc integration) stopped by collisions with fixed geometry,
+/// position servos with speed limits on all joints, the lidar and the
+/// RGB-D camera by ray casting against the world and the robot's own links.
+/// The jars and boxes stand where the world file puts them: their contact
+/// physics (Simbody) and the force-feedback grasp are not built yet.
+
+#include "common/robot/kinematics.hpp"
+#include "simulator/kinematic_robot.hpp"
+#include "simulator/sensors.hpp"
+#include "simulator/world.hpp"
+
+#include <random>
+
+namespace tiago::sim {
+
+struct SimulationOptions {
+  double lidar_noise_sigma{0.0};  ///< m; overrides the description's when > 0
+  unsigned seed{1};               ///< for every random generator of the simulation
+};
+
+struct ObjectState {
+  std::string name;
+  Eigen::Isometry3d pose;  ///< world; jars: centre of the base
+};
+
+class Simulation {
+ public:
+  Simulation(World world, robot::RobotDescription description, SimulationOptions options = {});
+
+  /// Advances time by dt (s).
+  /// @throws std::invalid_argument if dt is not positive.
+  void step(double dt);
+  double time() const { return time_; }
+
+  std::optional<std::string> command_wheels(double left, double right) { return base_.command(left, right); }
+  std::optional<std::string> command_joints(const std::vector<std::string>& names,
+                                            const std::vector<double>& positions,
+                                            const std::vector<double>& max_velocity) {
+    return servos_.command(names, positions, max_velocity);
+  }
+  /// Both fingers to `position` (m each, 0..0.045) with at most `max_force`
+  /// N each (0..16).
+  std::optional<std::string> command_gripper(double position, double max_force);
+
+  const Pose2& base_pose() const { return base_.pose(); }
+  const DiffDrive& base() const { return base_; }
+  const JointServos& joints() const { return servos_; }
+  const robot::Kinematics& kinematics() const { return kinematics_; }
+  const robot::RobotDescription& description() const { return kinematics_.description(); }
+  const World& world() const { return world_; }
+
+  /// base_footprint in the world.
+  Eigen::Isometry3d base_footprint() const;
+  /// A robot link or frame in the world.
+  Eigen::Isometry3d frame_in_world(const std::string& name) const;
+
+  std::vector<float> lidar_scan();
+  RgbdImage camera_image();
+  /// Force each finger's drive exerts (N, positive squeezing): zero until
+  /// contact physics exists.
+  std::pair<double, double> finger_forces() const { return {0.0, 0.0}; }
+
+  std::vector<ObjectState> objects() const;
+  /// Base contacts with fixed geometry so far (each contact counted once).
+  unsigned collisions() const { return collisions_; }
+
+ private:
+  bool base_collides(const Pose2& p) const;
+  void update_robot_in_scene();
+
+  World world_;
+  robot::Kinematics kinematics_;
+  SimulationOptions options_;
+  DiffDrive base_;
+  JointServos servos_;
+  WorldScene scene_;
+  std::vector<std::pair<int, int>> robot_prims_;  ///< (primitive, link index)
+  std::vector<Eigen::Isometry3d> robot_shape_offsets_;
+  int base_prim_{-1};
+  std::mt19937 rng_;
+  double time_{0};
+  unsigned collisions_{0};
+  bool in_contact_{false};
+  double gripper_force_limit_{16.0};
+};
+
+}  // namespace tiago::sim
