@@ -17,3 +17,12 @@ target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGE
 add_dependencies(dds_integration_tests tiago_dds_peer)
 
 add_subdirectory(bench)
+
+# tiago_topic (common/topic) against real processes.
+tiago_add_gtest(topic_tool_tests
+  SOURCES integration/topic_tool_test.cpp
+  LIBS tiago::topic tiago::dds tiago::test_support
+  LABELS "integration;common" TIMEOUT 60)
+target_compile_definitions(topic_tool_tests PRIVATE
+  TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>")
+add_dependencies(topic_tool_tests tiago_dds_peer tiago_topic)

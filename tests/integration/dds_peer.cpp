@@ -5,6 +5,7 @@
 #include "common/main.hpp"
 #include "common/shutdown.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 using namespace std::chrono_literals;
@@ -83,6 +84,29 @@ int heartbeat(Node& node) {
   return 0;
 }
 
+/// A 360-beam sweep on scan at 10 Hz (steady, not drifting), like a lidar.
+int scan(Node& node) {
+  auto pub = node.publisher<sensor_msgs::msg::LaserScan>("scan", Qos::sensor());
+  sensor_msgs::msg::LaserScan s;
+  s.header().frame_id("base_laser");
+  s.angle_min(-1.5f);
+  s.angle_max(1.5f);
+  s.angle_increment(3.0f / 360);
+  s.scan_time(0.1f);
+  s.range_min(0.05f);
+  s.range_max(10.0f);
+  s.ranges().assign(360, 2.5f);
+  auto next = std::chrono::steady_clock::now();
+  for (std::int32_t seq = 0;; ++seq) {
+    s.header().stamp().sec(seq / 10);
+    s.header().stamp().nanosec(static_cast<std::uint32_t>(seq % 10) * 100'000'000u);
+    pub->publish(s);
+    next += 100ms;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - std::chrono::steady_clock::now());
+    if (shutdown::wait_for(std::max(left, 0ms))) return 0;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,6 +118,7 @@ int main(int argc, char** argv) {
   auto* map = app.add_subcommand("latched-map", "publish one latched map on map, then wait for SIGTERM");
   auto* plan = app.add_subcommand("plan-server", "answer plan requests until SIGTERM");
   auto* beat = app.add_subcommand("heartbeat", "publish on test/heartbeat at 20 Hz until SIGTERM");
+  auto* laser = app.add_subcommand("scan", "publish a 360-beam LaserScan on scan at 10 Hz until SIGTERM");
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_dds_peer", [&] {
     Node node("dds_peer");
@@ -101,6 +126,7 @@ int main(int argc, char** argv) {
     if (*map) return latched_map(node);
     if (*plan) return plan_server(node);
     if (*beat) return heartbeat(node);
+    if (*laser) return scan(node);
     return 2;
   });
 }
