@@ -3,6 +3,7 @@
 #include "common/config.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace tiago::sim {
@@ -206,6 +207,11 @@ const Fixture& World::fixture(const std::string& name) const {
   for (const auto& f : fixtures)
     if (f.name == name) return f;
   throw std::out_of_range("no fixture named " + name);
+}
+
+std::filesystem::path default_world_file() {
+  if (const char* f = std::getenv("TIAGO_WORLD_FILE"); f && *f) return f;
+  return std::filesystem::path(TIAGO_SOURCE_DIR) / "deploy/worlds/kitchen.yaml";
 }
 
 World load_world(const std::filesystem::path& file) {

@@ -70,6 +70,10 @@ struct World {
 /// first problem (unknown key, wrong type, bad size, unknown surface...).
 World load_world(const std::filesystem::path& file);
 
+/// The kitchen shipped with the stack (deploy/worlds/kitchen.yaml of the
+/// source tree, or $TIAGO_WORLD_FILE).
+std::filesystem::path default_world_file();
+
 /// Parses world YAML text; `name` stands for the file in messages.
 World parse_world(const std::string& yaml, const std::string& name = "<string>");
 
