@@ -159,7 +159,7 @@ void SimNode::apply_commands() {
 }
 
 void SimNode::publish_tick(bool lidar_due, bool camera_due) {
-  const Nanos t = from_seconds(sim_.time());
+  const Nanos t = sim_.time_ns();
   const auto& pose = sim_.base_pose();
   if (lidar_due) {
     const auto t0 = Steady::now();
@@ -289,7 +289,7 @@ void SimNode::run() {
     const long step = static_cast<long>(stats_.steps);
     publish_tick(step % lidar_every == 0, config_.camera && step % camera_every == 0);
     if (lockstep) {
-      if (!wait_for_acks(from_seconds(sim_.time()))) break;
+      if (!wait_for_acks(sim_.time_ns())) break;
     } else {
       const auto due = wall0 + std::chrono::duration_cast<Steady::duration>(
                                    std::chrono::duration<double>(sim_.time() / config_.real_time_factor));

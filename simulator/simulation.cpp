@@ -91,7 +91,7 @@ void Simulation::step(double dt) {
     in_contact_ = false;
   }
   servos_.step(dt);
-  time_ += dt;
+  time_ += Nanos{std::llround(dt * 1e9)};
 }
 
 bool Simulation::base_collides(const Pose2& p) const {

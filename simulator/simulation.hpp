@@ -11,6 +11,7 @@
 /// The jars and boxes stand where the world file puts them: their contact
 /// physics (Simbody) and the force-feedback grasp are not built yet.
 
+#include "common/clock.hpp"
 #include "common/robot/kinematics.hpp"
 #include "simulator/kinematic_robot.hpp"
 #include "simulator/sensors.hpp"
@@ -37,7 +38,10 @@ class Simulation {
   /// Advances time by dt (s).
   /// @throws std::invalid_argument if dt is not positive.
   void step(double dt);
-  double time() const { return time_; }
+  /// Simulation time: an exact count of nanoseconds, so that a clock built
+  /// from it repeats exactly.
+  Nanos time_ns() const { return time_; }
+  double time() const { return to_seconds(time_); }
 
   std::optional<std::string> command_wheels(double left, double right) { return base_.command(left, right); }
   std::optional<std::string> command_joints(const std::vector<std::string>& names,
@@ -85,7 +89,7 @@ class Simulation {
   std::vector<Eigen::Isometry3d> robot_shape_offsets_;
   int base_prim_{-1};
   std::mt19937 rng_;
-  double time_{0};
+  Nanos time_{0};
   unsigned collisions_{0};
   bool in_contact_{false};
   double gripper_force_limit_{16.0};

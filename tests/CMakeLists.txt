@@ -26,3 +26,11 @@ tiago_add_gtest(topic_tool_tests
 target_compile_definitions(topic_tool_tests PRIVATE
   TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>")
 add_dependencies(topic_tool_tests tiago_dds_peer tiago_topic)
+
+# The simulator as a process, driven through DDS in lockstep.
+tiago_add_gtest(sim_integration_tests
+  SOURCES integration/sim_process_test.cpp
+  LIBS tiago::dds tiago::test_support
+  LABELS "integration;simulator" TIMEOUT 120)
+target_compile_definitions(sim_integration_tests PRIVATE TIAGO_SIM="$<TARGET_FILE:tiago_sim>")
+add_dependencies(sim_integration_tests tiago_sim)
