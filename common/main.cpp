@@ -15,7 +15,7 @@ int run_main(const std::string& program, const std::function<int()>& body) {
   try {
     log::init(program, log::options_from_env());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s (from TIAGO_LOG_LEVEL)\n", program.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s (from TIAGO_LOG_LEVEL / TIAGO_LOG_FILE)\n", program.c_str(), e.what());
     return kExitUsage;
   }
   try {

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The DDS layer at work, until the mission exists: two services in their own
-# processes over shared memory, inspected with tiago_topic, a request
-# round trip, and the latency benchmark. Leaves nothing running and nothing
-# in /dev/shm.
+# What runs today, until the mission exists: the simulator in its own
+# process publishing the robot's sensors over shared-memory DDS, inspected
+# with tiago_topic, then the DDS latency benchmark. Stops everything and
+# leaves nothing in /dev/shm. Logs go to runs/demo-<time>/.
 # Usage: deploy/demo.sh
 set -euo pipefail
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
@@ -12,35 +12,48 @@ fi
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-42}
-export TIAGO_LOG_LEVEL=${TIAGO_LOG_LEVEL:-warn}
-peer=$build/tests/tiago_dds_peer
+sim=$build/simulator/tiago_sim
 topic=$build/common/topic/tiago_topic
-for p in "$peer" "$topic" "$build/tests/bench/bench_dds"; do
+bench=$build/tests/bench/bench_dds
+for p in "$sim" "$topic" "$bench"; do
   [[ -x "$p" ]] || { echo "demo: $p is missing: run deploy/build.sh first" >&2; exit 1; }
 done
+run=$top/runs/demo-$(date +%Y%m%d-%H%M%S)
+shm_before=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
+mkdir -p "$run"
 
-pids=()
+sim_pid=
 stop() {
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  if [[ -n "$sim_pid" ]]; then
+    kill -TERM "$sim_pid" 2>/dev/null || true
+    wait "$sim_pid" 2>/dev/null || true
+    sim_pid=
+  fi
 }
-trap stop EXIT
+trap stop EXIT INT TERM
 
-echo "== demo: domain $TIAGO_DOMAIN_ID, shared-memory transport"
-"$peer" latched-map > /dev/null & pids+=($!)
-"$peer" heartbeat & pids+=($!)
-"$peer" plan-server & pids+=($!)
-sleep 1
+echo "== demo: tiago_sim in real time on DDS domain $TIAGO_DOMAIN_ID (log: $run/tiago_sim.log)"
+"$sim" --mode realtime > "$run/tiago_sim.log" 2>&1 &
+sim_pid=$!
+sleep 2
+if ! kill -0 "$sim_pid" 2>/dev/null; then
+  echo "demo: tiago_sim stopped early:" >&2
+  cat "$run/tiago_sim.log" >&2
+  exit 1
+fi
 echo "== tiago_topic list"
 "$topic" list
-echo "== tiago_topic echo map --once (a latched map, received by a late joiner)"
-"$topic" echo map --once
-echo "== tiago_topic hz test/heartbeat --count 2"
-"$topic" hz test/heartbeat --count 2
+echo "== tiago_topic echo compass --once (heading of the base at the start pose)"
+"$topic" echo compass --once
+echo "== tiago_topic echo scan --once (667 lidar beams, summarised)"
+"$topic" echo scan --once --max-items 6
+echo "== tiago_topic hz scan --count 2 (the lidar runs at 10 Hz)"
+"$topic" hz scan --count 2
 stop
-pids=()
-trap - EXIT
+trap - EXIT INT TERM
+tail -n 1 "$run/tiago_sim.log"
 echo "== bench_dds (round-trip latency between two processes)"
-"$build/tests/bench/bench_dds"
-left=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
-echo "== demo finished; Fast DDS segments left in /dev/shm: $left"
+"$bench" | tee "$run/bench_dds.txt"
+shm_after=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
+echo "== demo finished: logs and figures in $run"
+echo "   Fast DDS files in /dev/shm before the demo: $shm_before, after: $shm_after"

@@ -14,4 +14,4 @@ build=${TIAGO_BUILD_DIR:-$top/build}
 export TIAGO_TEST_DOMAIN_BASE=${TIAGO_TEST_DOMAIN_BASE:-100}
 export SKIP_DEFAULT_XML_FILE=1
 cd "$build"
-ctest --output-on-failure -j "${TIAGO_JOBS:-$(nproc)}" "$@"
+ctest --output-on-failure --no-tests=error -j "${TIAGO_JOBS:-$(nproc)}" "$@"

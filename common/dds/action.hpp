@@ -22,6 +22,7 @@
 #include "common/clock.hpp"
 #include "common/dds/types.hpp"
 #include "common/request_tracker.hpp"
+#include "common/shutdown.hpp"
 
 #include <fmt/format.h>
 
@@ -126,11 +127,18 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   }
 
   /// Sends a goal and waits for its result. Waits on the client's clock,
-  /// and at most `wall_limit` of wall time in case that clock stalls.
+  /// and at most `wall_limit` of wall time in case that clock stalls (a
+  /// SimClock with no simulator running). Ends at once, cancelling the
+  /// goal, when the program is asked to stop.
   ResultT call(GoalT goal, Nanos timeout, std::chrono::milliseconds wall_limit = std::chrono::seconds(60)) {
     const auto seq = send(std::move(goal), timeout);
     const auto wall_end = std::chrono::steady_clock::now() + wall_limit;
     while (!is_final(state(seq))) {
+      if (shutdown::requested()) {
+        cancel(seq);
+        forget(seq);
+        return make_result(seq, ErrorCode::CANCELLED, fmt::format("'{}': the program is stopping", action_));
+      }
       if (std::chrono::steady_clock::now() >= wall_end) {
         cancel(seq);
         forget(seq);

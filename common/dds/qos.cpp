@@ -46,6 +46,12 @@ void apply(const Qos& preset, fdds::DataWriterQos& qos) {
   }
 }
 
-void apply(const Qos& preset, fdds::DataReaderQos& qos) { apply_common(preset, qos); }
+void apply(const Qos& preset, fdds::DataReaderQos& qos) {
+  // The reader's lease stays finite: with an infinite one Fast DDS 2.9
+  // reports no liveliness changes at all. A writer must then offer a lease
+  // of at most kLivelinessLease to match (ROS 2's default, infinite, does
+  // not): docs/dds.md.
+  apply_common(preset, qos);
+}
 
 }  // namespace tiago::dds

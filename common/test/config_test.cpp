@@ -64,9 +64,8 @@ TEST(Config, EmptyDocumentGivesDefaults) {
 
 TEST(Config, UnknownKeyNamesFileAndKey) {
   auto e = error_of("rate: 5\n");
-  EXPECT_NE(e.find("svc.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("rate"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("svc.yaml: rate: unknown key (known keys: ", 0), 0u) << e;
+  EXPECT_NE(e.find("rate_hz"), std::string::npos) << "it lists the keys it knows: " << e;
 }
 
 TEST(Config, UnknownNestedKeyIsReportedWithItsPath) {

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #ifndef TIAGO_DDS_PEER
 #error "TIAGO_DDS_PEER must name the peer executable"
@@ -122,31 +123,44 @@ TEST(DdsProcesses, RequestToAServiceThatIsNotRunningTimesOutClearly) {
 
 TEST(DdsProcesses, KilledPublisherIsNoticedThroughLiveliness) {
   const int domain = test::test_domain(14);
-  Node node("watcher", shm(domain));
-  std::atomic<int> alive{0};
-  auto sub = node.subscribe<tiago_msgs::msg::Blob>(
-      "test/heartbeat", Qos::sensor(), [](const auto&) {}, [&](int n) { alive = n; });
-  ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("heartbeat"));
-  ASSERT_TRUE(eventually([&] { return alive.load() == 1 && sub->received() > 3; }, 10s));
-  const auto killed = std::chrono::steady_clock::now();
-  peer.signal(SIGKILL);
-  ASSERT_TRUE(eventually([&] { return alive.load() == 0; }, 5s)) << "a dead publisher stayed alive";
-  const auto noticed = std::chrono::steady_clock::now() - killed;
-  EXPECT_LT(noticed, 2500ms) << "noticed after " << std::chrono::duration<double>(noticed).count() << " s";
+  std::set<std::string> theirs;
+  {
+    Node node("watcher", shm(domain));
+    std::atomic<int> alive{0};
+    auto sub = node.subscribe<tiago_msgs::msg::Blob>(
+        "test/heartbeat", Qos::sensor(), [](const auto&) {}, [&](int n) { alive = n; });
+    const auto before = test::shm_files();
+    ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("heartbeat"));
+    ASSERT_TRUE(eventually([&] { return alive.load() == 1 && sub->received() > 3; }, 10s));
+    theirs = test::shm_files_made_by(peer.pid(), before);
+    const auto killed = std::chrono::steady_clock::now();
+    peer.signal(SIGKILL);
+    ASSERT_TRUE(eventually([&] { return alive.load() == 0; }, 5s)) << "a dead publisher stayed alive";
+    const auto noticed = std::chrono::steady_clock::now() - killed;
+    EXPECT_LT(noticed, 2500ms) << "noticed after " << std::chrono::duration<double>(noticed).count() << " s";
+    peer.wait(5s);
+  }
+  // kill -9 leaves the peer's shared memory behind (facts/fastdds.md).
+  test::remove_shm_left_by_killed(domain, theirs);
 }
 
 TEST(DdsProcesses, SigtermLeavesNoSharedMemoryBehind) {
   const int domain = test::test_domain(15);
-  Node node("observer", shm(domain));
-  auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
-  ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("sigterm"));
-  ASSERT_TRUE(eventually([&] { return sub->received() > 3; }, 10s));
-  // The peer's own segments: mapped by it, not by us.
-  auto theirs = test::shm_files_mapped(peer.pid());
-  for (const auto& f : test::shm_files_mapped(::getpid())) theirs.erase(f);
-  ASSERT_FALSE(theirs.empty()) << "the peer maps no shared memory of its own";
-  peer.signal(SIGTERM);
-  ASSERT_EQ(peer.wait(10s), std::optional<int>(0)) << "SIGTERM must end the peer cleanly";
+  std::set<std::string> theirs;
+  {
+    Node node("observer", shm(domain));
+    auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
+    const auto before = test::shm_files();
+    ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("sigterm"));
+    ASSERT_TRUE(eventually([&] { return sub->received() > 3; }, 10s));
+    // What the peer made: its data segment and its port.
+    theirs = test::shm_files_made_by(peer.pid(), before);
+    ASSERT_GE(theirs.size(), 2u) << "the peer made no shared memory of its own";
+    peer.signal(SIGTERM);
+    ASSERT_EQ(peer.wait(10s), std::optional<int>(0)) << "SIGTERM must end the peer cleanly";
+  }
+  // Fast DDS removes a port file when its last user lets go: here, once
+  // this process's participant is deleted too.
   for (const auto& f : theirs) EXPECT_FALSE(std::filesystem::exists(f)) << f << " was left behind";
 }
 

@@ -129,6 +129,38 @@ std::set<std::string> shm_files_mapped(pid_t pid) {
   return files;
 }
 
+std::set<std::string> shm_files() {
+  std::set<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) files.insert(e.path().string());
+  return files;
+}
+
+std::set<std::string> shm_files_made_by(pid_t pid, const std::set<std::string>& before) {
+  std::set<std::string> made;
+  for (const auto& f : shm_files_mapped(pid))
+    if (!before.count(f)) made.insert(f);
+  return made;
+}
+
+void remove_shm_left_by_killed(int domain, const std::set<std::string>& made) {
+  for (const auto& f : made) {
+    std::filesystem::remove(f);
+    std::filesystem::remove(f + "_el");
+  }
+  // Shared-memory ports of a domain are 7400 + 250 * domain + 0..249 (the
+  // RTPS port mapping that Fast DDS reuses for its SHM ports).
+  const int base = 7400 + 250 * domain;
+  for (const auto& f : shm_files()) {
+    const auto name = std::filesystem::path(f).filename().string();
+    for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+      if (name.rfind(prefix, 0) != 0) continue;
+      const int port = std::atoi(name.c_str() + prefix.size());
+      if (port >= base && port < base + 250) std::filesystem::remove(f);
+    }
+  }
+}
+
 int test_domain(int offset) {
   const char* base = std::getenv("TIAGO_TEST_DOMAIN_BASE");
   return (base && *base ? std::atoi(base) : 100) + offset;

@@ -46,6 +46,19 @@ int udp_socket_count(pid_t pid);
 /// The /dev/shm files that process `pid` has mapped.
 std::set<std::string> shm_files_mapped(pid_t pid);
 
+/// Every file in /dev/shm.
+std::set<std::string> shm_files();
+
+/// The shared-memory files a child made: mapped by it and absent from
+/// `before` (a shm_files() taken before it started).
+std::set<std::string> shm_files_made_by(pid_t pid, const std::set<std::string>& before);
+
+/// Removes what a process killed with SIGKILL left in /dev/shm for DDS
+/// `domain`: the files in `made` (from shm_files_made_by) with their lock
+/// files, and the domain's port files. Call when no participant of the
+/// domain runs any more.
+void remove_shm_left_by_killed(int domain, const std::set<std::string>& made);
+
 /// A DDS domain for one test: TIAGO_TEST_DOMAIN_BASE (default 100) + offset,
 /// so that tests, and test runs of several checkouts, never see each other.
 int test_domain(int offset);

@@ -85,8 +85,8 @@ TEST(ActionClient, CancelReachesTheServerAndEndsTheGoal) {
   PlanClient client(client_node, "plan", clock);
   auto id = client.send(PlanGoal{}, 10s);
   ASSERT_TRUE(eventually([&] {
+    client.state(id);  // may publish the goal: the server's callback takes m
     std::lock_guard lock(m);
-    client.state(id);
     return active.has_value();
   }, 5s));
   client.cancel(id);

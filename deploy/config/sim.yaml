@@ -1,0 +1,14 @@
+# tiago_sim settings (every key optional; these are the defaults).
+# Command-line options override them.
+world: ""                 # world file; empty: deploy/worlds/kitchen.yaml
+robot: ""                 # robot file; empty: deploy/robots/tiago.yaml
+mode: lockstep            # lockstep | realtime
+control_period: 0.01      # s of simulation time per step
+real_time_factor: 1.0     # realtime mode: simulated s per wall s
+ack_timeout: 2.0          # s of wall time before a silent synchronous participant is dropped
+duration: 0.0             # s of simulation time to run, 0 = until stopped
+wait_for: 0               # lockstep: synchronous participants to wait for before time starts
+wait_timeout: 30.0        # s of wall time to wait for them
+camera: true              # render and publish the head camera
+lidar_noise: 0.0          # m, Gaussian; 0 keeps the robot file's value
+seed: 1                   # seeds every random generator of the simulation
