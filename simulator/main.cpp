@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
                      cfg.mode, cfg.control_period, node.domain(), node.profile());
     sim.run();
     const auto& s = sim.stats();
-    tiago::log::info("tiago_sim: stopped at t = {:.2f} s after {} steps (physics {:.2f} s, lidar {:.2f} s, camera "
-                     "{:.2f} s, publishing {:.2f} s, waiting {:.2f} s of wall time; {} commands rejected)",
+    tiago::log::info("tiago_sim: stopped at t = {:.2f} s after {} steps (physics {:.3f} s, lidar {:.3f} s, camera "
+                     "{:.3f} s, publishing {:.3f} s, waiting {:.3f} s of wall time; {} commands rejected)",
                      sim.simulation().time(), s.steps, s.physics_s, s.lidar_s, s.camera_s, s.publish_s, s.wait_s,
                      s.rejected_commands);
     return 0;

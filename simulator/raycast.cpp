@@ -39,10 +39,10 @@ Aabb Primitive::bounds() const {
   return b;
 }
 
-std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect(const Eigen::Vector3d& origin,
+std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect(const Eigen::Isometry3d& inv,
+                                                                       const Eigen::Vector3d& origin,
                                                                        const Eigen::Vector3d& dir,
                                                                        double t_max) const {
-  const Eigen::Isometry3d inv = pose.inverse();
   const Eigen::Vector3d o = inv * origin;
   const Eigen::Vector3d d = inv.linear() * dir;
   double best = t_max;
@@ -134,9 +134,11 @@ void Scene::set_pose(int index, const Eigen::Isometry3d& pose) { prims_.at(index
 
 void Scene::build() {
   bounds_.resize(prims_.size());
+  inverses_.resize(prims_.size());
   order_.resize(prims_.size());
   for (std::size_t i = 0; i < prims_.size(); ++i) {
     bounds_[i] = prims_[i].bounds();
+    inverses_[i] = prims_[i].pose.inverse();
     order_[i] = static_cast<int>(i);
   }
   nodes_.clear();
@@ -186,7 +188,7 @@ std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vecto
       for (int i = n.first; i < n.first + n.count; ++i) {
         const int p = order_[i];
         if (p == skip) continue;
-        if (auto h = prims_[p].intersect(origin, dir, limit)) {
+        if (auto h = prims_[p].intersect(inverses_[p], origin, dir, limit)) {
           limit = h->first;
           best = Hit{h->first, h->second, p};
         }

@@ -35,6 +35,12 @@ struct Primitive {
   /// Distance along the unit ray to the first hit in (0, t_max], with the
   /// outward surface normal there.
   std::optional<std::pair<double, Eigen::Vector3d>> intersect(const Eigen::Vector3d& origin,
+                                                              const Eigen::Vector3d& dir, double t_max) const {
+    return intersect(pose.inverse(), origin, dir, t_max);
+  }
+  /// The same with `inverse` = pose.inverse() computed by the caller.
+  std::optional<std::pair<double, Eigen::Vector3d>> intersect(const Eigen::Isometry3d& inverse,
+                                                              const Eigen::Vector3d& origin,
                                                               const Eigen::Vector3d& dir, double t_max) const;
 };
 
@@ -69,6 +75,7 @@ class Scene {
   int build_node(int first, int count);
 
   std::vector<Primitive> prims_;
+  std::vector<Eigen::Isometry3d> inverses_;  ///< of each primitive's pose, from build()
   std::vector<Aabb> bounds_;
   std::vector<int> order_;
   std::vector<Node> nodes_;

@@ -1,7 +1,9 @@
 #include "simulator/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace tiago::sim {
 
@@ -12,6 +14,14 @@ WorldScene make_world_scene(const World& world) {
     ws.scene.add(p);
     ws.colours.push_back(c);
   };
+  // The floor: the room's rectangle, its top face at z = 0.
+  {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const Eigen::Vector2d c = (world.min + world.max) / 2, half = (world.max - world.min) / 2;
+    T.translate(Eigen::Vector3d(c.x(), c.y(), -0.05));
+    add(Primitive{Primitive::Shape::kBox, T, Eigen::Vector3d(half.x(), half.y(), 0.05), 0}, Rgb{0.76, 0.72, 0.66});
+  }
+  ws.first_fixture = static_cast<int>(ws.scene.size());
   for (const auto& f : world.fixtures) add(Primitive{Primitive::Shape::kBox, f.pose, f.size / 2, 0}, f.colour);
   ws.first_jar = static_cast<int>(ws.scene.size());
   for (const auto& j : world.jars) {
@@ -64,27 +74,34 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
   const Eigen::Matrix3d R = cam.linear();
   const Eigen::Vector3d light = (R * Eigen::Vector3d(-0.3, 0.2, 1.0)).normalized();
   const Rgb sky{0.62, 0.66, 0.70};
-  for (int v = 0; v < p.height; ++v) {
-    for (int u = 0; u < p.width; ++u) {
-      // Optical ray through pixel (u, v): right is -y, down is -z.
-      const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
-      const Eigen::Vector3d dir = (R * ray_cam).normalized();
-      const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)));
-      const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
-      Rgb c = sky;
-      double shade = 1.0;
-      if (hit) {
-        const double z = hit->distance * dir.dot(R.col(0));
-        if (z >= spec.depth_min) img.depth[idx] = static_cast<float>(z);
-        c = ws.colours[static_cast<std::size_t>(hit->primitive)];
-        // Ambient plus Lambertian light: faces turned away are darker.
-        shade = 0.45 + 0.55 * std::max(0.0, hit->normal.dot(light));
+  auto rows = [&](int v0, int v1) {
+    for (int v = v0; v < v1; ++v) {
+      for (int u = 0; u < p.width; ++u) {
+        // Optical ray through pixel (u, v): right is -y, down is -z.
+        const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
+        const Eigen::Vector3d dir = (R * ray_cam).normalized();
+        const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)));
+        const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
+        Rgb c = sky;
+        double shade = 1.0;
+        if (hit) {
+          const double z = hit->distance * dir.dot(R.col(0));
+          if (z >= spec.depth_min) img.depth[idx] = static_cast<float>(z);
+          c = ws.colours[static_cast<std::size_t>(hit->primitive)];
+          // Ambient plus Lambertian light: faces turned away are darker.
+          shade = 0.45 + 0.55 * std::max(0.0, hit->normal.dot(light));
+        }
+        img.rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
+        img.rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
+        img.rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
       }
-      img.rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
-      img.rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
-      img.rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
     }
-  }
+  };
+  // Two halves on two threads: every pixel is its own pure function, so the
+  // image is the same whatever the split.
+  std::thread upper(rows, 0, p.height / 2);
+  rows(p.height / 2, p.height);
+  upper.join();
   return img;
 }
 

@@ -14,10 +14,11 @@
 
 namespace tiago::sim {
 
-/// The scene of a world's fixed geometry and movable objects (jars as
-/// cylinders, boxes as boxes). Tags: fixtures 0..F-1, then jars, then boxes.
+/// The scene of a world's floor, fixed geometry and movable objects (jars
+/// as cylinders, boxes as boxes), in that order of primitives.
 struct WorldScene {
   Scene scene;
+  int first_fixture{0};
   int first_jar{0};
   int first_box{0};
   std::vector<Rgb> colours;  ///< per primitive

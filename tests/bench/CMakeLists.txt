@@ -2,3 +2,9 @@
 add_executable(bench_dds bench_dds.cpp)
 target_link_libraries(bench_dds PRIVATE tiago::dds tiago::test_support)
 tiago_warnings(bench_dds)
+
+add_executable(bench_simulator bench_simulator.cpp)
+target_link_libraries(bench_simulator PRIVATE tiago::dds tiago::test_support)
+target_compile_definitions(bench_simulator PRIVATE TIAGO_SIM="$<TARGET_FILE:tiago_sim>")
+add_dependencies(bench_simulator tiago_sim)
+tiago_warnings(bench_simulator)

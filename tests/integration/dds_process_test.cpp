@@ -24,16 +24,7 @@ using test::eventually;
 
 constexpr const char* kPeer = TIAGO_DDS_PEER;
 
-std::map<std::string, std::string> env_for(int domain) {
-  return {{"TIAGO_DOMAIN_ID", std::to_string(domain)}, {"TIAGO_DDS_PROFILE", "shm"}, {"TIAGO_LOG_LEVEL", "warn"}};
-}
-
 NodeOptions shm(int domain) { return NodeOptions{"shm", domain}; }
-
-std::string log_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tiago_" + name + "_" + std::to_string(::getpid()) + ".log"))
-      .string();
-}
 
 TEST(DdsProcesses, LargeImagesArriveWholeOverSharedMemoryWithoutUdp) {
   const int domain = test::test_domain(10);
@@ -50,7 +41,7 @@ TEST(DdsProcesses, LargeImagesArriveWholeOverSharedMemoryWithoutUdp) {
     seqs.push_back(seq);
     bad += ok ? 0 : 1;
   });
-  ChildProcess peer({kPeer, "images", "--count", "20"}, env_for(domain), log_path("images"));
+  ChildProcess peer({kPeer, "images", "--count", "20"}, test::dds_env(domain), test::temp_log("images"));
   ASSERT_TRUE(sub->wait_for_publishers(1, 10s));
   // While both run: neither process has a UDP socket.
   EXPECT_EQ(test::udp_socket_count(peer.pid()), 0);
@@ -66,8 +57,8 @@ TEST(DdsProcesses, LargeImagesArriveWholeOverSharedMemoryWithoutUdp) {
 
 TEST(DdsProcesses, LateJoinerReceivesTheLatchedMap) {
   const int domain = test::test_domain(11);
-  const auto log = log_path("map");
-  ChildProcess peer({kPeer, "latched-map"}, env_for(domain), log);
+  const auto log = test::temp_log("map");
+  ChildProcess peer({kPeer, "latched-map"}, test::dds_env(domain), log);
   // Join only after the map was published (and give discovery no head start).
   ASSERT_TRUE(eventually([&] {
     std::ifstream f(log);
@@ -88,7 +79,7 @@ TEST(DdsProcesses, LateJoinerReceivesTheLatchedMap) {
 
 TEST(DdsProcesses, RequestReplyRoundTrip) {
   const int domain = test::test_domain(12);
-  ChildProcess peer({kPeer, "plan-server"}, env_for(domain), log_path("plan"));
+  ChildProcess peer({kPeer, "plan-server"}, test::dds_env(domain), test::temp_log("plan"));
   Node node("planner_client", shm(domain));
   SteadyClock clock;
   PlanClient client(node, "plan", clock);
@@ -130,7 +121,7 @@ TEST(DdsProcesses, KilledPublisherIsNoticedThroughLiveliness) {
     auto sub = node.subscribe<tiago_msgs::msg::Blob>(
         "test/heartbeat", Qos::sensor(), [](const auto&) {}, [&](int n) { alive = n; });
     const auto before = test::shm_files();
-    ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("heartbeat"));
+    ChildProcess peer({kPeer, "heartbeat"}, test::dds_env(domain), test::temp_log("heartbeat"));
     ASSERT_TRUE(eventually([&] { return alive.load() == 1 && sub->received() > 3; }, 10s));
     theirs = test::shm_files_made_by(peer.pid(), before);
     const auto killed = std::chrono::steady_clock::now();
@@ -151,7 +142,7 @@ TEST(DdsProcesses, SigtermLeavesNoSharedMemoryBehind) {
     Node node("observer", shm(domain));
     auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
     const auto before = test::shm_files();
-    ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("sigterm"));
+    ChildProcess peer({kPeer, "heartbeat"}, test::dds_env(domain), test::temp_log("sigterm"));
     ASSERT_TRUE(eventually([&] { return sub->received() > 3; }, 10s));
     // What the peer made: its data segment and its port.
     theirs = test::shm_files_made_by(peer.pid(), before);

@@ -29,34 +29,12 @@ namespace {
 
 using namespace std::chrono_literals;
 using test::ChildProcess;
+using test::eventually;
 
 constexpr const char* kPeer = TIAGO_DDS_PEER;
 constexpr const char* kTool = TIAGO_TOPIC;
 
-std::map<std::string, std::string> env_for(int domain) {
-  return {{"TIAGO_DOMAIN_ID", std::to_string(domain)}, {"TIAGO_DDS_PROFILE", "shm"}, {"TIAGO_LOG_LEVEL", "warn"}};
-}
-
 NodeOptions shm(int domain) { return NodeOptions{"shm", domain}; }
-
-std::string log_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("tiago_" + name + "_" + std::to_string(::getpid()) + ".log"))
-      .string();
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-
-template <class Pred> bool eventually(Pred pred, std::chrono::milliseconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
 
 struct ToolRun {
   std::optional<int> rc;  ///< nullopt: still running at the deadline (then killed)
@@ -69,15 +47,15 @@ ToolRun run_tool(const std::vector<std::string>& args, int domain, const std::st
                  std::chrono::milliseconds limit = 15s) {
   std::vector<std::string> argv{kTool};
   argv.insert(argv.end(), args.begin(), args.end());
-  const auto log = log_path(name);
+  const auto log = test::temp_log(name);
   const auto start = std::chrono::steady_clock::now();
   ToolRun r;
   {
-    ChildProcess tool(argv, env_for(domain), log);
+    ChildProcess tool(argv, test::dds_env(domain), log);
     r.rc = tool.wait(limit);
   }
   r.took = std::chrono::steady_clock::now() - start;
-  r.output = read_file(log);
+  r.output = test::read_file(log);
   return r;
 }
 
@@ -105,7 +83,7 @@ void stop(ChildProcess& peer) {
 
 TEST(TopicTool, ListShowsEachTopicWithItsTypeAndEndpointCounts) {
   const int domain = test::test_domain(20);
-  ChildProcess peer({kPeer, "heartbeat"}, env_for(domain), log_path("topic_list_peer"));
+  ChildProcess peer({kPeer, "heartbeat"}, test::dds_env(domain), test::temp_log("topic_list_peer"));
   Node node("topic_list_reader", shm(domain));
   auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
   ASSERT_TRUE(sub->wait_for_publishers(1, 10s));
@@ -122,10 +100,10 @@ TEST(TopicTool, ListShowsEachTopicWithItsTypeAndEndpointCounts) {
 
 TEST(TopicTool, EchoOncePrintsTheLatchedMapWithItsDataSummarised) {
   const int domain = test::test_domain(21);
-  const auto peer_log = log_path("topic_map_peer");
-  ChildProcess peer({kPeer, "latched-map"}, env_for(domain), peer_log);
+  const auto peer_log = test::temp_log("topic_map_peer");
+  ChildProcess peer({kPeer, "latched-map"}, test::dds_env(domain), peer_log);
   // The map is published before the tool starts: only durability delivers it.
-  ASSERT_TRUE(eventually([&] { return read_file(peer_log).find("PUBLISHED") != std::string::npos; }, 10s));
+  ASSERT_TRUE(eventually([&] { return test::read_file(peer_log).find("PUBLISHED") != std::string::npos; }, 10s));
 
   auto r = run_tool({"echo", "map", "--once"}, domain, "topic_echo_map");
   ASSERT_EQ(r.rc, std::optional<int>(0)) << r.output;
@@ -141,7 +119,7 @@ TEST(TopicTool, EchoOncePrintsTheLatchedMapWithItsDataSummarised) {
 
 TEST(TopicTool, EchoCountPrintsThatManyLaserScans) {
   const int domain = test::test_domain(22);
-  ChildProcess peer({kPeer, "scan"}, env_for(domain), log_path("topic_scan_peer"));
+  ChildProcess peer({kPeer, "scan"}, test::dds_env(domain), test::temp_log("topic_scan_peer"));
 
   // Given with the "rt/" prefix, the topic is accepted too.
   auto r = run_tool({"echo", "rt/scan", "--count", "3", "--max-items", "4"}, domain, "topic_echo_scan");
@@ -158,7 +136,7 @@ TEST(TopicTool, EchoCountPrintsThatManyLaserScans) {
 
 TEST(TopicTool, HzReportsTheRateOfTheTopic) {
   const int domain = test::test_domain(23);
-  ChildProcess peer({kPeer, "scan"}, env_for(domain), log_path("topic_hz_peer"));
+  ChildProcess peer({kPeer, "scan"}, test::dds_env(domain), test::temp_log("topic_hz_peer"));
 
   auto r = run_tool({"hz", "scan", "--count", "2"}, domain, "topic_hz");
   ASSERT_EQ(r.rc, std::optional<int>(0)) << r.output;

@@ -161,6 +161,20 @@ void remove_shm_left_by_killed(int domain, const std::set<std::string>& made) {
   }
 }
 
+std::map<std::string, std::string> dds_env(int domain, const std::string& log_level) {
+  return {{"TIAGO_DOMAIN_ID", std::to_string(domain)}, {"TIAGO_DDS_PROFILE", "shm"}, {"TIAGO_LOG_LEVEL", log_level}};
+}
+
+std::string temp_log(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("tiago_" + name + "_" + std::to_string(::getpid()) + ".log"))
+      .string();
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
 int test_domain(int offset) {
   const char* base = std::getenv("TIAGO_TEST_DOMAIN_BASE");
   return (base && *base ? std::atoi(base) : 100) + offset;

@@ -59,6 +59,15 @@ std::set<std::string> shm_files_made_by(pid_t pid, const std::set<std::string>& 
 /// domain runs any more.
 void remove_shm_left_by_killed(int domain, const std::set<std::string>& made);
 
+/// The environment of a child on DDS `domain` over shared memory.
+std::map<std::string, std::string> dds_env(int domain, const std::string& log_level = "warn");
+
+/// A log file path in the temporary directory, unique to this process.
+std::string temp_log(const std::string& name);
+
+/// A whole file as text ("" if it cannot be read).
+std::string read_file(const std::string& path);
+
 /// A DDS domain for one test: TIAGO_TEST_DOMAIN_BASE (default 100) + offset,
 /// so that tests, and test runs of several checkouts, never see each other.
 int test_domain(int offset);
