@@ -13,7 +13,8 @@ tiago_add_gtest(dds_integration_tests
   SOURCES integration/dds_process_test.cpp
   LIBS tiago::dds tiago::test_support
   LABELS "integration;common" TIMEOUT 60)
-target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>")
+target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>"
+  TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_integration_tests tiago_dds_peer)
 
 add_subdirectory(bench)

@@ -98,6 +98,56 @@ TEST(DdsProcesses, RequestReplyRoundTrip) {
   EXPECT_EQ(peer.wait(10s), std::optional<int>(0));
 }
 
+/// A plan request round trip between two processes on the transport
+/// profile `profile` (a name or an .xml path).
+void plan_round_trip(int domain, const std::string& profile) {
+  auto env = test::dds_env(domain);
+  env["TIAGO_DDS_PROFILE"] = profile;
+  ChildProcess peer({kPeer, "plan-server"}, env, test::temp_log("plan_" + std::to_string(domain)));
+  Node node("planner_client", NodeOptions{profile, domain});
+  SteadyClock clock;
+  PlanClient client(node, "plan", clock);
+  tiago_msgs::msg::PlanGoal goal;
+  goal.goal().x(2.5);
+  auto r = client.call(goal, 10s);
+  EXPECT_EQ(r.error_code(), ErrorCode::OK) << r.message();
+  EXPECT_DOUBLE_EQ(r.length(), 2.5);
+  peer.signal(SIGTERM);
+  EXPECT_EQ(peer.wait(10s), std::optional<int>(0));
+}
+
+TEST(DdsProcesses, RequestReplyOverTheUdpProfile) { plan_round_trip(test::test_domain(16), "udp"); }
+
+TEST(DdsProcesses, RequestReplyThroughADiscoveryServer) {
+  const int domain = test::test_domain(17);
+  // The shipped profile with a port of this test's own, so that parallel
+  // runs do not share a server.
+  const int port = 11811 + domain;
+  auto xml = test::read_file(std::string(TIAGO_SOURCE_DIR) + "/deploy/dds/discovery_client.xml");
+  ASSERT_FALSE(xml.empty());
+  const std::string stem = "discovery_test_" + std::to_string(::getpid());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    auto at = xml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    xml.replace(at, from.size(), to);
+  };
+  replace("<port>11811</port>", "<port>" + std::to_string(port) + "</port>");
+  replace("profile_name=\"tiago_discovery_client\"", "profile_name=\"tiago_" + stem + "\"");
+  const auto path = (std::filesystem::temp_directory_path() / (stem + ".xml")).string();
+  {
+    std::ofstream f(path);
+    f << xml;
+  }
+  ChildProcess server({"/usr/bin/fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
+                      {}, test::temp_log("discovery_server"));
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(server.running()) << test::read_file(test::temp_log("discovery_server"));
+  plan_round_trip(domain, path);
+  server.signal(SIGTERM);
+  server.wait(5s);
+  std::filesystem::remove(path);
+}
+
 TEST(DdsProcesses, RequestToAServiceThatIsNotRunningTimesOutClearly) {
   const int domain = test::test_domain(13);
   Node node("lonely_client", shm(domain));
