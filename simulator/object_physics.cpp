@@ -1,0 +1,197 @@
+// Simbody lives in this file only; it is compiled without NDEBUG (Debian's
+// Simbody was built with its debug members, facts/simbody.md). SimTK names
+// are qualified: `using namespace SimTK` breaks Eigen.
+#include "simulator/object_physics.hpp"
+
+#include <Simbody.h>
+
+#include <cmath>
+
+namespace tiago::sim {
+namespace {
+
+/// Contact between a Brick (surface 1) and a Sphere (surface 2), which
+/// Simbody 3.7 does not have: the nearest point of the brick to the
+/// sphere's centre gives the depth and the normal.
+class BrickSphereTracker : public SimTK::ContactTracker {
+ public:
+  BrickSphereTracker()
+      : SimTK::ContactTracker(SimTK::ContactGeometry::Brick::classTypeId(),
+                              SimTK::ContactGeometry::Sphere::classTypeId()) {}
+
+  bool trackContact(const SimTK::Contact& prior, const SimTK::Transform& X_GB, const SimTK::ContactGeometry& brick,
+                    const SimTK::Transform& X_GS, const SimTK::ContactGeometry& sphere, SimTK::Real cutoff,
+                    SimTK::Contact& current) const override {
+    const SimTK::Vec3& h = SimTK::ContactGeometry::Brick::getAs(brick).getHalfLengths();
+    const SimTK::Real r = SimTK::ContactGeometry::Sphere::getAs(sphere).getRadius();
+    const SimTK::Transform X_BS = ~X_GB * X_GS;
+    const SimTK::Vec3 c = X_BS.p();
+    SimTK::Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = std::clamp(c[k], -h[k], h[k]);
+    SimTK::Vec3 n;
+    SimTK::Real depth;
+    const SimTK::Vec3 d = c - p;
+    const SimTK::Real dist = d.norm();
+    if (dist > 1e-12) {
+      depth = r - dist;
+      n = d / dist;
+    } else {
+      // The centre is inside: leave through the nearest face.
+      int k = 0;
+      SimTK::Real best = SimTK::Infinity;
+      for (int a = 0; a < 3; ++a) {
+        const SimTK::Real gap = h[a] - std::abs(c[a]);
+        if (gap < best) {
+          best = gap;
+          k = a;
+        }
+      }
+      n = SimTK::Vec3(0);
+      n[k] = c[k] >= 0 ? 1 : -1;
+      p[k] = n[k] * h[k];
+      depth = r + best;
+    }
+    if (depth <= -cutoff) {
+      current = SimTK::Contact();
+      return true;
+    }
+    // Halfway between the brick's surface point and the sphere's deepest.
+    const SimTK::Vec3 origin = p - n * (depth / 2);
+    current = SimTK::CircularPointContact(prior.getSurface1(), SimTK::Infinity, prior.getSurface2(), r, X_BS, r, depth,
+                                          origin, SimTK::UnitVec3(n));
+    return true;
+  }
+};
+
+SimTK::Transform to_simtk(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return SimTK::Transform(SimTK::Rotation(SimTK::Quaternion(q.w(), q.x(), q.y(), q.z())),
+                          SimTK::Vec3(T.translation().x(), T.translation().y(), T.translation().z()));
+}
+
+Eigen::Isometry3d from_simtk(const SimTK::Transform& X) {
+  const SimTK::Quaternion q = X.R().convertRotationToQuaternion();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(X.p()[0], X.p()[1], X.p()[2]);
+  return T;
+}
+
+}  // namespace
+
+struct ObjectPhysics::Impl {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::ContactTrackerSubsystem tracker{system};
+  SimTK::CompliantContactSubsystem contact{system, tracker};
+  std::vector<SimTK::MobilizedBody::Free> jars;
+  std::vector<double> heights;
+  SimTK::State state;
+  std::unique_ptr<SimTK::SemiExplicitEuler2Integrator> integrator;
+  std::unique_ptr<SimTK::TimeStepper> stepper;
+  double step{0.001};
+};
+
+ObjectPhysics::ObjectPhysics(const World& world, ObjectPhysicsOptions o)
+    : impl_(std::make_unique<Impl>()), options_(o) {
+  auto& s = *impl_;
+  s.step = o.step;
+  s.tracker.adoptContactTracker(new BrickSphereTracker());
+  SimTK::Force::Gravity(s.forces, s.matter, -SimTK::ZAxis, 9.81);
+  const SimTK::ContactMaterial material(o.stiffness, o.dissipation, o.static_friction, o.dynamic_friction,
+                                        o.viscous_friction);
+  SimTK::MobilizedBody& ground = s.matter.Ground();
+  // Every fixed surface is one clique: the world never collides with itself.
+  const SimTK::ContactCliqueId world_clique = SimTK::ContactSurface::createNewContactClique();
+  // The floor: a half-space whose outward normal (-x in its frame) is +z.
+  ground.updBody().addContactSurface(
+      SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis), SimTK::Vec3(0)),
+      SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material).joinClique(world_clique));
+  for (const auto& f : world.fixtures) {
+    ground.updBody().addContactSurface(
+        to_simtk(f.pose),
+        SimTK::ContactSurface(SimTK::ContactGeometry::Brick(SimTK::Vec3(f.size.x() / 2, f.size.y() / 2, f.size.z() / 2)),
+                              material)
+            .joinClique(world_clique));
+  }
+  for (const auto& j : world.jars) {
+    names_.push_back(j.name);
+    // A solid cylinder about its base centre: inertia shifted from the COM.
+    const double m = j.mass, R = j.radius, H = j.height;
+    const SimTK::Vec3 com(0, 0, H / 2);
+    const SimTK::Inertia central(m * (3 * R * R + H * H) / 12, m * (3 * R * R + H * H) / 12, m * R * R / 2);
+    SimTK::Body::Rigid body(SimTK::MassProperties(m, com, central.shiftFromMassCenter(-com, m)));
+    const SimTK::ContactCliqueId jar_clique = SimTK::ContactSurface::createNewContactClique();
+    const double rs = o.sphere_radius;
+    for (int k = 0; k < o.base_spheres; ++k) {
+      const double a = 2 * SimTK::Pi * k / o.base_spheres;
+      body.addContactSurface(SimTK::Vec3((R - rs) * std::cos(a), (R - rs) * std::sin(a), rs),
+                             SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(rs), material).joinClique(jar_clique));
+    }
+    SimTK::MobilizedBody::Free mob(ground, SimTK::Transform(), body, SimTK::Transform());
+    s.jars.push_back(mob);
+    s.heights.push_back(H);
+  }
+  s.system.realizeTopology();
+  s.state = s.system.getDefaultState();
+  for (std::size_t i = 0; i < world.jars.size(); ++i) {
+    const auto& j = world.jars[i];
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translate(j.base);
+    T.rotate(Eigen::AngleAxisd(j.yaw, Eigen::Vector3d::UnitZ()));
+    s.jars[i].setQToFitTransform(s.state, to_simtk(T));
+  }
+  s.integrator = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(s.system);
+  s.integrator->setFixedStepSize(o.step);
+  s.stepper = std::make_unique<SimTK::TimeStepper>(s.system, *s.integrator);
+  s.stepper->initialize(s.state);
+}
+
+ObjectPhysics::~ObjectPhysics() = default;
+
+void ObjectPhysics::advance(double dt) {
+  auto& s = *impl_;
+  const long steps = std::lround(dt / s.step);
+  const double span = static_cast<double>(steps) * s.step;
+  time_ += span;
+  if (asleep_) return;
+  s.stepper->stepTo(s.stepper->getTime() + span);
+  if (!options_.sleep) return;
+  const auto& st = s.integrator->getState();
+  bool still = true;
+  for (const auto& j : s.jars) {
+    const SimTK::SpatialVec v = j.getBodyVelocity(st);
+    still = still && v[0].norm() < options_.sleep_speed && v[1].norm() < options_.sleep_speed;
+  }
+  still_for_ = still ? still_for_ + span : 0.0;
+  if (still_for_ >= options_.sleep_after) asleep_ = true;
+}
+
+void ObjectPhysics::wake() {
+  asleep_ = false;
+  still_for_ = 0;
+}
+
+double ObjectPhysics::time() const { return time_; }
+
+Eigen::Isometry3d ObjectPhysics::pose(std::size_t i) const {
+  const auto& st = impl_->integrator->getState();
+  return from_simtk(impl_->jars.at(i).getBodyTransform(st));
+}
+
+double ObjectPhysics::speed(std::size_t i) const {
+  const auto& st = impl_->integrator->getState();
+  return impl_->jars.at(i).getBodyOriginVelocity(st).norm();
+}
+
+void ObjectPhysics::place(std::size_t i, const Eigen::Isometry3d& pose) {
+  auto& s = *impl_;
+  SimTK::State st = s.integrator->getState();
+  s.jars.at(i).setQToFitTransform(st, to_simtk(pose));
+  s.jars.at(i).setUToFitVelocity(st, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  s.stepper->initialize(st);
+  wake();
+}
+
+}  // namespace tiago::sim

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// Contact physics of the movable objects (jars) on Simbody 3.7: free
+/// bodies that rest on the counter, slide and tip when pushed and fall when
+/// dropped, against the world's fixed boxes and the floor.
+///
+/// Built on what facts/simbody.md measured: a jar touches the world through
+/// spheres round its base; counter and table tops are Bricks; Simbody has
+/// no sphere-brick contact, so a small tracker here supplies one (a
+/// circular point contact for the stock Hertz model); SemiExplicitEuler2 at
+/// a fixed 1 ms step, which repeats bitwise. The header is Simbody-free:
+/// translation units that include Simbody must be built without NDEBUG.
+
+#include "simulator/world.hpp"
+
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tiago::sim {
+
+struct ObjectPhysicsOptions {
+  double step{0.001};             ///< s, fixed integrator step
+  double stiffness{1e6};          ///< Pa, Hertz contact (plastic-like, as a jar on wood)
+  double dissipation{1.0};        ///< s/m
+  double static_friction{0.6};
+  double dynamic_friction{0.5};
+  double viscous_friction{0.0};
+  int base_spheres{8};            ///< contact spheres round a jar's base
+  double sphere_radius{0.004};    ///< m
+  /// Let the objects sleep (no integration) once all have rested for
+  /// sleep_after seconds below sleep_speed; place() and wake() wake them.
+  bool sleep{true};
+  double sleep_speed{1e-4};       ///< m/s and rad/s
+  double sleep_after{0.5};        ///< s
+};
+
+class ObjectPhysics {
+ public:
+  explicit ObjectPhysics(const World& world, ObjectPhysicsOptions options = {});
+  ~ObjectPhysics();
+  ObjectPhysics(const ObjectPhysics&) = delete;
+  ObjectPhysics& operator=(const ObjectPhysics&) = delete;
+
+  /// Advances by dt (s), in whole integrator steps.
+  void advance(double dt);
+  double time() const;
+
+  /// Jar names, in the world file's order.
+  const std::vector<std::string>& names() const { return names_; }
+  /// Pose of jar i: the centre of its base, in the world.
+  Eigen::Isometry3d pose(std::size_t i) const;
+  /// Speed of jar i's base centre (m/s).
+  double speed(std::size_t i) const;
+  /// Puts jar i at `pose` (base centre) at rest, and wakes the objects.
+  void place(std::size_t i, const Eigen::Isometry3d& pose);
+  /// Integrates again from the next advance() on.
+  void wake();
+  bool asleep() const { return asleep_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> names_;
+  ObjectPhysicsOptions options_;
+  bool asleep_{false};
+  double still_for_{0};
+  double time_{0};
+};
+
+}  // namespace tiago::sim

@@ -1,0 +1,89 @@
+#include "simulator/object_physics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace tiago::sim {
+namespace {
+
+World kitchen() { return load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"); }
+
+double tilt_deg(const Eigen::Isometry3d& T) {
+  return std::acos(std::clamp(T.linear().col(2).z(), -1.0, 1.0)) * 180 / M_PI;
+}
+
+TEST(ObjectPhysics, JarsLeftOnTheCounterStayPut) {
+  const World w = kitchen();
+  ObjectPhysicsOptions awake;
+  awake.sleep = false;  // the contact itself must hold them, not sleeping
+  ObjectPhysics physics(w, awake);
+  ASSERT_EQ(physics.names().size(), 3u);
+  physics.advance(1.0);  // settle into the contact
+  std::vector<Eigen::Vector3d> settled;
+  for (std::size_t i = 0; i < 3; ++i) settled.push_back(physics.pose(i).translation());
+  physics.advance(60.0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Eigen::Vector3d p = physics.pose(i).translation();
+    EXPECT_LT((p - settled[i]).norm(), 0.001) << physics.names()[i] << " crept";
+    EXPECT_NEAR(p.z(), w.jars[i].base.z(), 0.003) << "rests on the worktop at z = 0.89";
+    EXPECT_LT(tilt_deg(physics.pose(i)), 0.5);
+  }
+}
+
+TEST(ObjectPhysics, DroppedJarFallsOntoTheTableAndStandsUpright) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  Eigen::Isometry3d above = Eigen::Isometry3d::Identity();
+  above.translate(Eigen::Vector3d(-0.65, -1.43, 0.74 + 0.02));
+  physics.place(0, above);
+  physics.advance(2.0);
+  const Eigen::Isometry3d T = physics.pose(0);
+  EXPECT_NEAR(T.translation().z(), 0.74, 0.003) << "lands on the table top";
+  EXPECT_NEAR(T.translation().x(), -0.65, 0.005);
+  EXPECT_LT(tilt_deg(T), 1.0);
+  EXPECT_LT(physics.speed(0), 1e-3);
+}
+
+TEST(ObjectPhysics, JarPushedOffTheCounterEdgeFallsToTheFloor) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  // Half over the counter's front edge (x = 1.44): it tips and falls.
+  Eigen::Isometry3d edge = Eigen::Isometry3d::Identity();
+  edge.translate(Eigen::Vector3d(1.44 - 0.02, 0.2, 0.89 + 0.001));
+  physics.place(0, edge);
+  physics.advance(3.0);
+  EXPECT_LT(physics.pose(0).translation().z(), 0.2) << "it fell";
+}
+
+TEST(ObjectPhysics, RestingObjectsSleepAndPlacingWakesThem) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  physics.advance(2.0);
+  EXPECT_TRUE(physics.asleep()) << "three jars at rest on the counter";
+  const Eigen::Isometry3d before = physics.pose(2);
+  Eigen::Isometry3d drop = Eigen::Isometry3d::Identity();
+  drop.translate(Eigen::Vector3d(-0.9, -2.0, 0.80));
+  physics.place(2, drop);
+  EXPECT_FALSE(physics.asleep());
+  physics.advance(1.0);
+  EXPECT_NEAR(physics.pose(2).translation().z(), 0.74, 0.003) << "fell onto the table while awake";
+  EXPECT_GT((physics.pose(2).translation() - before.translation()).norm(), 1.0);
+  EXPECT_NEAR(physics.time(), 3.0, 1e-9) << "time goes on while asleep";
+}
+
+TEST(ObjectPhysics, RunsRepeatBitwise) {
+  const World w = kitchen();
+  ObjectPhysics a(w), b(w);
+  Eigen::Isometry3d drop = Eigen::Isometry3d::Identity();
+  drop.translate(Eigen::Vector3d(-0.5, -1.2, 0.9));
+  drop.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+  a.place(1, drop);
+  b.place(1, drop);
+  a.advance(1.5);
+  b.advance(1.5);
+  EXPECT_TRUE(a.pose(1).matrix() == b.pose(1).matrix());
+}
+
+}  // namespace
+}  // namespace tiago::sim
