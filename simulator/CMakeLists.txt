@@ -4,7 +4,6 @@ add_library(tiago_sim_world STATIC
   kinematic_robot.cpp
   raycast.cpp
   sensors.cpp
-  simulation.cpp
   world.cpp)
 add_library(tiago::sim_world ALIAS tiago_sim_world)
 target_link_libraries(tiago_sim_world PUBLIC tiago::common tiago::robot Eigen3::Eigen)
@@ -25,6 +24,12 @@ target_compile_options(tiago_sim_physics PRIVATE -UNDEBUG)
 set_source_files_properties(object_physics.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 tiago_warnings(tiago_sim_physics)
 
+# tiago::sim_core — the simulated robot in its world (no DDS).
+add_library(tiago_sim_core STATIC simulation.cpp)
+add_library(tiago::sim_core ALIAS tiago_sim_core)
+target_link_libraries(tiago_sim_core PUBLIC tiago::sim_world tiago::sim_physics)
+tiago_warnings(tiago_sim_core)
+
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(simulator_physics_tests
     SOURCES test/object_physics_test.cpp
@@ -33,7 +38,7 @@ if(TIAGO_BUILD_TESTS)
   target_compile_definitions(simulator_physics_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   tiago_add_gtest(simulator_unit_tests
     SOURCES test/sensors_test.cpp test/simulation_test.cpp
-    LIBS tiago::sim_world
+    LIBS tiago::sim_core
     LABELS "unit;simulator" TIMEOUT 60)
   target_compile_definitions(simulator_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -41,7 +46,7 @@ endif()
 # tiago::sim_node — the DDS adapter, and the tiago_sim executable.
 add_library(tiago_sim_node STATIC sim_node.cpp)
 add_library(tiago::sim_node ALIAS tiago_sim_node)
-target_link_libraries(tiago_sim_node PUBLIC tiago::sim_world tiago::dds)
+target_link_libraries(tiago_sim_node PUBLIC tiago::sim_core tiago::dds)
 tiago_warnings(tiago_sim_node)
 
 add_executable(tiago_sim main.cpp)

@@ -34,6 +34,7 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
       options_(options),
       base_(description.base, world_.robot_start),
       servos_(kinematics_),
+      physics_(std::make_unique<ObjectPhysics>(world_)),
       scene_(make_world_scene(world_)),
       rng_(options.seed) {
   // The robot's links join the scene so that sensors see the robot itself.
@@ -62,7 +63,7 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
       robot_shape_offsets_.push_back(shape_offset(s));
     }
   }
-  update_robot_in_scene();
+  update_scene();
   gripper_force_limit_ = d.joint(d.gripper.finger_joints.empty() ? d.joints.back().name : d.gripper.finger_joints[0]).effort;
 }
 
@@ -91,6 +92,7 @@ void Simulation::step(double dt) {
     in_contact_ = false;
   }
   servos_.step(dt);
+  physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
 }
 
@@ -122,7 +124,14 @@ Eigen::Isometry3d Simulation::frame_in_world(const std::string& name) const {
   return base_link * kinematics_.pose(name, servos_.positions());
 }
 
-void Simulation::update_robot_in_scene() {
+void Simulation::update_scene() {
+  // The jars where the physics has them (a cylinder's centre is half its
+  // height above its base).
+  for (std::size_t i = 0; i < world_.jars.size(); ++i) {
+    Eigen::Isometry3d T = physics_->pose(i);
+    T.translate(Eigen::Vector3d(0, 0, world_.jars[i].height / 2));
+    scene_.scene.set_pose(scene_.first_jar + static_cast<int>(i), T);
+  }
   Eigen::Isometry3d base_link = base_footprint();
   base_link.translate(Eigen::Vector3d(0, 0, description().base.base_link_height));
   const auto links = kinematics_.link_poses(servos_.positions());
@@ -137,14 +146,14 @@ void Simulation::update_robot_in_scene() {
 }
 
 std::vector<float> Simulation::lidar_scan() {
-  update_robot_in_scene();
+  update_scene();
   auto spec = description().lidar;
   if (options_.lidar_noise_sigma > 0) spec.noise_sigma = options_.lidar_noise_sigma;
   return scan_lidar(scene_.scene, spec, frame_in_world(spec.frame), rng_, base_prim_);
 }
 
 RgbdImage Simulation::camera_image() {
-  update_robot_in_scene();
+  update_scene();
   return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame));
 }
 
@@ -156,7 +165,7 @@ std::vector<ObjectState> Simulation::objects() const {
     T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     return T;
   };
-  for (const auto& j : world_.jars) out.push_back({j.name, pose(j.base, j.yaw)});
+  for (std::size_t i = 0; i < world_.jars.size(); ++i) out.push_back({world_.jars[i].name, physics_->pose(i)});
   for (const auto& b : world_.boxes) out.push_back({b.name, pose(b.base, b.yaw)});
   return out;
 }

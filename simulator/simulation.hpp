@@ -6,14 +6,16 @@
 ///
 /// What is simulated today: the base (wheel-speed commands, acceleration
 /// limit, exact arc integration) stopped by collisions with fixed geometry,
-/// position servos with speed limits on all joints, the lidar and the
-/// RGB-D camera by ray casting against the world and the robot's own links.
-/// The jars and boxes stand where the world file puts them: their contact
-/// physics (Simbody) and the force-feedback grasp are not built yet.
+/// position servos with speed limits on all joints, the jars as Simbody
+/// bodies in contact with the world (ObjectPhysics), the lidar and the
+/// RGB-D camera by ray casting against the world, the jars and the robot's
+/// own links. Not yet: contact between the robot and the objects (the
+/// force-feedback grasp); cereal boxes stand where the world puts them.
 
 #include "common/clock.hpp"
 #include "common/robot/kinematics.hpp"
 #include "simulator/kinematic_robot.hpp"
+#include "simulator/object_physics.hpp"
 #include "simulator/sensors.hpp"
 #include "simulator/world.hpp"
 
@@ -72,18 +74,20 @@ class Simulation {
   std::pair<double, double> finger_forces() const { return {0.0, 0.0}; }
 
   std::vector<ObjectState> objects() const;
+  ObjectPhysics& physics() { return *physics_; }
   /// Base contacts with fixed geometry so far (each contact counted once).
   unsigned collisions() const { return collisions_; }
 
  private:
   bool base_collides(const Pose2& p) const;
-  void update_robot_in_scene();
+  void update_scene();
 
   World world_;
   robot::Kinematics kinematics_;
   SimulationOptions options_;
   DiffDrive base_;
   JointServos servos_;
+  std::unique_ptr<ObjectPhysics> physics_;
   WorldScene scene_;
   std::vector<std::pair<int, int>> robot_prims_;  ///< (primitive, link index)
   std::vector<Eigen::Isometry3d> robot_shape_offsets_;
