@@ -94,6 +94,11 @@ void JointServos::step(double dt) {
   }
 }
 
+void JointServos::hold(int i, double position) {
+  if (q_[i] != position) qd_[i] = 0;
+  q_[i] = position;
+}
+
 void JointServos::set_positions(const Eigen::VectorXd& q) {
   q_ = q;
   target_ = q;

@@ -65,6 +65,9 @@ class JointServos {
   const Eigen::VectorXd& velocities() const { return qd_; }
   const Eigen::VectorXd& targets() const { return target_; }
   void set_positions(const Eigen::VectorXd& q);
+  /// Joint i is blocked at `position` (an object stops it): it stays there,
+  /// with zero velocity, until its target moves away from the block.
+  void hold(int i, double position);
 
  private:
   const robot::Kinematics& kinematics_;

@@ -185,13 +185,13 @@ double ObjectPhysics::speed(std::size_t i) const {
   return impl_->jars.at(i).getBodyOriginVelocity(st).norm();
 }
 
-void ObjectPhysics::place(std::size_t i, const Eigen::Isometry3d& pose) {
+void ObjectPhysics::place(std::size_t i, const Eigen::Isometry3d& pose, bool wake_up) {
   auto& s = *impl_;
   SimTK::State st = s.integrator->getState();
   s.jars.at(i).setQToFitTransform(st, to_simtk(pose));
   s.jars.at(i).setUToFitVelocity(st, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
   s.stepper->initialize(st);
-  wake();
+  if (wake_up) wake();
 }
 
 }  // namespace tiago::sim

@@ -54,8 +54,10 @@ class ObjectPhysics {
   Eigen::Isometry3d pose(std::size_t i) const;
   /// Speed of jar i's base centre (m/s).
   double speed(std::size_t i) const;
-  /// Puts jar i at `pose` (base centre) at rest, and wakes the objects.
-  void place(std::size_t i, const Eigen::Isometry3d& pose);
+  /// Puts jar i at `pose` (base centre) at rest, and wakes the objects
+  /// unless `wake` is false (a jar held in the gripper is moved each step
+  /// without disturbing the others).
+  void place(std::size_t i, const Eigen::Isometry3d& pose, bool wake = true);
   /// Integrates again from the next advance() on.
   void wake();
   bool asleep() const { return asleep_; }

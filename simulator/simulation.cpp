@@ -76,7 +76,9 @@ std::optional<std::string> Simulation::command_gripper(double position, double m
   const auto& j = description().joint(fingers[0]);
   if (!std::isfinite(position)) return fmt::format("gripper position {} is not finite", position);
   const double p = std::clamp(position, j.lower, j.upper);
-  return servos_.command(fingers, std::vector<double>(fingers.size(), p), {});
+  auto error = servos_.command(fingers, std::vector<double>(fingers.size(), p), {});
+  if (!error) gripper_force_command_ = max_force;
+  return error;
 }
 
 void Simulation::step(double dt) {
@@ -92,6 +94,7 @@ void Simulation::step(double dt) {
     in_contact_ = false;
   }
   servos_.step(dt);
+  update_gripper();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
 }
@@ -108,6 +111,66 @@ bool Simulation::base_collides(const Pose2& p) const {
     }
   }
   return false;
+}
+
+void Simulation::update_gripper() {
+  const auto& fingers = description().gripper.finger_joints;
+  if (fingers.size() != 2) return;
+  const int il = kinematics_.joint_index(fingers[0]), ir = kinematics_.joint_index(fingers[1]);
+  const Eigen::Isometry3d grasp = frame_in_world("grasp_frame");
+  const Eigen::Vector3d closing = grasp.linear().col(1);  // fingers slide along the gripper's y
+  const double threshold = description().gripper.grasp_force_threshold;
+
+  // Which jar, if any, stands between the pads: its axis passes within its
+  // grasp radius of the grasp point, across the closing direction, and the
+  // grasp point is within its height.
+  std::optional<std::size_t> between;
+  double offset = 0;  // of the jar's axis from the grasp point, along `closing`
+  for (std::size_t i = 0; i < world_.jars.size(); ++i) {
+    const auto& jar = world_.jars[i];
+    const Eigen::Isometry3d T = held_ == i ? grasp * held_in_grasp_ : physics_->pose(i);
+    const Eigen::Vector3d axis = T.linear().col(2);
+    const Eigen::Vector3d rel = grasp.translation() - T.translation();
+    const double along = rel.dot(axis);
+    const Eigen::Vector3d radial = rel - along * axis;
+    if (along < 0.01 || along > jar.height - 0.01) continue;
+    if (std::abs(axis.dot(closing)) > 0.3) continue;
+    if (radial.norm() > jar.grasp_radius) continue;
+    between = i;
+    offset = -radial.dot(closing);
+    break;
+  }
+  // A position-controlled finger with a force limit stalls on the object
+  // and presses with that limit.
+  Eigen::VectorXd q = servos_.positions();
+  force_left_ = force_right_ = 0;
+  if (between) {
+    const double r = world_.jars[*between].grasp_radius;
+    const double stop_left = r + offset, stop_right = r - offset;
+    const bool left_stalled = q[il] <= stop_left && servos_.targets()[il] < stop_left;
+    const bool right_stalled = q[ir] <= stop_right && servos_.targets()[ir] < stop_right;
+    if (left_stalled) {
+      q[il] = stop_left;
+      force_left_ = gripper_force_command_;
+    }
+    if (right_stalled) {
+      q[ir] = stop_right;
+      force_right_ = gripper_force_command_;
+    }
+    servos_.hold(il, q[il]);
+    servos_.hold(ir, q[ir]);
+  }
+  // The attachment: granted only while both fingers press hard enough.
+  const bool pressing = between && force_left_ >= threshold && force_right_ >= threshold;
+  if (pressing && !held_) {
+    held_ = between;
+    held_in_grasp_ = grasp.inverse() * physics_->pose(*held_);
+  } else if (!pressing && held_) {
+    // Let go: from here on the physics has it, and it falls if unsupported.
+    physics_->place(*held_, grasp * held_in_grasp_);
+    held_.reset();
+  }
+  if (held_) physics_->place(*held_, grasp * held_in_grasp_, /*wake=*/false);
 }
 
 Eigen::Isometry3d Simulation::base_footprint() const {

@@ -69,9 +69,14 @@ class Simulation {
 
   std::vector<float> lidar_scan();
   RgbdImage camera_image();
-  /// Force each finger's drive exerts (N, positive squeezing): zero until
-  /// contact physics exists.
-  std::pair<double, double> finger_forces() const { return {0.0, 0.0}; }
+  /// Force each finger's drive exerts (N, positive squeezing): its force
+  /// limit while it is stalled against an object, else 0.
+  std::pair<double, double> finger_forces() const { return {force_left_, force_right_}; }
+  /// The jar held in the gripper, if any (index into world().jars).
+  std::optional<std::size_t> held_jar() const { return held_; }
+
+  /// Puts the base somewhere without driving there (scenario set-up, tests).
+  void teleport(const Pose2& pose) { base_.set_pose(pose); }
 
   std::vector<ObjectState> objects() const;
   ObjectPhysics& physics() { return *physics_; }
@@ -81,6 +86,7 @@ class Simulation {
  private:
   bool base_collides(const Pose2& p) const;
   void update_scene();
+  void update_gripper();
 
   World world_;
   robot::Kinematics kinematics_;
@@ -97,6 +103,10 @@ class Simulation {
   unsigned collisions_{0};
   bool in_contact_{false};
   double gripper_force_limit_{16.0};
+  double gripper_force_command_{0.0};
+  double force_left_{0}, force_right_{0};
+  std::optional<std::size_t> held_;
+  Eigen::Isometry3d held_in_grasp_{Eigen::Isometry3d::Identity()};
 };
 
 }  // namespace tiago::sim

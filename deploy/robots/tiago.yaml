@@ -110,3 +110,7 @@ poses:
   drive: {torso_lift_joint: 0.35, arm_1_joint: 1.60, arm_2_joint: 0.785, arm_3_joint: -2.815, arm_4_joint: 0.8854,
           arm_5_joint: 0.0, arm_6_joint: 0.0, arm_7_joint: 1.5708, head_1_joint: 0.0, head_2_joint: -0.3}
   look_at_counter: {head_1_joint: 0.0, head_2_joint: -0.55}
+  # Arm stretched out to the robot's right, fingers closing horizontally,
+  # grasp point about 0.97 m from the base centre at 0.81 m (torso 0.1).
+  reach_side: {torso_lift_joint: 0.1, arm_1_joint: 0.6, arm_2_joint: 0.0, arm_3_joint: 0.0, arm_4_joint: 0.0,
+               arm_5_joint: 0.0, arm_6_joint: 0.0, arm_7_joint: 0.0}

@@ -110,3 +110,75 @@ TEST(Simulation, LidarAtStartSeesTheCounterAndTheRobotStaysOutOfItsOwnScan) {
 
 }  // namespace
 }  // namespace tiago::sim
+
+namespace tiago::sim {
+namespace {
+
+/// Moves the arm to `pose`, lets the jars settle (and sleep), then puts jar
+/// 0 with its axis through the grasp point, floating, as if the arm had
+/// reached it.
+void jar_between_the_fingers(Simulation& sim, const std::string& pose) {
+  const auto q = sim.kinematics().with_pose(pose, sim.joints().positions());
+  std::vector<double> target(q.data(), q.data() + q.size());
+  ASSERT_FALSE(sim.command_joints(sim.kinematics().joint_names(), target, {}));
+  ASSERT_FALSE(sim.command_gripper(0.045, 16));
+  for (int i = 0; i < 500; ++i) sim.step(kDt);
+  ASSERT_TRUE(sim.physics().asleep());
+  const Eigen::Isometry3d grasp = sim.frame_in_world("grasp_frame");
+  ASSERT_LT(std::abs(grasp.linear().col(1).z()), 0.3) << "the fingers close horizontally in pose " << pose;
+  Eigen::Isometry3d jar = Eigen::Isometry3d::Identity();
+  jar.translate(grasp.translation() - Eigen::Vector3d(0, 0, sim.world().jars[0].height / 2));
+  sim.physics().place(0, jar, /*wake=*/false);
+}
+
+TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
+  auto sim = kitchen_sim();
+  sim.teleport({0.5, -0.5, 0.0});  // open floor below the arm
+  jar_between_the_fingers(sim, "reach_side");
+  ASSERT_FALSE(sim.command_gripper(0.0, 16));
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  const auto [fl, fr] = sim.finger_forces();
+  EXPECT_GE(fl, sim.description().gripper.grasp_force_threshold);
+  EXPECT_GE(fr, sim.description().gripper.grasp_force_threshold);
+  ASSERT_TRUE(sim.held_jar()) << "both fingers press: the jar is held";
+  const auto& fingers = sim.description().gripper.finger_joints;
+  EXPECT_NEAR(sim.joints().positions()[sim.kinematics().joint_index(fingers[0])], sim.world().jars[0].grasp_radius,
+              1e-9) << "the finger stopped on the jar";
+  const Eigen::Vector3d before = sim.physics().pose(0).translation();
+  // Lift with the torso: 0.2 m at 0.07 m/s.
+  const int torso = sim.kinematics().joint_index("torso_lift_joint");
+  ASSERT_FALSE(sim.command_joints({"torso_lift_joint"}, {sim.joints().positions()[torso] + 0.2}, {}));
+  for (int i = 0; i < 400; ++i) sim.step(kDt);
+  const Eigen::Vector3d lifted = sim.physics().pose(0).translation();
+  EXPECT_NEAR(lifted.z() - before.z(), 0.2, 0.005) << "slips less than 5 mm";
+  EXPECT_NEAR((lifted - before).head<2>().norm(), 0.0, 0.005);
+  // Open: it is not held any more and falls to the floor.
+  ASSERT_FALSE(sim.command_gripper(0.045, 16));
+  for (int i = 0; i < 200; ++i) sim.step(kDt);
+  EXPECT_FALSE(sim.held_jar());
+  EXPECT_LT(sim.physics().pose(0).translation().z(), 0.01);
+}
+
+TEST(SimulationGrasp, ClosingOnEmptyAirGivesNoForceAndHoldsNothing) {
+  auto sim = kitchen_sim();
+  ASSERT_FALSE(sim.command_gripper(0.0, 16));
+  for (int i = 0; i < 200; ++i) sim.step(kDt);
+  EXPECT_EQ(sim.finger_forces().first, 0.0);
+  EXPECT_EQ(sim.finger_forces().second, 0.0);
+  EXPECT_FALSE(sim.held_jar());
+  const auto& fingers = sim.description().gripper.finger_joints;
+  EXPECT_EQ(sim.joints().positions()[sim.kinematics().joint_index(fingers[0])], 0.0) << "fully closed";
+}
+
+TEST(SimulationGrasp, AWeakGripPressesButDoesNotHold) {
+  auto sim = kitchen_sim();
+  sim.teleport({0.5, -0.5, 0.0});
+  jar_between_the_fingers(sim, "reach_side");
+  ASSERT_FALSE(sim.command_gripper(0.0, 5));  // below the 10 N threshold
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  EXPECT_DOUBLE_EQ(sim.finger_forces().first, 5.0);
+  EXPECT_FALSE(sim.held_jar());
+}
+
+}  // namespace
+}  // namespace tiago::sim
