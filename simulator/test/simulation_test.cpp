@@ -159,6 +159,26 @@ TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   EXPECT_LT(sim.physics().pose(0).translation().z(), 0.01);
 }
 
+TEST(SimulationGrasp, AJarLetGoJustAboveTheTableStandsUprightOnIt) {
+  auto sim = kitchen_sim();
+  // The reach_side grasp point is 0.63 m ahead and 0.74 m to the right of
+  // the base: put it over the kitchen table's centre (-0.65, -1.43).
+  sim.teleport({-0.65 - 0.632, -1.43 + 0.737, 0.0});
+  jar_between_the_fingers(sim, "reach_side");
+  ASSERT_FALSE(sim.command_gripper(0.0, 16));
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  ASSERT_TRUE(sim.held_jar());
+  const double bottom = sim.physics().pose(0).translation().z();
+  ASSERT_GT(bottom, 0.74);
+  ASSERT_LT(bottom, 0.76) << "the jar hangs just above the table top";
+  ASSERT_FALSE(sim.command_gripper(0.045, 16));
+  for (int i = 0; i < 200; ++i) sim.step(kDt);
+  EXPECT_FALSE(sim.held_jar());
+  const Eigen::Isometry3d placed = sim.physics().pose(0);
+  EXPECT_NEAR(placed.translation().z(), 0.74, 0.003) << "on the table top";
+  EXPECT_LT(std::acos(std::clamp(placed.linear().col(2).z(), -1.0, 1.0)) * 180 / M_PI, 2.0) << "upright";
+}
+
 TEST(SimulationGrasp, ClosingOnEmptyAirGivesNoForceAndHoldsNothing) {
   auto sim = kitchen_sim();
   ASSERT_FALSE(sim.command_gripper(0.0, 16));

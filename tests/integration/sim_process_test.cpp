@@ -78,6 +78,27 @@ TEST(SimProcess, BadCommandIsRejectedWithAReasonAndTheSimulatorKeepsRunning) {
   EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
 }
 
+TEST(SimProcess, AParticipantThatFallsSilentIsDroppedAndTimeGoesOn) {
+  const int domain = test::test_domain(33);
+  const auto log = test::temp_log("silent");
+  ChildProcess sim = start_sim(domain, log, 60);
+  Node watcher("watcher", NodeOptions{"shm", domain});
+  auto clock = watcher.latest<rosgraph_msgs::msg::Clock>("clock", Qos::reliable());
+  {
+    LockstepClient client(domain, "quitter");
+    ASSERT_TRUE(client.run(0.5, [](double) {}));
+    // Now it says nothing more: the simulator waits for it, then drops it.
+  }
+  const auto stalled = from_msg(clock->get()->clock());
+  EXPECT_EQ(stalled, 500ms) << "lockstep waits for every participant";
+  ASSERT_TRUE(eventually([&] { return from_msg(clock->get()->clock()) > 1s; }, 10s))
+      << "time stopped for good: " << test::read_file(log);
+  EXPECT_NE(test::read_file(log).find("'quitter' sent no acknowledgement for 2 s: dropped from lockstep"),
+            std::string::npos);
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
+}
+
 /// The ground truth after a fixed command script (by tick, not by time).
 std::vector<double> scripted_run(int domain, const std::string& name) {
   const auto log = test::temp_log(name);

@@ -8,12 +8,18 @@
 
 #include <fastrtps/types/DynamicDataFactory.h>
 #include <fastrtps/types/DynamicPubSubType.h>
+#include <fastrtps/types/DynamicTypeBuilderFactory.h>
+#include <fastrtps/types/DynamicTypeBuilderPtr.h>
+#include <fastrtps/types/DynamicData.h>
 #include <gtest/gtest.h>
 
 #include <signal.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -179,21 +185,254 @@ TEST(TopicTool, EchoOfATypeThatIsNotTheProjectsNamesTheType) {
   node.shared()->publisher()->delete_datawriter(writer);
 }
 
+// ---- samples of the project's types -------------------------------------------
+
+/// A string of `n` characters: lengths that move what follows off alignment.
+std::string text_of(std::size_t n, char c = 'a') { return std::string(n, c); }
+
+std_msgs::msg::Header header_of(int v) {
+  std_msgs::msg::Header h;
+  h.stamp().sec(-3 + v);
+  h.stamp().nanosec(static_cast<std::uint32_t>(v) * 250'000'000u);
+  h.frame_id(text_of(static_cast<std::size_t>(v % 5), 'f'));
+  return h;
+}
+
+geometry_msgs::msg::Pose pose_of(int v) {
+  geometry_msgs::msg::Pose p;
+  p.position().x(v + 0.5);
+  p.position().y(-v * 0.125);
+  p.position().z(1e-9 * v);
+  p.orientation().z(0.25);
+  p.orientation().w(std::sqrt(1 - 0.0625));
+  return p;
+}
+
+tiago_msgs::msg::GoalId goal_id_of(int v) {
+  tiago_msgs::msg::GoalId g;
+  g.client(text_of(static_cast<std::size_t>(v % 4) + 1, 'c'));  // then a uint64: alignment 8
+  g.seq(0x1'0000'0000ull * static_cast<std::uint64_t>(v) + 7);
+  return g;
+}
+
+nav_msgs::msg::OccupancyGrid grid_of(int v) {
+  nav_msgs::msg::OccupancyGrid m;
+  m.header(header_of(v));
+  m.info().width(static_cast<std::uint32_t>(10 + v));
+  m.info().height(3);
+  m.info().resolution(0.05f);
+  m.info().origin(pose_of(v));
+  m.data().resize(static_cast<std::size_t>(30 + 3 * v));
+  for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = static_cast<char>(i % 3 == 0 ? -1 : i % 101);
+  return m;
+}
+
+sensor_msgs::msg::LaserScan scan_of(int v) {
+  sensor_msgs::msg::LaserScan s;
+  s.header(header_of(v));
+  s.angle_min(-1.5f);
+  s.angle_max(1.5f);
+  s.angle_increment(3.0f / 360);
+  s.range_max(std::numeric_limits<float>::infinity());
+  for (int i = 0; i < 3 * v; ++i) s.ranges().push_back(0.1f * static_cast<float>(i));
+  if (v % 2) s.intensities() = {std::numeric_limits<float>::quiet_NaN(), 100.0f};
+  return s;
+}
+
+sensor_msgs::msg::JointState joints_of(int v) {
+  sensor_msgs::msg::JointState j;
+  j.header(header_of(v));
+  for (int i = 0; i < v; ++i) j.name().push_back(i % 2 ? "arm_" + std::to_string(i) + "_joint" : "true");
+  for (int i = 0; i < v; ++i) j.position().push_back(i * 0.1);
+  if (v % 2) j.velocity() = {-0.5};
+  for (int i = 0; i + 1 < v; ++i) j.effort().push_back(1e6 * i);
+  return j;
+}
+
+sensor_msgs::msg::CameraInfo camera_info_of(int v) {
+  sensor_msgs::msg::CameraInfo c;
+  c.header(header_of(v));
+  c.height(240);
+  c.width(320);
+  c.distortion_model(v % 2 ? "plumb_bob" : "");
+  for (int i = 0; i < v % 6; ++i) c.d().push_back(0.01 * i);
+  for (int i = 0; i < 9; ++i) c.k()[i] = i == 8 ? 1.0 : 250.0 + i;
+  for (int i = 0; i < 9; ++i) c.r()[i] = i % 4 == 0 ? 1.0 : 0.0;
+  for (int i = 0; i < 12; ++i) c.p()[i] = 0.5 * i;
+  c.binning_x(static_cast<std::uint32_t>(v));
+  c.roi().x_offset(1);
+  c.roi().width(64);
+  c.roi().do_rectify(v % 2 == 1);
+  return c;
+}
+
+nav_msgs::msg::Path path_of(int v) {
+  nav_msgs::msg::Path p;
+  p.header(header_of(v));
+  for (int i = 0; i < v; ++i) {
+    geometry_msgs::msg::PoseStamped s;
+    s.header(header_of(i));
+    s.pose(pose_of(i));
+    p.poses().push_back(s);
+  }
+  return p;
+}
+
+sensor_msgs::msg::Image image_of(int v, std::uint32_t width = 4, std::uint32_t height = 3) {
+  sensor_msgs::msg::Image img;
+  img.header(header_of(v));
+  img.width(width);
+  img.height(height);
+  img.encoding(v % 2 ? "rgb8" : "32FC1");
+  img.step(width * 3);
+  img.data().resize(std::size_t{width} * height * 3);
+  for (std::size_t i = 0; i < img.data().size(); ++i) img.data()[i] = static_cast<std::uint8_t>(i * 7 + v);
+  return img;
+}
+
+tiago_msgs::msg::GroundTruth ground_truth_of(int v) {
+  tiago_msgs::msg::GroundTruth g;
+  g.header(header_of(v));
+  g.robot(pose_of(v));
+  for (int i = 0; i < v; ++i) {
+    tiago_msgs::msg::ObjectPose o;
+    o.name(i % 2 ? "jar: honey" : "cereal_box");
+    o.pose(pose_of(i + 1));
+    g.objects().push_back(o);
+  }
+  g.collisions(static_cast<std::uint32_t>(v * 3));
+  return g;
+}
+
+tiago_msgs::msg::TreeStatus tree_status_of(int v) {
+  tiago_msgs::msg::TreeStatus t;
+  t.header(header_of(v));
+  t.tree(text_of(static_cast<std::size_t>(v), 't'));
+  t.status(static_cast<std::uint8_t>(v % 4));
+  t.message(v % 2 ? "line one\nline two" : "it's done");
+  for (int i = 0; i < v; ++i) {
+    tiago_msgs::msg::TreeNodeStatus n;
+    n.name(text_of(static_cast<std::size_t>(i + 1), 'n'));
+    n.type(i % 2 ? "Sequence" : "-Action");
+    n.status(static_cast<std::uint8_t>(i % 4));
+    t.nodes().push_back(n);
+  }
+  return t;
+}
+
+tiago_msgs::msg::Detections detections_of(int v) {
+  tiago_msgs::msg::Detections d;
+  d.header(header_of(v));
+  for (int i = 0; i < v; ++i) {
+    tiago_msgs::msg::Detection x;
+    x.object_class(i % 2 ? "jar" : "cereal_box");
+    x.label(text_of(static_cast<std::size_t>(i), 'l'));
+    x.position().x(i * 0.3);
+    x.position_sigma(0.01);
+    x.box().width(static_cast<std::uint32_t>(10 * i));
+    x.box().do_rectify(i % 2 == 0);
+    x.sightings(static_cast<std::uint32_t>(i + 1));
+    x.track_id(static_cast<std::uint32_t>(100 + i));
+    d.detections().push_back(x);
+  }
+  return d;
+}
+
+tiago_msgs::msg::PlanResult plan_result_of(int v) {
+  tiago_msgs::msg::PlanResult r;
+  r.goal_id(goal_id_of(v));
+  r.error_code(static_cast<std::uint16_t>(v % 14));
+  r.message(text_of(static_cast<std::size_t>(v % 3), 'm'));
+  r.path(path_of(v % 3));
+  r.length(v * 1.5);
+  r.planning_time(0.001 * v);
+  return r;
+}
+
+tiago_msgs::msg::NavigateGoal navigate_goal_of(int v) {
+  tiago_msgs::msg::NavigateGoal g;
+  g.goal_id(goal_id_of(v));
+  g.mode(static_cast<std::uint8_t>(v % 4));
+  g.path(path_of(v % 2));
+  g.goal().x(1.0);
+  g.goal().theta(-3.14159);
+  g.use_final_heading(v % 2 == 0);
+  g.position_tolerance(0.05);
+  g.max_speed(v * 0.1);
+  return g;
+}
+
+tiago_msgs::msg::ManipulateGoal manipulate_goal_of(int v) {
+  tiago_msgs::msg::ManipulateGoal g;
+  g.goal_id(goal_id_of(v));
+  g.action(static_cast<std::uint8_t>(v % 5));
+  g.pose_name(text_of(static_cast<std::size_t>(v % 4), 'p'));
+  g.target().z(0.8);
+  g.object_label(v % 2 ? "jam_red" : "null");
+  g.max_force(16);
+  return g;
+}
+
+tiago_msgs::msg::ClockAck clock_ack_of(int v) {
+  tiago_msgs::msg::ClockAck a;
+  a.participant(text_of(static_cast<std::size_t>(v), 'q'));
+  a.stamp().sec(v);
+  a.leaving(v % 2 == 1);
+  return a;
+}
+
+tiago_msgs::msg::Blob blob_of(int v) {
+  tiago_msgs::msg::Blob b;
+  b.seq(static_cast<std::uint64_t>(v) << 40);
+  b.data().assign(static_cast<std::size_t>(v * 5), static_cast<std::uint8_t>(v));
+  return b;
+}
+
+tiago_msgs::msg::JointCommand joint_command_of(int v) {
+  tiago_msgs::msg::JointCommand c;
+  c.header(header_of(v));
+  for (int i = 0; i < v; ++i) c.name().push_back(text_of(static_cast<std::size_t>(i), 'j'));
+  for (int i = 0; i < v; ++i) c.position().push_back(-i * 0.2);
+  if (v % 2) c.max_velocity() = {0.5};
+  return c;
+}
+
 // ---- the printer and the helpers, in this process ------------------------------
 
-/// `msg` serialized by its generated type, decoded as a DynamicData and formatted.
-template <class T> std::string formatted(const T& msg, const std::string& dds_type, std::size_t max_items) {
-  namespace ftypes = eprosima::fastrtps::types;
+/// `msg` serialized by its generated type: encapsulation header and CDR.
+template <class T> std::vector<std::uint8_t> serialized(const T& msg) {
   typename TypeSupport<T>::type generated;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(const_cast<T*>(&msg))());
   EXPECT_TRUE(generated.serialize(const_cast<T*>(&msg), &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+/// The DDS type name of T ("sensor_msgs::msg::dds_::Image_").
+template <class T> std::string dds_name() {
+  typename TypeSupport<T>::type generated;
+  return generated.getName();
+}
+
+/// `msg` serialized by its generated type, decoded and formatted by tiago_topic.
+template <class T> std::string formatted(const T& msg, const std::string& dds_type, std::size_t max_items) {
   auto type = topic::project_type(dds_type);
   EXPECT_TRUE(type) << dds_type;
   if (!type) return {};
+  return topic::format_sample(serialized(msg), type, max_items);
+}
+
+// TEMPORARY: the DynamicData path, for comparison.
+template <class T> std::string formatted_old(const T& msg, const std::string& dds_type, std::size_t max_items) {
+  namespace ftypes = eprosima::fastrtps::types;
+  auto bytes = serialized(msg);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  auto type = topic::project_type(dds_type);
   ftypes::DynamicPubSubType dynamic(type);
   auto* data = ftypes::DynamicDataFactory::get_instance()->create_data(type);
   EXPECT_TRUE(dynamic.deserialize(&payload, data));
-  auto text = topic::format_sample(*data, type, max_items);
+  auto text = topic::format_dynamic_data(*data, type, max_items);
   ftypes::DynamicDataFactory::get_instance()->delete_data(data);
   return text;
 }
@@ -248,6 +487,211 @@ TEST(TopicToolFormat, SequencesOfStructsAndOfStrings) {
   joints.position() = {0.25, 1.0};
   const auto j = formatted(joints, "sensor_msgs::msg::dds_::JointState_", 8);
   EXPECT_NE(j.find("\nname: [torso_lift, 'arm: 1']\nposition: [0.25, 1.0]\nvelocity: []\n"), std::string::npos) << j;
+}
+
+// TEMPORARY: the decoder against the DynamicData printer.
+template <class T, class Make> void compare_with_dynamic_data(Make make) {
+  const auto name = dds_name<T>();
+  std::ofstream golden("/tmp/golden/" + name + ".txt");
+  for (int v = 0; v < 8; ++v) {
+    const T msg = make(v);
+    for (std::size_t max_items : {0u, 1u, 2u, 3u, 8u, 1000u}) {
+      const auto old_text = formatted_old(msg, name, max_items);
+      const auto new_text = formatted(msg, name, max_items);
+      EXPECT_EQ(new_text, old_text) << name << " v=" << v << " max_items=" << max_items;
+      golden << "== v=" << v << " max_items=" << max_items << "\n" << old_text;
+    }
+  }
+}
+
+TEST(TopicToolFormat, TEMPORARY_DecoderMatchesDynamicData) {
+  std::filesystem::create_directories("/tmp/golden");
+  compare_with_dynamic_data<nav_msgs::msg::OccupancyGrid>(grid_of);
+  compare_with_dynamic_data<sensor_msgs::msg::LaserScan>(scan_of);
+  compare_with_dynamic_data<sensor_msgs::msg::JointState>(joints_of);
+  compare_with_dynamic_data<sensor_msgs::msg::CameraInfo>(camera_info_of);
+  compare_with_dynamic_data<nav_msgs::msg::Path>(path_of);
+  compare_with_dynamic_data<sensor_msgs::msg::Image>([](int v) { return image_of(v); });
+  compare_with_dynamic_data<tiago_msgs::msg::GroundTruth>(ground_truth_of);
+  compare_with_dynamic_data<tiago_msgs::msg::TreeStatus>(tree_status_of);
+  compare_with_dynamic_data<tiago_msgs::msg::Detections>(detections_of);
+  compare_with_dynamic_data<tiago_msgs::msg::PlanResult>(plan_result_of);
+  compare_with_dynamic_data<tiago_msgs::msg::NavigateGoal>(navigate_goal_of);
+  compare_with_dynamic_data<tiago_msgs::msg::ManipulateGoal>(manipulate_goal_of);
+  compare_with_dynamic_data<tiago_msgs::msg::ClockAck>(clock_ack_of);
+  compare_with_dynamic_data<tiago_msgs::msg::Blob>(blob_of);
+  compare_with_dynamic_data<tiago_msgs::msg::JointCommand>(joint_command_of);
+  // Default-constructed samples of every type.
+  compare_with_dynamic_data<builtin_interfaces::msg::Time>([](int) { return builtin_interfaces::msg::Time(); });
+  compare_with_dynamic_data<std_msgs::msg::Header>(header_of);
+  compare_with_dynamic_data<geometry_msgs::msg::PointStamped>([](int) { return geometry_msgs::msg::PointStamped(); });
+  compare_with_dynamic_data<geometry_msgs::msg::PoseStamped>([](int) { return geometry_msgs::msg::PoseStamped(); });
+  compare_with_dynamic_data<geometry_msgs::msg::Pose2D>([](int) { return geometry_msgs::msg::Pose2D(); });
+  compare_with_dynamic_data<geometry_msgs::msg::Twist>([](int) { return geometry_msgs::msg::Twist(); });
+  compare_with_dynamic_data<rosgraph_msgs::msg::Clock>([](int) { return rosgraph_msgs::msg::Clock(); });
+  compare_with_dynamic_data<tiago_msgs::msg::WheelSpeeds>([](int) { return tiago_msgs::msg::WheelSpeeds(); });
+  compare_with_dynamic_data<tiago_msgs::msg::GripperCommand>([](int) { return tiago_msgs::msg::GripperCommand(); });
+  compare_with_dynamic_data<tiago_msgs::msg::GripperState>([](int) { return tiago_msgs::msg::GripperState(); });
+  compare_with_dynamic_data<tiago_msgs::msg::Compass>([](int) { return tiago_msgs::msg::Compass(); });
+  compare_with_dynamic_data<tiago_msgs::msg::GoalCancel>([](int) { return tiago_msgs::msg::GoalCancel(); });
+  compare_with_dynamic_data<tiago_msgs::msg::GoalStatus>([](int) { return tiago_msgs::msg::GoalStatus(); });
+  compare_with_dynamic_data<tiago_msgs::msg::PlanGoal>([](int) { return tiago_msgs::msg::PlanGoal(); });
+  compare_with_dynamic_data<tiago_msgs::msg::PlanFeedback>([](int) { return tiago_msgs::msg::PlanFeedback(); });
+  compare_with_dynamic_data<tiago_msgs::msg::NavigateFeedback>([](int) { return tiago_msgs::msg::NavigateFeedback(); });
+  compare_with_dynamic_data<tiago_msgs::msg::NavigateResult>([](int) { return tiago_msgs::msg::NavigateResult(); });
+  compare_with_dynamic_data<tiago_msgs::msg::ManipulateFeedback>([](int) { return tiago_msgs::msg::ManipulateFeedback(); });
+  compare_with_dynamic_data<tiago_msgs::msg::ManipulateResult>([](int) { return tiago_msgs::msg::ManipulateResult(); });
+}
+
+// TEMPORARY: kinds the project's IDL does not use, built at run time and
+// serialized by DynamicPubSubType.
+TEST(TopicToolFormat, TEMPORARY_OtherKindsMatchDynamicData) {
+  namespace ftypes = eprosima::fastrtps::types;
+  using ftypes::MemberId;
+  auto* f = ftypes::DynamicTypeBuilderFactory::get_instance();
+  ftypes::DynamicTypeBuilder_ptr color(f->create_enum_builder());
+  color->add_empty_member(0, "RED");
+  color->add_empty_member(1, "GREEN");
+  color->add_empty_member(2, "BLUE");
+  color->set_name("Color");
+  ftypes::DynamicTypeBuilder_ptr flags(f->create_bitmask_builder(12));
+  flags->add_empty_member(0, "A");
+  flags->add_empty_member(3, "B");
+  flags->set_name("Flags");
+  ftypes::DynamicTypeBuilder_ptr meters(f->create_alias_builder(f->create_float64_type(), "Meters"));
+  ftypes::DynamicTypeBuilder_ptr names(f->create_array_builder(f->create_string_type(), {3}));
+  ftypes::DynamicTypeBuilder_ptr grid(f->create_array_builder(f->create_float64_type(), {2, 3}));
+  ftypes::DynamicTypeBuilder_ptr row(f->create_sequence_builder(f->create_int32_type()));
+  ftypes::DynamicTypeBuilder_ptr rows(f->create_sequence_builder(row.get()));
+  ftypes::DynamicTypeBuilder_ptr table(f->create_map_builder(f->create_int32_type(), f->create_string_type()));
+  ftypes::DynamicTypeBuilder_ptr u(f->create_union_builder(f->create_int32_type()));
+  u->add_member(0, "small", f->create_byte_type(), "", {0, 1}, false);
+  u->add_member(1, "big", f->create_float64_type(), "", {2}, true);
+  u->set_name("U");
+  ftypes::DynamicTypeBuilder_ptr inner(f->create_struct_builder());
+  inner->add_member(0, "c", color.get());
+  inner->add_member(1, "s", f->create_string_type());
+  inner->set_name("Inner");
+  ftypes::DynamicTypeBuilder_ptr inners(f->create_sequence_builder(inner.get()));
+  ftypes::DynamicTypeBuilder_ptr empty(f->create_struct_builder());
+  empty->set_name("Empty");
+  ftypes::DynamicTypeBuilder_ptr s(f->create_struct_builder());
+  MemberId id = 0;
+  s->add_member(id++, "b", f->create_bool_type());              // 0
+  s->add_member(id++, "i16", f->create_int16_type());           // 1
+  s->add_member(id++, "wc", f->create_char16_type());           // 2
+  s->add_member(id++, "i64", f->create_int64_type());           // 3
+  s->add_member(id++, "ld", f->create_float128_type());         // 4
+  s->add_member(id++, "c8", f->create_char8_type());            // 5
+  s->add_member(id++, "ws", f->create_wstring_type());          // 6
+  s->add_member(id++, "color", color.get());                    // 7
+  s->add_member(id++, "dist", meters.get());                    // 8
+  s->add_member(id++, "names", names.get());                    // 9
+  s->add_member(id++, "grid", grid.get());                      // 10
+  s->add_member(id++, "rows", rows.get());                      // 11
+  s->add_member(id++, "flags", flags.get());                    // 12
+  s->add_member(id++, "table", table.get());                    // 13
+  s->add_member(id++, "u", u.get());                            // 14
+  s->add_member(id++, "inners", inners.get());                  // 15
+  s->add_member(id++, "nothing", empty.get());                  // 16
+  s->add_member(id++, "o", f->create_byte_type());              // 17
+  s->add_member(id++, "end", f->create_uint64_type());          // 18
+  s->set_name("Extras");
+  auto type = s->build();
+  ASSERT_TRUE(type);
+
+  auto* df = ftypes::DynamicDataFactory::get_instance();
+  for (int v = 0; v < 3; ++v) {
+    auto* d = df->create_data(type);
+    d->set_bool_value(v == 1, 0);
+    d->set_int16_value(static_cast<std::int16_t>(-300 * v), 1);
+    d->set_char16_value(L'A' + v, 2);
+    d->set_int64_value(-(std::int64_t{1} << 40) * v, 3);
+    d->set_float128_value(1.25L * v, 4);
+    d->set_char8_value(static_cast<char>(-5 * v), 5);
+    d->set_wstring_value(v ? L"h\u00e9llo" : L"", 6);
+    d->set_enum_value(std::string(v == 2 ? "BLUE" : "GREEN"), 7);
+    d->set_float64_value(0.5 * v, 8);
+    if (auto* n = d->loan_value(9)) {
+      n->set_string_value("n" + std::to_string(v), 0);
+      n->set_string_value("yes", 2);
+      d->return_loaned_value(n);
+    }
+    if (auto* g = d->loan_value(10)) {
+      for (MemberId i = 0; i < 6; ++i) g->set_float64_value(i + 0.5 * v, i);
+      d->return_loaned_value(g);
+    }
+    if (auto* r = d->loan_value(11)) {
+      for (int i = 0; i < v + 1; ++i) {
+        MemberId at{};
+        r->insert_sequence_data(at);
+        if (auto* e = r->loan_value(at)) {
+          for (int k = 0; k < i; ++k) {
+            MemberId kat{};
+            e->insert_int32_value(k * 10, kat);
+          }
+          r->return_loaned_value(e);
+        }
+      }
+      d->return_loaned_value(r);
+    }
+    if (auto* fl = d->loan_value(12)) {
+      fl->set_bitmask_value(v == 2 ? 0x9u : 0x1u);
+      d->return_loaned_value(fl);
+    }
+    if (auto* t = d->loan_value(13)) {
+      for (int i = 0; i < v; ++i) {
+        auto* key = df->create_data(f->create_int32_type());
+        key->set_int32_value(i, MEMBER_ID_INVALID);
+        MemberId kid{}, vid{};
+        t->insert_map_data(key, kid, vid);
+        if (auto* val = t->loan_value(vid)) {
+          val->set_string_value("v" + std::to_string(i), MEMBER_ID_INVALID);
+          t->return_loaned_value(val);
+        }
+      }
+      d->return_loaned_value(t);
+    }
+    if (auto* un = d->loan_value(14)) {
+      if (v == 1) un->set_byte_value(7, 0);
+      else un->set_float64_value(2.5, 1);
+      d->return_loaned_value(un);
+    }
+    if (auto* is = d->loan_value(15)) {
+      for (int i = 0; i < v + 1; ++i) {
+        MemberId at{};
+        is->insert_sequence_data(at);
+        if (auto* e = is->loan_value(at)) {
+          e->set_enum_value(std::string(i % 2 ? "RED" : "BLUE"), 0);
+          e->set_string_value(std::string(static_cast<std::size_t>(i), 'x'), 1);
+          is->return_loaned_value(e);
+        }
+      }
+      d->return_loaned_value(is);
+    }
+    d->set_byte_value(static_cast<std::uint8_t>(200 + v), 17);
+    d->set_uint64_value(0xfeedface00ull + static_cast<unsigned>(v), 18);
+
+    ftypes::DynamicPubSubType dynamic(type);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(dynamic.getSerializedSizeProvider(d)());
+    ASSERT_TRUE(dynamic.serialize(d, &payload));
+    std::vector<std::uint8_t> bytes(payload.data, payload.data + payload.length);
+    auto* back = df->create_data(type);
+    ASSERT_TRUE(dynamic.deserialize(&payload, back));
+    for (std::size_t max_items : {0u, 2u, 8u}) {
+      const auto old_text = topic::format_dynamic_data(*back, type, max_items);
+      std::string new_text;
+      try {
+        new_text = topic::format_sample(bytes, type, max_items);
+      } catch (const std::exception& e) {
+        new_text = std::string("THROWN: ") + e.what();
+      }
+      EXPECT_EQ(new_text, old_text) << "v=" << v << " max_items=" << max_items;
+      std::ofstream("/tmp/golden/extras.txt", std::ios::app) << "== v=" << v << " max=" << max_items << "\n" << old_text;
+    }
+    df->delete_data(back);
+    df->delete_data(d);
+  }
 }
 
 TEST(TopicToolFormat, RateStatsOfAWindow) {
