@@ -8,3 +8,8 @@ target_link_libraries(bench_simulator PRIVATE tiago::dds tiago::test_support)
 target_compile_definitions(bench_simulator PRIVATE TIAGO_SIM="$<TARGET_FILE:tiago_sim>")
 add_dependencies(bench_simulator tiago_sim)
 tiago_warnings(bench_simulator)
+
+add_executable(bench_raycast bench_raycast.cpp)
+target_link_libraries(bench_raycast PRIVATE tiago::sim_world benchmark::benchmark)
+target_compile_definitions(bench_raycast PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(bench_raycast)
