@@ -19,8 +19,6 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
-#include <fastrtps/types/DynamicDataFactory.h>
-#include <fastrtps/types/DynamicPubSubType.h>
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/DynamicTypeMember.h>
 #include <fastrtps/types/MemberDescriptor.h>
@@ -79,7 +77,7 @@ void register_project_types() {
   });
 }
 
-// ---- the printer ----------------------------------------------------------
+// ---- the text of values ---------------------------------------------------
 
 ftypes::DynamicType_ptr resolved(ftypes::DynamicType_ptr type) {
   while (type && type->get_kind() == ftypes::TK_ALIAS) type = type->get_descriptor()->get_base_type();
@@ -151,210 +149,6 @@ std::string string_text(const std::string& s) {
   for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
   return q + "'";
 }
-
-/// The value of scalar member or element `id` of `d`.
-std::string scalar_text(ftypes::DynamicData& d, ftypes::MemberId id, ftypes::TypeKind kind) {
-  switch (kind) {
-    case ftypes::TK_BOOLEAN: {
-      bool v{};
-      if (ok(d.get_bool_value(v, id))) return v ? "true" : "false";
-      break;
-    }
-    case ftypes::TK_BYTE: {
-      ftypes::octet v{};
-      if (ok(d.get_byte_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_INT16: {
-      std::int16_t v{};
-      if (ok(d.get_int16_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_INT32: {
-      std::int32_t v{};
-      if (ok(d.get_int32_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_INT64: {
-      std::int64_t v{};
-      if (ok(d.get_int64_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_UINT16: {
-      std::uint16_t v{};
-      if (ok(d.get_uint16_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_UINT32: {
-      std::uint32_t v{};
-      if (ok(d.get_uint32_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_UINT64: {
-      std::uint64_t v{};
-      if (ok(d.get_uint64_value(v, id))) return std::to_string(v);
-      break;
-    }
-    case ftypes::TK_FLOAT32: {
-      float v{};
-      if (ok(d.get_float32_value(v, id))) return float_text(v);
-      break;
-    }
-    case ftypes::TK_FLOAT64: {
-      double v{};
-      if (ok(d.get_float64_value(v, id))) return float_text(v);
-      break;
-    }
-    case ftypes::TK_FLOAT128: {
-      long double v{};
-      if (ok(d.get_float128_value(v, id))) return float_text(static_cast<double>(v));
-      break;
-    }
-    case ftypes::TK_CHAR8: {
-      // IDL char is ROS 2's int8 (e.g. OccupancyGrid cells): a number.
-      char v{};
-      if (ok(d.get_char8_value(v, id))) return std::to_string(static_cast<int>(static_cast<signed char>(v)));
-      break;
-    }
-    case ftypes::TK_CHAR16: {
-      wchar_t v{};
-      if (ok(d.get_char16_value(v, id))) return std::to_string(static_cast<long>(v));
-      break;
-    }
-    case ftypes::TK_STRING8: {
-      std::string v;
-      if (ok(d.get_string_value(v, id))) return string_text(v);
-      break;
-    }
-    case ftypes::TK_STRING16: {
-      std::wstring v;
-      if (ok(d.get_wstring_value(v, id))) {
-        std::string narrow;
-        for (wchar_t c : v) narrow += c >= 0 && c < 0x80 ? static_cast<char>(c) : '?';
-        return string_text(narrow);
-      }
-      break;
-    }
-    case ftypes::TK_ENUM: {
-      // Not get_uint32_value: that is what makes DynamicDataHelper::print abort.
-      std::string name;
-      if (ok(d.get_enum_value(name, id)) && !name.empty()) return name;
-      std::uint32_t v{};
-      if (ok(d.get_enum_value(v, id))) return std::to_string(v);
-      break;
-    }
-    default:
-      break;
-  }
-  return "<unreadable>";
-}
-
-/// Walks a DynamicData along its DynamicType (DynamicData does not expose
-/// its type), writing YAML-like lines.
-class Printer {
- public:
-  explicit Printer(std::size_t max_items) : max_items_(max_items) {}
-
-  /// The members of a struct, one `key: value` per line at `indent`.
-  void members(ftypes::DynamicData& d, const ftypes::DynamicType_ptr& type, int indent, std::string& out) const {
-    std::map<ftypes::MemberId, ftypes::DynamicTypeMember*> all;
-    type->get_all_members(all);
-    for (const auto& [id, member] : all) {
-      out += pad(indent) + member->get_name() + ":";
-      value(d, id, resolved(member->get_descriptor()->get_type()), indent, out);
-    }
-  }
-
- private:
-  static std::string pad(int indent) { return std::string(static_cast<std::size_t>(indent), ' '); }
-
-  /// Member or element `id` of `parent`, written after its "key:" or "-".
-  void value(ftypes::DynamicData& parent, ftypes::MemberId id, const ftypes::DynamicType_ptr& type, int indent,
-             std::string& out) const {
-    if (!type) {
-      out += " <unknown type>\n";
-      return;
-    }
-    const auto kind = type->get_kind();
-    if (is_scalar(kind)) {
-      out += " " + scalar_text(parent, id, kind) + "\n";
-      return;
-    }
-    ftypes::DynamicData* child = parent.loan_value(id);
-    if (!child) {
-      out += " <unreadable>\n";
-      return;
-    }
-    switch (kind) {
-      case ftypes::TK_STRUCTURE:
-        if (type->get_members_count() == 0) {
-          out += " {}\n";
-        } else {
-          out += "\n";
-          members(*child, type, indent + 2, out);
-        }
-        break;
-      case ftypes::TK_SEQUENCE:
-      case ftypes::TK_ARRAY:
-        collection(*child, type, indent, out);
-        break;
-      case ftypes::TK_BITMASK: {
-        std::uint64_t bits{};
-        out += ok(child->get_bitmask_value(bits)) ? fmt::format(" 0x{:x}\n", bits) : std::string(" <unreadable>\n");
-        break;
-      }
-      default:
-        out += fmt::format(" <{} not shown>\n", kind == ftypes::TK_UNION ? "union" : kind == ftypes::TK_MAP ? "map" : "value");
-        break;
-    }
-    parent.return_loaned_value(child);
-  }
-
-  /// A sequence or an array: flow style for scalars (summarised beyond
-  /// max_items_), a block list of items otherwise. Arrays of several
-  /// dimensions are shown flat, row-major.
-  void collection(ftypes::DynamicData& c, const ftypes::DynamicType_ptr& type, int indent, std::string& out) const {
-    const auto element = resolved(type->get_descriptor()->get_element_type());
-    const std::size_t n = type->get_kind() == ftypes::TK_ARRAY ? type->get_total_bounds() : c.get_item_count();
-    if (n == 0 || !element) {
-      out += " []\n";
-      return;
-    }
-    const std::size_t shown = std::min(n, max_items_);
-    if (is_scalar(element->get_kind())) {
-      std::string items;
-      for (std::size_t i = 0; i < shown; ++i) {
-        if (i) items += ", ";
-        items += scalar_text(c, static_cast<ftypes::MemberId>(i), element->get_kind());
-      }
-      if (n <= max_items_) out += " [" + items + "]\n";
-      else out += fmt::format(" [{} items] {}{}...\n", n, items, shown ? ", " : "");
-      return;
-    }
-    out += n > max_items_ ? fmt::format("  # {} items, the first {} shown\n", n, shown) : std::string("\n");
-    for (std::size_t i = 0; i < shown; ++i) {
-      const auto id = static_cast<ftypes::MemberId>(i);
-      std::string item;
-      if (element->get_kind() == ftypes::TK_STRUCTURE && element->get_members_count() > 0) {
-        ftypes::DynamicData* e = c.loan_value(id);
-        if (e) {
-          members(*e, element, indent + 4, item);
-          c.return_loaned_value(e);
-          const auto dash = static_cast<std::size_t>(indent) + 2;
-          if (item.size() > dash) item[dash] = '-';  // "    key:" -> "  - key:"
-        } else {
-          item = pad(indent + 2) + "- <unreadable>\n";
-        }
-      } else {
-        item = pad(indent + 2) + "-";
-        value(c, id, element, indent + 2, item);
-      }
-      out += item;
-    }
-  }
-
-  std::size_t max_items_;
-};
 
 // ---- the decoder ------------------------------------------------------------
 //
@@ -1003,13 +797,6 @@ ftypes::DynamicType_ptr project_type(const std::string& dds_type) {
   return factory->build_dynamic_type(name, identifier, object);
 }
 
-std::string format_dynamic_data(ftypes::DynamicData& data, const ftypes::DynamicType_ptr& type, std::size_t max_items) {
-  std::string out;
-  if (type && type->get_kind() == ftypes::TK_STRUCTURE) Printer(max_items).members(data, type, 0, out);
-  else out = "<not a struct>\n";
-  return out;
-}
-
 // ---- SampleFormatter --------------------------------------------------------
 
 struct SampleFormatter::Layouts {
@@ -1182,6 +969,9 @@ int echo(const EchoOptions& options, std::ostream& out) {
   if (!type)
     throw TopicError(fmt::format("'{}' has type {}, which is not one of the project's types (idl/*.idl): tiago_topic "
                                  "cannot decode it",
+                                 user_topic(topic), dds_type));
+  if (resolved(type)->get_kind() != ftypes::TK_STRUCTURE)
+    throw TopicError(fmt::format("'{}' has type {}, which is not a struct: tiago_topic cannot decode it",
                                  user_topic(topic), dds_type));
   EchoListener listener(SampleFormatter(type), options.max_items);
   Reader reader(node, topic, fdds::TypeSupport(new RawType(dds_type)), reader_qos(writers), &listener);

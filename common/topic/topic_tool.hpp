@@ -3,22 +3,25 @@
 /// The logic of tiago_topic, a `ros2 topic` for the stack without ROS:
 /// `list` what discovery sees on the domain, `echo` the messages of a topic
 /// as YAML-like text, and `hz` their rate. A topic's type name comes from
-/// discovery of its publishers; the messages are decoded with DynamicTypes
-/// built from the project's own generated type objects (idl/, compiled with
-/// -typeobject), because type discovery at run time is broken for nested
-/// types in Fast DDS 2.9. Topic names are given and shown without ROS 2's
-/// "rt/" prefix.
+/// discovery of its publishers; the messages are taken as serialized bytes
+/// and decoded by SampleFormatter, guided by DynamicTypes built from the
+/// project's own generated type objects (idl/, compiled with -typeobject),
+/// because type discovery at run time is broken for nested types in Fast
+/// DDS 2.9. (Not into DynamicData: Fast DDS 2.9 makes an object per element
+/// of a sequence, and a camera image took a minute.) Topic names are given
+/// and shown without ROS 2's "rt/" prefix.
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/common/Guid.h>
-#include <fastrtps/types/DynamicData.h>
 #include <fastrtps/types/DynamicTypePtr.h>
 
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -47,11 +50,41 @@ std::string type_object_name(const std::string& dds_type);
 /// the compiled complete type objects; null if it is not a project type.
 ftypes::DynamicType_ptr project_type(const std::string& dds_type);
 
-/// Renders a sample as YAML-like text: one `key: value` line per member,
-/// nested structs indented by two spaces, sequences and arrays of more than
-/// `max_items` elements summarised as `[N items] v0, v1, ..., ...`.
-/// `type` is the type `data` was created from.
-std::string format_sample(ftypes::DynamicData& data, const ftypes::DynamicType_ptr& type, std::size_t max_items);
+/// Renders serialized samples of one type as YAML-like text: one
+/// `key: value` line per member, nested structs indented by two spaces,
+/// sequences and arrays of more than `max_items` elements summarised as
+/// `[N items] v0, v1, ..., ...`, enums by name, strings quoted where YAML
+/// would read them as something else.
+///
+/// The bytes are decoded directly, guided by the type's layout (compiled
+/// once, at construction): only the values shown are read, and the rest of
+/// a sequence of primitives is stepped over by arithmetic, so a camera image
+/// costs no more than a small message. The encoding is that of Fast DDS 2.9:
+/// the 4-byte encapsulation header, then classic CDR (XCDR1).
+class SampleFormatter {
+ public:
+  /// @throws TopicError if `type` is not a struct.
+  explicit SampleFormatter(const ftypes::DynamicType_ptr& type);
+  ~SampleFormatter();
+  SampleFormatter(SampleFormatter&&) noexcept;
+  SampleFormatter& operator=(SampleFormatter&&) noexcept;
+
+  /// The text of the sample serialized in `cdr[0, size)`, encapsulation
+  /// header included (a SerializedPayload_t's data and length).
+  /// @throws TopicError if the bytes end before the type does or are not
+  /// plain CDR.
+  std::string format(const std::uint8_t* cdr, std::size_t size, std::size_t max_items) const;
+
+ private:
+  struct Layouts;
+  std::unique_ptr<const Layouts> layouts_;
+};
+
+/// SampleFormatter(type).format(cdr) for a one-off; "<not a struct>\n" if
+/// `type` is not a struct.
+/// @throws TopicError as SampleFormatter::format.
+std::string format_sample(const std::vector<std::uint8_t>& cdr, const ftypes::DynamicType_ptr& type,
+                          std::size_t max_items);
 
 /// One window of `hz`: the rate and the spread of the intervals between
 /// messages.

@@ -6,11 +6,12 @@
 #include "common/topic/topic_tool.hpp"
 #include "tests/support/process.hpp"
 
+#include <fastcdr/Cdr.h>
+#include <fastrtps/types/DynamicData.h>
 #include <fastrtps/types/DynamicDataFactory.h>
 #include <fastrtps/types/DynamicPubSubType.h>
 #include <fastrtps/types/DynamicTypeBuilderFactory.h>
 #include <fastrtps/types/DynamicTypeBuilderPtr.h>
-#include <fastrtps/types/DynamicData.h>
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -140,6 +141,31 @@ TEST(TopicTool, EchoCountPrintsThatManyLaserScans) {
   stop(peer);
 }
 
+TEST(TopicTool, EchoOfCameraImagesIsQuickAndShowsTheirPixels) {
+  const int domain = test::test_domain(26);
+  // 640x480 rgb8 at 30 Hz; the peer waits for the tool's reader to publish.
+  ChildProcess peer({kPeer, "images", "--count", "30"}, test::dds_env(domain), test::temp_log("topic_image_peer"));
+
+  // Decoded into DynamicData, one such image took 53 s and 400 MB.
+  auto r = run_tool({"echo", "test/image", "--count", "3"}, domain, "topic_echo_image", 10s);
+  ASSERT_EQ(r.rc, std::optional<int>(0)) << "3 images not echoed within 10 s\n" << r.output;
+  const auto& out = r.output;
+  EXPECT_EQ(count_of(out, "---\n"), 3u) << out;
+  EXPECT_EQ(count_of(out, "\nheight: 480\nwidth: 640\nencoding: rgb8\nis_bigendian: 0\nstep: 1920\n"), 3u) << out;
+  // Each image's first bytes are the peer's pattern for its sequence number
+  // (the frame_id): (i * 7 + seq * 13) & 0xff.
+  const std::regex image(R"(frame_id: '(\d+)'\n[^]*?\ndata: \[921600 items\] ([0-9, ]+), \.\.\.\n---\n)");
+  int images = 0;
+  for (std::sregex_iterator it(out.begin(), out.end(), image), end; it != end; ++it, ++images) {
+    const int seq = std::stoi((*it)[1]);
+    std::string expected;
+    for (int i = 0; i < 8; ++i) expected += (i ? ", " : "") + std::to_string((i * 7 + seq * 13) & 0xff);
+    EXPECT_EQ((*it)[2].str(), expected) << "image " << seq;
+  }
+  EXPECT_EQ(images, 3) << out;
+  EXPECT_TRUE(peer.wait(15s)) << "the peer did not finish publishing";
+}
+
 TEST(TopicTool, HzReportsTheRateOfTheTopic) {
   const int domain = test::test_domain(23);
   ChildProcess peer({kPeer, "scan"}, test::dds_env(domain), test::temp_log("topic_hz_peer"));
@@ -185,7 +211,37 @@ TEST(TopicTool, EchoOfATypeThatIsNotTheProjectsNamesTheType) {
   node.shared()->publisher()->delete_datawriter(writer);
 }
 
-// ---- samples of the project's types -------------------------------------------
+// ---- the decoder and the helpers, in this process ------------------------------
+
+/// `msg` serialized by its generated type: encapsulation header and CDR.
+template <class T> std::vector<std::uint8_t> serialized(const T& msg) {
+  typename TypeSupport<T>::type generated;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(const_cast<T*>(&msg))());
+  EXPECT_TRUE(generated.serialize(const_cast<T*>(&msg), &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+/// The DDS type name of T ("sensor_msgs::msg::dds_::Image_").
+template <class T> std::string dds_name() {
+  typename TypeSupport<T>::type generated;
+  return generated.getName();
+}
+
+/// `msg` serialized by its generated type, decoded and formatted by tiago_topic.
+template <class T> std::string formatted(const T& msg, const std::string& dds_type, std::size_t max_items) {
+  auto type = topic::project_type(dds_type);
+  EXPECT_TRUE(type) << dds_type;
+  if (!type) return {};
+  return topic::format_sample(serialized(msg), type, max_items);
+}
+
+/// `msg` formatted as the samples of its topic are.
+template <class T> std::string formatted(const T& msg, std::size_t max_items) {
+  return formatted(msg, dds_name<T>(), max_items);
+}
+
+// Samples of the project's types: string lengths and sequence sizes vary with v,
+// moving what follows them off and on alignment.
 
 /// A string of `n` characters: lengths that move what follows off alignment.
 std::string text_of(std::size_t n, char c = 'a') { return std::string(n, c); }
@@ -397,46 +453,6 @@ tiago_msgs::msg::JointCommand joint_command_of(int v) {
   return c;
 }
 
-// ---- the printer and the helpers, in this process ------------------------------
-
-/// `msg` serialized by its generated type: encapsulation header and CDR.
-template <class T> std::vector<std::uint8_t> serialized(const T& msg) {
-  typename TypeSupport<T>::type generated;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(generated.getSerializedSizeProvider(const_cast<T*>(&msg))());
-  EXPECT_TRUE(generated.serialize(const_cast<T*>(&msg), &payload));
-  return {payload.data, payload.data + payload.length};
-}
-
-/// The DDS type name of T ("sensor_msgs::msg::dds_::Image_").
-template <class T> std::string dds_name() {
-  typename TypeSupport<T>::type generated;
-  return generated.getName();
-}
-
-/// `msg` serialized by its generated type, decoded and formatted by tiago_topic.
-template <class T> std::string formatted(const T& msg, const std::string& dds_type, std::size_t max_items) {
-  auto type = topic::project_type(dds_type);
-  EXPECT_TRUE(type) << dds_type;
-  if (!type) return {};
-  return topic::format_sample(serialized(msg), type, max_items);
-}
-
-// TEMPORARY: the DynamicData path, for comparison.
-template <class T> std::string formatted_old(const T& msg, const std::string& dds_type, std::size_t max_items) {
-  namespace ftypes = eprosima::fastrtps::types;
-  auto bytes = serialized(msg);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  auto type = topic::project_type(dds_type);
-  ftypes::DynamicPubSubType dynamic(type);
-  auto* data = ftypes::DynamicDataFactory::get_instance()->create_data(type);
-  EXPECT_TRUE(dynamic.deserialize(&payload, data));
-  auto text = topic::format_dynamic_data(*data, type, max_items);
-  ftypes::DynamicDataFactory::get_instance()->delete_data(data);
-  return text;
-}
-
 TEST(TopicToolFormat, NamesMapBetweenTheWireAndTheTypeObjects) {
   EXPECT_EQ(topic::type_object_name("sensor_msgs::msg::dds_::LaserScan_"), "sensor_msgs::msg::LaserScan");
   EXPECT_EQ(topic::type_object_name("tiago_msgs::msg::dds_::PlanGoal_"), "tiago_msgs::msg::PlanGoal");
@@ -489,63 +505,356 @@ TEST(TopicToolFormat, SequencesOfStructsAndOfStrings) {
   EXPECT_NE(j.find("\nname: [torso_lift, 'arm: 1']\nposition: [0.25, 1.0]\nvelocity: []\n"), std::string::npos) << j;
 }
 
-// TEMPORARY: the decoder against the DynamicData printer.
-template <class T, class Make> void compare_with_dynamic_data(Make make) {
+/// What the decoder printed must be what the DynamicData printer it replaced
+/// printed: these texts are that printer's output for the same samples.
+struct Golden {
+  std::string what;
+  std::string text;
+  std::string expected;
+};
+
+TEST(TopicToolFormat, SamplesOfTheProjectsTypesReadAsWithDynamicData) {
+  const Golden cases[] = {
+      {"OccupancyGrid", formatted(grid_of(3), 8), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+info:
+  map_load_time:
+    sec: 0
+    nanosec: 0
+  resolution: 0.05
+  width: 13
+  height: 3
+  origin:
+    position:
+      x: 3.5
+      y: -0.375
+      z: 3.0000000000000004e-09
+    orientation:
+      x: 0.0
+      y: 0.0
+      z: 0.25
+      w: 0.9682458365518543
+data: [39 items] -1, 1, 2, -1, 4, 5, -1, 7, ...
+)"},
+      {"LaserScan", formatted(scan_of(5), 8), R"(header:
+  stamp:
+    sec: 2
+    nanosec: 1250000000
+  frame_id: ''
+angle_min: -1.5
+angle_max: 1.5
+angle_increment: 0.008333334
+time_increment: 0.0
+scan_time: 0.0
+range_min: 0.0
+range_max: inf
+ranges: [15 items] 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, ...
+intensities: [nan, 100.0]
+)"},
+      {"JointState", formatted(joints_of(3), 2), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+name: [3 items] 'true', arm_1_joint, ...
+position: [3 items] 0.0, 0.1, ...
+velocity: [-0.5]
+effort: [0.0, 1000000.0]
+)"},
+      {"CameraInfo", formatted(camera_info_of(3), 8), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+height: 240
+width: 320
+distortion_model: plumb_bob
+d: [0.0, 0.01, 0.02]
+k: [9 items] 250.0, 251.0, 252.0, 253.0, 254.0, 255.0, 256.0, 257.0, ...
+r: [9 items] 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, ...
+p: [12 items] 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, ...
+binning_x: 3
+binning_y: 0
+roi:
+  x_offset: 1
+  y_offset: 0
+  height: 0
+  width: 64
+  do_rectify: true
+)"},
+      {"Path", formatted(path_of(3), 1), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+poses:  # 3 items, the first 1 shown
+  - header:
+      stamp:
+        sec: -3
+        nanosec: 0
+      frame_id: ''
+    pose:
+      position:
+        x: 0.5
+        y: 0.0
+        z: 0.0
+      orientation:
+        x: 0.0
+        y: 0.0
+        z: 0.25
+        w: 0.9682458365518543
+)"},
+      {"Image", formatted(image_of(1), 8), R"(header:
+  stamp:
+    sec: -2
+    nanosec: 250000000
+  frame_id: f
+height: 3
+width: 4
+encoding: rgb8
+is_bigendian: 0
+step: 12
+data: [36 items] 1, 8, 15, 22, 29, 36, 43, 50, ...
+)"},
+      {"GroundTruth", formatted(ground_truth_of(3), 1), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+robot:
+  position:
+    x: 3.5
+    y: -0.375
+    z: 3.0000000000000004e-09
+  orientation:
+    x: 0.0
+    y: 0.0
+    z: 0.25
+    w: 0.9682458365518543
+objects:  # 3 items, the first 1 shown
+  - name: cereal_box
+    pose:
+      position:
+        x: 1.5
+        y: -0.125
+        z: 1e-09
+      orientation:
+        x: 0.0
+        y: 0.0
+        z: 0.25
+        w: 0.9682458365518543
+collisions: 9
+)"},
+      {"TreeStatus", formatted(tree_status_of(3), 2), R"(header:
+  stamp:
+    sec: 0
+    nanosec: 750000000
+  frame_id: fff
+tree: ttt
+status: 3
+message: "line one\nline two"
+nodes:  # 3 items, the first 2 shown
+  - name: n
+    type: '-Action'
+    status: 0
+  - name: nn
+    type: Sequence
+    status: 1
+)"},
+      {"PlanResult", formatted(plan_result_of(5), 8), R"(goal_id:
+  client: cc
+  seq: 21474836487
+error_code: 5
+message: mm
+path:
+  header:
+    stamp:
+      sec: -1
+      nanosec: 500000000
+    frame_id: ff
+  poses:
+    - header:
+        stamp:
+          sec: -3
+          nanosec: 0
+        frame_id: ''
+      pose:
+        position:
+          x: 0.5
+          y: 0.0
+          z: 0.0
+        orientation:
+          x: 0.0
+          y: 0.0
+          z: 0.25
+          w: 0.9682458365518543
+    - header:
+        stamp:
+          sec: -2
+          nanosec: 250000000
+        frame_id: f
+      pose:
+        position:
+          x: 1.5
+          y: -0.125
+          z: 1e-09
+        orientation:
+          x: 0.0
+          y: 0.0
+          z: 0.25
+          w: 0.9682458365518543
+length: 7.5
+planning_time: 0.005
+)"},
+      {"ManipulateGoal", formatted(manipulate_goal_of(2), 8), R"(goal_id:
+  client: ccc
+  seq: 8589934599
+action: 2
+pose_name: pp
+target:
+  x: 0.0
+  y: 0.0
+  z: 0.8
+object_label: 'null'
+max_force: 16.0
+)"},
+      {"Blob", formatted(blob_of(3), 8), R"(seq: 3298534883328
+data: [15 items] 3, 3, 3, 3, 3, 3, 3, 3, ...
+)"},
+  };
+  for (const auto& c : cases) EXPECT_EQ(c.text, c.expected) << c.what;
+}
+
+/// Checks that decoding `msg` ends exactly at its last byte: its bytes
+/// decode, and without the last one they do not.
+template <class T> void decodes_to_the_last_byte(const T& msg) {
   const auto name = dds_name<T>();
-  std::ofstream golden("/tmp/golden/" + name + ".txt");
-  for (int v = 0; v < 8; ++v) {
-    const T msg = make(v);
-    for (std::size_t max_items : {0u, 1u, 2u, 3u, 8u, 1000u}) {
-      const auto old_text = formatted_old(msg, name, max_items);
-      const auto new_text = formatted(msg, name, max_items);
-      EXPECT_EQ(new_text, old_text) << name << " v=" << v << " max_items=" << max_items;
-      golden << "== v=" << v << " max_items=" << max_items << "\n" << old_text;
-    }
+  const auto type = topic::project_type(name);
+  ASSERT_TRUE(type) << name;
+  auto bytes = serialized(msg);
+  for (std::size_t max_items : {0u, 1u, 8u}) {
+    EXPECT_NO_THROW(topic::format_sample(bytes, type, max_items)) << name;
+    auto cut = bytes;
+    cut.pop_back();
+    EXPECT_THROW(topic::format_sample(cut, type, max_items), topic::TopicError) << name << " " << max_items;
   }
 }
 
-TEST(TopicToolFormat, TEMPORARY_DecoderMatchesDynamicData) {
-  std::filesystem::create_directories("/tmp/golden");
-  compare_with_dynamic_data<nav_msgs::msg::OccupancyGrid>(grid_of);
-  compare_with_dynamic_data<sensor_msgs::msg::LaserScan>(scan_of);
-  compare_with_dynamic_data<sensor_msgs::msg::JointState>(joints_of);
-  compare_with_dynamic_data<sensor_msgs::msg::CameraInfo>(camera_info_of);
-  compare_with_dynamic_data<nav_msgs::msg::Path>(path_of);
-  compare_with_dynamic_data<sensor_msgs::msg::Image>([](int v) { return image_of(v); });
-  compare_with_dynamic_data<tiago_msgs::msg::GroundTruth>(ground_truth_of);
-  compare_with_dynamic_data<tiago_msgs::msg::TreeStatus>(tree_status_of);
-  compare_with_dynamic_data<tiago_msgs::msg::Detections>(detections_of);
-  compare_with_dynamic_data<tiago_msgs::msg::PlanResult>(plan_result_of);
-  compare_with_dynamic_data<tiago_msgs::msg::NavigateGoal>(navigate_goal_of);
-  compare_with_dynamic_data<tiago_msgs::msg::ManipulateGoal>(manipulate_goal_of);
-  compare_with_dynamic_data<tiago_msgs::msg::ClockAck>(clock_ack_of);
-  compare_with_dynamic_data<tiago_msgs::msg::Blob>(blob_of);
-  compare_with_dynamic_data<tiago_msgs::msg::JointCommand>(joint_command_of);
-  // Default-constructed samples of every type.
-  compare_with_dynamic_data<builtin_interfaces::msg::Time>([](int) { return builtin_interfaces::msg::Time(); });
-  compare_with_dynamic_data<std_msgs::msg::Header>(header_of);
-  compare_with_dynamic_data<geometry_msgs::msg::PointStamped>([](int) { return geometry_msgs::msg::PointStamped(); });
-  compare_with_dynamic_data<geometry_msgs::msg::PoseStamped>([](int) { return geometry_msgs::msg::PoseStamped(); });
-  compare_with_dynamic_data<geometry_msgs::msg::Pose2D>([](int) { return geometry_msgs::msg::Pose2D(); });
-  compare_with_dynamic_data<geometry_msgs::msg::Twist>([](int) { return geometry_msgs::msg::Twist(); });
-  compare_with_dynamic_data<rosgraph_msgs::msg::Clock>([](int) { return rosgraph_msgs::msg::Clock(); });
-  compare_with_dynamic_data<tiago_msgs::msg::WheelSpeeds>([](int) { return tiago_msgs::msg::WheelSpeeds(); });
-  compare_with_dynamic_data<tiago_msgs::msg::GripperCommand>([](int) { return tiago_msgs::msg::GripperCommand(); });
-  compare_with_dynamic_data<tiago_msgs::msg::GripperState>([](int) { return tiago_msgs::msg::GripperState(); });
-  compare_with_dynamic_data<tiago_msgs::msg::Compass>([](int) { return tiago_msgs::msg::Compass(); });
-  compare_with_dynamic_data<tiago_msgs::msg::GoalCancel>([](int) { return tiago_msgs::msg::GoalCancel(); });
-  compare_with_dynamic_data<tiago_msgs::msg::GoalStatus>([](int) { return tiago_msgs::msg::GoalStatus(); });
-  compare_with_dynamic_data<tiago_msgs::msg::PlanGoal>([](int) { return tiago_msgs::msg::PlanGoal(); });
-  compare_with_dynamic_data<tiago_msgs::msg::PlanFeedback>([](int) { return tiago_msgs::msg::PlanFeedback(); });
-  compare_with_dynamic_data<tiago_msgs::msg::NavigateFeedback>([](int) { return tiago_msgs::msg::NavigateFeedback(); });
-  compare_with_dynamic_data<tiago_msgs::msg::NavigateResult>([](int) { return tiago_msgs::msg::NavigateResult(); });
-  compare_with_dynamic_data<tiago_msgs::msg::ManipulateFeedback>([](int) { return tiago_msgs::msg::ManipulateFeedback(); });
-  compare_with_dynamic_data<tiago_msgs::msg::ManipulateResult>([](int) { return tiago_msgs::msg::ManipulateResult(); });
+TEST(TopicToolFormat, EveryProjectTypeDecodesToItsLastByte) {
+  for (int v = 0; v < 6; ++v) {
+    decodes_to_the_last_byte(grid_of(v));
+    decodes_to_the_last_byte(scan_of(v));
+    decodes_to_the_last_byte(joints_of(v));
+    decodes_to_the_last_byte(camera_info_of(v));
+    decodes_to_the_last_byte(path_of(v));
+    decodes_to_the_last_byte(image_of(v));
+    decodes_to_the_last_byte(ground_truth_of(v));
+    decodes_to_the_last_byte(tree_status_of(v));
+    decodes_to_the_last_byte(detections_of(v));
+    decodes_to_the_last_byte(plan_result_of(v));
+    decodes_to_the_last_byte(navigate_goal_of(v));
+    decodes_to_the_last_byte(manipulate_goal_of(v));
+    decodes_to_the_last_byte(clock_ack_of(v));
+    decodes_to_the_last_byte(blob_of(v));
+    decodes_to_the_last_byte(joint_command_of(v));
+    decodes_to_the_last_byte(header_of(v));
+  }
+  decodes_to_the_last_byte(builtin_interfaces::msg::Time());
+  decodes_to_the_last_byte(geometry_msgs::msg::PointStamped());
+  decodes_to_the_last_byte(geometry_msgs::msg::PoseStamped());
+  decodes_to_the_last_byte(geometry_msgs::msg::Pose2D());
+  decodes_to_the_last_byte(geometry_msgs::msg::Twist());
+  decodes_to_the_last_byte(rosgraph_msgs::msg::Clock());
+  decodes_to_the_last_byte(tiago_msgs::msg::WheelSpeeds());
+  decodes_to_the_last_byte(tiago_msgs::msg::GripperCommand());
+  decodes_to_the_last_byte(tiago_msgs::msg::GripperState());
+  decodes_to_the_last_byte(tiago_msgs::msg::Compass());
+  decodes_to_the_last_byte(tiago_msgs::msg::GoalCancel());
+  decodes_to_the_last_byte(tiago_msgs::msg::GoalStatus());
+  decodes_to_the_last_byte(tiago_msgs::msg::PlanGoal());
+  decodes_to_the_last_byte(tiago_msgs::msg::PlanFeedback());
+  decodes_to_the_last_byte(tiago_msgs::msg::NavigateFeedback());
+  decodes_to_the_last_byte(tiago_msgs::msg::NavigateResult());
+  decodes_to_the_last_byte(tiago_msgs::msg::ManipulateFeedback());
+  decodes_to_the_last_byte(tiago_msgs::msg::ManipulateResult());
 }
 
-// TEMPORARY: kinds the project's IDL does not use, built at run time and
-// serialized by DynamicPubSubType.
-TEST(TopicToolFormat, TEMPORARY_OtherKindsMatchDynamicData) {
+/// `msg` serialized big-endian, as a writer on a big-endian machine sends it.
+template <class T> std::vector<std::uint8_t> serialized_big_endian(const T& msg) {
+  std::vector<char> buffer(serialized(msg).size() + 64);
+  eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
+  eprosima::fastcdr::Cdr cdr(fast, eprosima::fastcdr::Cdr::BIG_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.serialize_encapsulation();
+  msg.serialize(cdr);
+  return {buffer.data(), buffer.data() + cdr.getSerializedDataLength()};
+}
+
+TEST(TopicToolFormat, BigEndianSamplesReadTheSame) {
+  const auto check = [](const auto& msg) {
+    using T = std::decay_t<decltype(msg)>;
+    const auto type = topic::project_type(dds_name<T>());
+    const auto big = serialized_big_endian(msg);
+    ASSERT_EQ(big[1], 0x00) << "CDR_BE";
+    EXPECT_EQ(topic::format_sample(big, type, 3), formatted(msg, 3)) << dds_name<T>();
+  };
+  check(camera_info_of(3));
+  check(ground_truth_of(2));
+  check(scan_of(5));
+  check(plan_result_of(5));
+  check(joints_of(4));
+}
+
+TEST(TopicToolFormat, MalformedSamplesFailClearly) {
+  const auto type = topic::project_type(dds_name<sensor_msgs::msg::Image>());
+  auto bytes = serialized(image_of(1, 640, 480));
+  auto half = bytes;
+  half.resize(bytes.size() / 2);
+  try {
+    topic::format_sample(half, type, 8);
+    ADD_FAILURE() << "a truncated image was decoded";
+  } catch (const topic::TopicError& e) {
+    EXPECT_NE(std::string(e.what()).find("the sample ends at byte " + std::to_string(half.size()) +
+                                         ", before its type does"),
+              std::string::npos)
+        << e.what();
+  }
+  auto xcdr2 = bytes;
+  xcdr2[1] = 0x07;  // PLAIN_CDR2_LE
+  try {
+    topic::format_sample(xcdr2, type, 8);
+    ADD_FAILURE() << "XCDR2 was decoded";
+  } catch (const topic::TopicError& e) {
+    EXPECT_NE(std::string(e.what()).find("encoded as 0x0007, not plain CDR"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(topic::format_sample({0x00, 0x01}, type, 8), topic::TopicError);
+  namespace ftypes = eprosima::fastrtps::types;
+  EXPECT_THROW(topic::SampleFormatter(ftypes::DynamicType_ptr()), topic::TopicError);
+  EXPECT_THROW(topic::SampleFormatter(ftypes::DynamicTypeBuilderFactory::get_instance()->create_int32_type()),
+               topic::TopicError);
+}
+
+TEST(TopicToolFormat, ALargeImageIsSummarisedFromItsFirstBytes) {
+  const auto type = topic::project_type(dds_name<sensor_msgs::msg::Image>());
+  const topic::SampleFormatter formatter(type);
+  const auto bytes = serialized(image_of(0, 640, 480));
+  ASSERT_GT(bytes.size(), 640u * 480 * 3);
+  const auto text = formatter.format(bytes.data(), bytes.size(), 8);
+  EXPECT_NE(text.find("\nwidth: 640\nencoding: 32FC1\nis_bigendian: 0\nstep: 1920\n"
+                      "data: [921600 items] 0, 7, 14, 21, 28, 35, 42, 49, ...\n"),
+            std::string::npos)
+      << text;
+  // One SampleFormatter serves every sample of the topic.
+  EXPECT_EQ(formatter.format(bytes.data(), bytes.size(), 8), text);
+}
+
+/// A struct of the kinds the project's IDL does not use (enum, bitmask,
+/// alias, union, map, wchar, wstring, long double, int16, int64, arrays of
+/// strings and of two dimensions, sequences of sequences, an empty struct),
+/// built at run time.
+eprosima::fastrtps::types::DynamicType_ptr other_kinds() {
   namespace ftypes = eprosima::fastrtps::types;
   using ftypes::MemberId;
   auto* f = ftypes::DynamicTypeBuilderFactory::get_instance();
@@ -597,101 +906,172 @@ TEST(TopicToolFormat, TEMPORARY_OtherKindsMatchDynamicData) {
   s->add_member(id++, "o", f->create_byte_type());              // 17
   s->add_member(id++, "end", f->create_uint64_type());          // 18
   s->set_name("Extras");
-  auto type = s->build();
-  ASSERT_TRUE(type);
+  return s->build();
+}
 
+/// Sample `v` of other_kinds(), serialized by Fast DDS's DynamicPubSubType.
+std::vector<std::uint8_t> other_kinds_sample(const eprosima::fastrtps::types::DynamicType_ptr& type, int v) {
+  namespace ftypes = eprosima::fastrtps::types;
+  using ftypes::MemberId;
+  auto* f = ftypes::DynamicTypeBuilderFactory::get_instance();
   auto* df = ftypes::DynamicDataFactory::get_instance();
-  for (int v = 0; v < 3; ++v) {
-    auto* d = df->create_data(type);
-    d->set_bool_value(v == 1, 0);
-    d->set_int16_value(static_cast<std::int16_t>(-300 * v), 1);
-    d->set_char16_value(L'A' + v, 2);
-    d->set_int64_value(-(std::int64_t{1} << 40) * v, 3);
-    d->set_float128_value(1.25L * v, 4);
-    d->set_char8_value(static_cast<char>(-5 * v), 5);
-    d->set_wstring_value(v ? L"h\u00e9llo" : L"", 6);
-    d->set_enum_value(std::string(v == 2 ? "BLUE" : "GREEN"), 7);
-    d->set_float64_value(0.5 * v, 8);
-    if (auto* n = d->loan_value(9)) {
-      n->set_string_value("n" + std::to_string(v), 0);
-      n->set_string_value("yes", 2);
-      d->return_loaned_value(n);
-    }
-    if (auto* g = d->loan_value(10)) {
-      for (MemberId i = 0; i < 6; ++i) g->set_float64_value(i + 0.5 * v, i);
-      d->return_loaned_value(g);
-    }
-    if (auto* r = d->loan_value(11)) {
-      for (int i = 0; i < v + 1; ++i) {
-        MemberId at{};
-        r->insert_sequence_data(at);
-        if (auto* e = r->loan_value(at)) {
-          for (int k = 0; k < i; ++k) {
-            MemberId kat{};
-            e->insert_int32_value(k * 10, kat);
-          }
-          r->return_loaned_value(e);
-        }
-      }
-      d->return_loaned_value(r);
-    }
-    if (auto* fl = d->loan_value(12)) {
-      fl->set_bitmask_value(v == 2 ? 0x9u : 0x1u);
-      d->return_loaned_value(fl);
-    }
-    if (auto* t = d->loan_value(13)) {
-      for (int i = 0; i < v; ++i) {
-        auto* key = df->create_data(f->create_int32_type());
-        key->set_int32_value(i, MEMBER_ID_INVALID);
-        MemberId kid{}, vid{};
-        t->insert_map_data(key, kid, vid);
-        if (auto* val = t->loan_value(vid)) {
-          val->set_string_value("v" + std::to_string(i), MEMBER_ID_INVALID);
-          t->return_loaned_value(val);
-        }
-      }
-      d->return_loaned_value(t);
-    }
-    if (auto* un = d->loan_value(14)) {
-      if (v == 1) un->set_byte_value(7, 0);
-      else un->set_float64_value(2.5, 1);
-      d->return_loaned_value(un);
-    }
-    if (auto* is = d->loan_value(15)) {
-      for (int i = 0; i < v + 1; ++i) {
-        MemberId at{};
-        is->insert_sequence_data(at);
-        if (auto* e = is->loan_value(at)) {
-          e->set_enum_value(std::string(i % 2 ? "RED" : "BLUE"), 0);
-          e->set_string_value(std::string(static_cast<std::size_t>(i), 'x'), 1);
-          is->return_loaned_value(e);
-        }
-      }
-      d->return_loaned_value(is);
-    }
-    d->set_byte_value(static_cast<std::uint8_t>(200 + v), 17);
-    d->set_uint64_value(0xfeedface00ull + static_cast<unsigned>(v), 18);
-
-    ftypes::DynamicPubSubType dynamic(type);
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(dynamic.getSerializedSizeProvider(d)());
-    ASSERT_TRUE(dynamic.serialize(d, &payload));
-    std::vector<std::uint8_t> bytes(payload.data, payload.data + payload.length);
-    auto* back = df->create_data(type);
-    ASSERT_TRUE(dynamic.deserialize(&payload, back));
-    for (std::size_t max_items : {0u, 2u, 8u}) {
-      const auto old_text = topic::format_dynamic_data(*back, type, max_items);
-      std::string new_text;
-      try {
-        new_text = topic::format_sample(bytes, type, max_items);
-      } catch (const std::exception& e) {
-        new_text = std::string("THROWN: ") + e.what();
-      }
-      EXPECT_EQ(new_text, old_text) << "v=" << v << " max_items=" << max_items;
-      std::ofstream("/tmp/golden/extras.txt", std::ios::app) << "== v=" << v << " max=" << max_items << "\n" << old_text;
-    }
-    df->delete_data(back);
-    df->delete_data(d);
+  auto* d = df->create_data(type);
+  d->set_bool_value(v == 1, 0);
+  d->set_int16_value(static_cast<std::int16_t>(-300 * v), 1);
+  d->set_char16_value(L'A' + v, 2);
+  d->set_int64_value(-(std::int64_t{1} << 40) * v, 3);
+  d->set_float128_value(1.25L * v, 4);
+  d->set_char8_value(static_cast<char>(-5 * v), 5);
+  d->set_wstring_value(v ? L"h\u00e9llo" : L"", 6);
+  d->set_enum_value(std::string(v == 2 ? "BLUE" : "GREEN"), 7);
+  d->set_float64_value(0.5 * v, 8);
+  if (auto* n = d->loan_value(9)) {
+    n->set_string_value("n" + std::to_string(v), 0);
+    n->set_string_value("yes", 2);
+    d->return_loaned_value(n);
   }
+  if (auto* g = d->loan_value(10)) {
+    for (MemberId i = 0; i < 6; ++i) g->set_float64_value(i + 0.5 * v, i);
+    d->return_loaned_value(g);
+  }
+  if (auto* r = d->loan_value(11)) {
+    for (int i = 0; i < v + 1; ++i) {
+      MemberId at{};
+      r->insert_sequence_data(at);
+      if (auto* e = r->loan_value(at)) {
+        for (int k = 0; k < i; ++k) {
+          MemberId kat{};
+          e->insert_int32_value(k * 10, kat);
+        }
+        r->return_loaned_value(e);
+      }
+    }
+    d->return_loaned_value(r);
+  }
+  if (auto* fl = d->loan_value(12)) {
+    fl->set_bitmask_value(v == 2 ? 0x9u : 0x1u);
+    d->return_loaned_value(fl);
+  }
+  if (auto* t = d->loan_value(13)) {
+    for (int i = 0; i < v; ++i) {
+      auto* key = df->create_data(f->create_int32_type());
+      key->set_int32_value(i, MEMBER_ID_INVALID);
+      MemberId kid{}, vid{};
+      t->insert_map_data(key, kid, vid);
+      if (auto* val = t->loan_value(vid)) {
+        val->set_string_value("v" + std::to_string(i), MEMBER_ID_INVALID);
+        t->return_loaned_value(val);
+      }
+    }
+    d->return_loaned_value(t);
+  }
+  if (auto* un = d->loan_value(14)) {
+    if (v == 1) un->set_byte_value(7, 0);
+    else un->set_float64_value(2.5, 1);
+    d->return_loaned_value(un);
+  }
+  if (auto* is = d->loan_value(15)) {
+    for (int i = 0; i < v + 1; ++i) {
+      MemberId at{};
+      is->insert_sequence_data(at);
+      if (auto* e = is->loan_value(at)) {
+        e->set_enum_value(std::string(i % 2 ? "RED" : "BLUE"), 0);
+        e->set_string_value(std::string(static_cast<std::size_t>(i), 'x'), 1);
+        is->return_loaned_value(e);
+      }
+    }
+    d->return_loaned_value(is);
+  }
+  d->set_byte_value(static_cast<std::uint8_t>(200 + v), 17);
+  d->set_uint64_value(0xfeedface00ull + static_cast<unsigned>(v), 18);
+
+  ftypes::DynamicPubSubType dynamic(type);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(dynamic.getSerializedSizeProvider(d)());
+  EXPECT_TRUE(dynamic.serialize(d, &payload));
+  df->delete_data(d);
+  return {payload.data, payload.data + payload.length};
+}
+
+TEST(TopicToolFormat, KindsTheIdlDoesNotUseReadAsWithDynamicData) {
+  const auto type = other_kinds();
+  ASSERT_TRUE(type);
+  // Members after the union and the map decode right: they were stepped over
+  // exactly.
+  EXPECT_EQ(topic::format_sample(other_kinds_sample(type, 1), type, 2), R"(b: true
+i16: -300
+wc: 66
+i64: -1099511627776
+ld: 1.25
+c8: -5
+ws: h?llo
+color: GREEN
+dist: 0.5
+names: [3 items] n1, '', ...
+grid: [6 items] 0.5, 1.5, ...
+rows:
+  - []
+  - [0]
+flags: 0x1
+table: <map not shown>
+u: <union not shown>
+inners:
+  - c: BLUE
+    s: ''
+  - c: RED
+    s: x
+nothing: {}
+o: 201
+end: 1094914330113
+)");
+  EXPECT_EQ(topic::format_sample(other_kinds_sample(type, 2), type, 8), R"(b: false
+i16: -600
+wc: 67
+i64: -2199023255552
+ld: 2.5
+c8: -10
+ws: h?llo
+color: BLUE
+dist: 1.0
+names: [n2, '', 'yes']
+grid: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+rows:
+  - []
+  - [0]
+  - [0, 10]
+flags: 0x9
+table: <map not shown>
+u: <union not shown>
+inners:
+  - c: BLUE
+    s: ''
+  - c: RED
+    s: x
+  - c: BLUE
+    s: xx
+nothing: {}
+o: 202
+end: 1094914330114
+)");
+  EXPECT_EQ(topic::format_sample(other_kinds_sample(type, 0), type, 0), R"(b: false
+i16: 0
+wc: 65
+i64: 0
+ld: 0.0
+c8: 0
+ws: ''
+color: GREEN
+dist: 0.0
+names: [3 items] ...
+grid: [6 items] ...
+rows:  # 1 items, the first 0 shown
+flags: 0x1
+table: <map not shown>
+u: <union not shown>
+inners:  # 1 items, the first 0 shown
+nothing: {}
+o: 200
+end: 1094914330112
+)");
 }
 
 TEST(TopicToolFormat, RateStatsOfAWindow) {
