@@ -12,7 +12,7 @@ tiago_warnings(tiago_sim_world)
 
 # tiago::sim_physics — contact physics of the objects on Simbody.
 find_package(Simbody 3.7 REQUIRED CONFIG)
-add_library(tiago_sim_physics STATIC object_physics.cpp)
+add_library(tiago_sim_physics STATIC object_physics.cpp robot_multibody.cpp)
 add_library(tiago::sim_physics ALIAS tiago_sim_physics)
 target_link_libraries(tiago_sim_physics PUBLIC tiago::sim_world PRIVATE SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(tiago_sim_physics SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
@@ -21,7 +21,7 @@ target_include_directories(tiago_sim_physics SYSTEM PRIVATE ${Simbody_INCLUDE_DI
 target_compile_options(tiago_sim_physics PRIVATE -UNDEBUG)
 # Simbody's index types make operator== ambiguous under C++20's reversed
 # comparisons: this one file is C++17 (the last -std option wins).
-set_source_files_properties(object_physics.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+set_source_files_properties(object_physics.cpp robot_multibody.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 tiago_warnings(tiago_sim_physics)
 
 # tiago::sim_core — the simulated robot in its world (no DDS).
@@ -32,7 +32,7 @@ tiago_warnings(tiago_sim_core)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(simulator_physics_tests
-    SOURCES test/object_physics_test.cpp
+    SOURCES test/object_physics_test.cpp test/robot_multibody_test.cpp
     LIBS tiago::sim_physics
     LABELS "unit;simulator" TIMEOUT 120)
   target_compile_definitions(simulator_physics_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
