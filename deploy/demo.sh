@@ -33,7 +33,7 @@ stop() {
 trap stop EXIT INT TERM
 
 echo "== demo: tiago_sim in real time on DDS domain $TIAGO_DOMAIN_ID (log: $run/tiago_sim.log)"
-"$sim" --mode realtime > "$run/tiago_sim.log" 2>&1 &
+"$sim" --mode realtime --snapshots "$run" > "$run/tiago_sim.log" 2>&1 &
 sim_pid=$!
 sleep 2
 if ! kill -0 "$sim_pid" 2>/dev/null; then
@@ -55,5 +55,5 @@ tail -n 1 "$run/tiago_sim.log"
 echo "== bench_dds (round-trip latency between two processes)"
 "$bench" | tee "$run/bench_dds.txt"
 shm_after=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
-echo "== demo finished: logs and figures in $run"
+echo "== demo finished: logs, figures and pictures (top_down_start.png, head_camera_start.png, ..._end.png) in $run"
 echo "   Fast DDS files in /dev/shm before the demo: $shm_before, after: $shm_after"

@@ -6,7 +6,9 @@ add_library(tiago_sim_world STATIC
   sensors.cpp
   world.cpp)
 add_library(tiago::sim_world ALIAS tiago_sim_world)
-target_link_libraries(tiago_sim_world PUBLIC tiago::common tiago::robot Eigen3::Eigen)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(tiago_sim_world PUBLIC tiago::common tiago::robot Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
+target_include_directories(tiago_sim_world SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(tiago_sim_world PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(tiago_sim_world)
 

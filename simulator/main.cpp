@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   double rtf = 0, duration = -1;
   int wait_for = -1;
   bool no_camera = false;
+  std::string snapshots;
   app.add_option("--config", config_file, "YAML file of simulator settings (see deploy/config/sim.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--world", world, "world file (default deploy/worlds/kitchen.yaml)")->check(CLI::ExistingFile);
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for", wait_for, "lockstep: synchronous participants to wait for before time starts")
       ->check(CLI::Range(0, 64));
   app.add_flag("--no-camera", no_camera, "do not render the head camera");
+  app.add_option("--snapshots", snapshots,
+                 "write top_down_{start,end}.png and head_camera_{start,end}.png into this folder");
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_sim", [&] {
     auto cfg = tiago::sim::load_sim_config(config_file);
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
     if (duration >= 0) cfg.duration = duration;
     if (wait_for >= 0) cfg.wait_for = wait_for;
     if (no_camera) cfg.camera = false;
+    if (!snapshots.empty()) cfg.snapshot_dir = snapshots;
     tiago::dds::Node node("tiago_sim");
     tiago::sim::SimNode sim(node, cfg);
     const auto& w = sim.simulation().world();

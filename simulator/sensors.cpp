@@ -1,8 +1,12 @@
 #include "simulator/sensors.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 namespace tiago::sim {
@@ -63,7 +67,7 @@ Pinhole pinhole(const robot::Camera& spec) {
   return {spec.width, spec.height, fx, fx, (spec.width - 1) / 2.0, (spec.height - 1) / 2.0};
 }
 
-RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& cam) {
+RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& cam, int skip) {
   const Pinhole p = pinhole(spec);
   RgbdImage img;
   img.width = p.width;
@@ -80,7 +84,7 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
         // Optical ray through pixel (u, v): right is -y, down is -z.
         const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
         const Eigen::Vector3d dir = (R * ray_cam).normalized();
-        const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)));
+        const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)), skip);
         const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
         Rgb c = sky;
         double shade = 1.0;
@@ -103,6 +107,43 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
   rows(p.height / 2, p.height);
   upper.join();
   return img;
+}
+
+RgbdImage render_top_down(const WorldScene& ws, const Eigen::Vector2d& min, const Eigen::Vector2d& max,
+                          double mpp) {
+  RgbdImage img;
+  img.width = static_cast<int>(std::ceil((max.x() - min.x()) / mpp));
+  img.height = static_cast<int>(std::ceil((max.y() - min.y()) / mpp));
+  img.rgb.assign(static_cast<std::size_t>(img.width * img.height * 3), 0);
+  img.depth.assign(static_cast<std::size_t>(img.width * img.height), std::numeric_limits<float>::quiet_NaN());
+  const Eigen::Vector3d down(0, 0, -1);
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.3, 0.4, 1.0).normalized();
+  constexpr double kTop = 1.35;  // under the wall cabinets, over the robot
+  for (int v = 0; v < img.height; ++v) {
+    for (int u = 0; u < img.width; ++u) {
+      const Eigen::Vector3d origin(min.x() + (u + 0.5) * mpp, max.y() - (v + 0.5) * mpp, kTop);
+      const auto hit = ws.scene.cast(origin, down, kTop + 1.0);
+      const std::size_t idx = static_cast<std::size_t>(v * img.width + u);
+      Rgb c{0.1, 0.1, 0.1};
+      double shade = 1.0;
+      if (hit) {
+        c = ws.colours[static_cast<std::size_t>(hit->primitive)];
+        shade = 0.55 + 0.45 * std::max(0.0, hit->normal.dot(light));
+        img.depth[idx] = static_cast<float>(kTop - hit->distance);  // height of the surface
+      }
+      img.rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
+      img.rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
+      img.rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
+    }
+  }
+  return img;
+}
+
+void write_png(const std::string& path, const RgbdImage& image) {
+  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace tiago::sim

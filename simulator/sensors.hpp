@@ -49,6 +49,19 @@ struct RgbdImage {
 /// (the head_camera_link convention). Colours are shaded by the angle to a
 /// light from above and slightly behind the camera, so a surface's colour
 /// varies as it would in a real image.
-RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& camera_in_world);
+/// Primitive `skip` (the head the camera sits in) is transparent.
+RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& camera_in_world,
+                      int skip = -1);
+
+/// A top-down "spectator" picture of the scene (orthographic, looking down
+/// from just under the wall cabinets, 1.35 m), `metres_per_pixel` over the
+/// rectangle [min, max]; image row 0 is the +y edge, so +x is right and +y
+/// up as on a map. Each pixel has the colour of the topmost surface below.
+RgbdImage render_top_down(const WorldScene& ws, const Eigen::Vector2d& min, const Eigen::Vector2d& max,
+                          double metres_per_pixel);
+
+/// Writes the colour of an image as a PNG.
+/// @throws std::runtime_error if the file cannot be written.
+void write_png(const std::string& path, const RgbdImage& image);
 
 }  // namespace tiago::sim

@@ -6,6 +6,7 @@
 #include "common/shutdown.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstring>
 #include <thread>
@@ -52,6 +53,7 @@ template <class V> void SimNodeConfig::visit(V& v) {
   v("camera", camera);
   v("lidar_noise", lidar_noise, config::AtLeast{0});
   v("seed", seed);
+  v("snapshot_dir", snapshot_dir);
 }
 
 SimNodeConfig load_sim_config(const std::string& path) { return config::load<SimNodeConfig>(path); }
@@ -261,6 +263,15 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
   stats_.publish_s += seconds_since(t0);
 }
 
+void SimNode::write_snapshots(const std::string& when) {
+  if (config_.snapshot_dir.empty()) return;
+  std::filesystem::create_directories(config_.snapshot_dir);
+  const auto dir = std::filesystem::path(config_.snapshot_dir);
+  write_png((dir / ("top_down_" + when + ".png")).string(), sim_.top_down_image());
+  write_png((dir / ("head_camera_" + when + ".png")).string(), sim_.camera_image());
+  log::info("sim: wrote {}/top_down_{}.png and head_camera_{}.png", config_.snapshot_dir, when, when);
+}
+
 void SimNode::run() {
   const bool lockstep = config_.mode == "lockstep";
   const double dt = config_.control_period;
@@ -283,6 +294,7 @@ void SimNode::run() {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
+  write_snapshots("start");
   const auto wall0 = Steady::now();
   double last_report = 0;
   while (!shutdown::requested()) {
@@ -308,6 +320,7 @@ void SimNode::run() {
     if (config_.duration > 0 && sim_.time() >= config_.duration - 1e-9) break;
   }
   publish_tick(false, false);
+  write_snapshots("end");
 }
 
 }  // namespace tiago::sim

@@ -35,6 +35,7 @@ struct SimNodeConfig {
   bool camera{true};                 ///< render and publish the head camera
   double lidar_noise{0.0};           ///< m, Gaussian; 0 keeps the robot file's value
   unsigned seed{1};
+  std::string snapshot_dir;          ///< write spectator and camera PNGs at start and end here
 
   template <class V> void visit(V& v);
 };
@@ -65,6 +66,7 @@ class SimNode {
   bool wait_for_acks(Nanos stamp);
   void apply_commands();
   void on_ack(const tiago_msgs::msg::ClockAck& ack);
+  void write_snapshots(const std::string& when);
 
   dds::Node& node_;
   SimNodeConfig config_;

@@ -59,6 +59,8 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
                                                          : Eigen::Vector3d::Constant(s.size[0]);
       p.tag = scene_.scene.add(p);
       scene_.colours.push_back(Rgb{0.85, 0.85, 0.85});
+      for (const auto& f : d.frames)
+        if (f.name == d.camera.frame && f.parent == j.child) camera_prim_ = p.tag;
       robot_prims_.emplace_back(p.tag, link);
       robot_shape_offsets_.push_back(shape_offset(s));
     }
@@ -217,7 +219,12 @@ std::vector<float> Simulation::lidar_scan() {
 
 RgbdImage Simulation::camera_image() {
   update_scene();
-  return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame));
+  return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame), camera_prim_);
+}
+
+RgbdImage Simulation::top_down_image() {
+  update_scene();
+  return render_top_down(scene_, world_.min, world_.max, 0.01);
 }
 
 std::vector<ObjectState> Simulation::objects() const {

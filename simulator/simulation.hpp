@@ -69,6 +69,8 @@ class Simulation {
 
   std::vector<float> lidar_scan();
   RgbdImage camera_image();
+  /// The whole room from above, 1 cm a pixel: robot, furniture and jars.
+  RgbdImage top_down_image();
   /// Force each finger's drive exerts (N, positive squeezing): its force
   /// limit while it is stalled against an object, else 0.
   std::pair<double, double> finger_forces() const { return {force_left_, force_right_}; }
@@ -98,6 +100,7 @@ class Simulation {
   std::vector<std::pair<int, int>> robot_prims_;  ///< (primitive, link index)
   std::vector<Eigen::Isometry3d> robot_shape_offsets_;
   int base_prim_{-1};
+  int camera_prim_{-1};  ///< the shape of the link the camera sits in
   std::mt19937 rng_;
   Nanos time_{0};
   unsigned collisions_{0};

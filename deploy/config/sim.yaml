@@ -12,3 +12,4 @@ wait_timeout: 30.0        # s of wall time to wait for them
 camera: true              # render and publish the head camera
 lidar_noise: 0.0          # m, Gaussian; 0 keeps the robot file's value
 seed: 1                   # seeds every random generator of the simulation
+snapshot_dir: ""          # write top-down and head-camera PNGs at start and end here

@@ -99,6 +99,34 @@ TEST(SimProcess, AParticipantThatFallsSilentIsDroppedAndTimeGoesOn) {
   EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
 }
 
+/// Width and height from a PNG's header, or (0, 0) if it is not a PNG.
+std::pair<unsigned, unsigned> png_size(const std::string& path) {
+  const std::string b = test::read_file(path);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0) return {0, 0};
+  auto be32 = [&](std::size_t at) {
+    unsigned v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(b[at + i]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST(SimProcess, SnapshotsShowTheRoomFromAboveAndWhatTheHeadCameraSees) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tiago_snapshots_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  ChildProcess sim({TIAGO_SIM, "--duration", "0.2", "--snapshots", dir.string()},
+                   test::dds_env(test::test_domain(34)), test::temp_log("snapshots"));
+  ASSERT_EQ(sim.wait(30s), std::optional<int>(0)) << test::read_file(test::temp_log("snapshots"));
+  for (const char* when : {"start", "end"}) {
+    // The kitchen's bounds, 5.0 x 6.15 m, at 1 cm a pixel.
+    EXPECT_EQ(png_size((dir / (std::string("top_down_") + when + ".png")).string()),
+              std::make_pair(500u, 615u));
+    EXPECT_EQ(png_size((dir / (std::string("head_camera_") + when + ".png")).string()),
+              std::make_pair(320u, 240u));
+  }
+  std::filesystem::remove_all(dir);
+}
+
 /// The ground truth after a fixed command script (by tick, not by time).
 std::vector<double> scripted_run(int domain, const std::string& name) {
   const auto log = test::temp_log(name);
