@@ -85,8 +85,7 @@ struct ObjectPhysics::Impl {
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::ContactTrackerSubsystem tracker{system};
   SimTK::CompliantContactSubsystem contact{system, tracker};
-  std::vector<SimTK::MobilizedBody::Free> jars;
-  std::vector<double> heights;
+  std::vector<SimTK::MobilizedBody::Free> bodies;  ///< jars, then boxes
   SimTK::State state;
   std::unique_ptr<SimTK::SemiExplicitEuler2Integrator> integrator;
   std::unique_ptr<SimTK::TimeStepper> stepper;
@@ -130,18 +129,40 @@ ObjectPhysics::ObjectPhysics(const World& world, ObjectPhysicsOptions o)
                              SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(rs), material).joinClique(jar_clique));
     }
     SimTK::MobilizedBody::Free mob(ground, SimTK::Transform(), body, SimTK::Transform());
-    s.jars.push_back(mob);
-    s.heights.push_back(H);
+    s.bodies.push_back(mob);
+  }
+  for (const auto& b : world.boxes) {
+    names_.push_back(b.name);
+    // A solid box about the centre of its bottom face; it touches the world
+    // through a sphere in each corner (Simbody has no brick-brick contact).
+    const double m = b.mass;
+    const SimTK::Vec3 h(b.size.x() / 2, b.size.y() / 2, b.size.z() / 2);
+    const SimTK::Vec3 com(0, 0, h[2]);
+    const SimTK::Inertia central(m * (4 * h[1] * h[1] + 4 * h[2] * h[2]) / 12, m * (4 * h[0] * h[0] + 4 * h[2] * h[2]) / 12,
+                                 m * (4 * h[0] * h[0] + 4 * h[1] * h[1]) / 12);
+    SimTK::Body::Rigid body(SimTK::MassProperties(m, com, central.shiftFromMassCenter(-com, m)));
+    const SimTK::ContactCliqueId clique = SimTK::ContactSurface::createNewContactClique();
+    const double rs = o.sphere_radius;
+    for (int c = 0; c < 8; ++c) {
+      const SimTK::Vec3 corner((c & 1 ? 1 : -1) * (h[0] - rs), (c & 2 ? 1 : -1) * (h[1] - rs),
+                               (c & 4) ? 2 * h[2] - rs : rs);
+      body.addContactSurface(corner,
+                             SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(rs), material).joinClique(clique));
+    }
+    s.bodies.push_back(SimTK::MobilizedBody::Free(ground, SimTK::Transform(), body, SimTK::Transform()));
   }
   s.system.realizeTopology();
   s.state = s.system.getDefaultState();
-  for (std::size_t i = 0; i < world.jars.size(); ++i) {
-    const auto& j = world.jars[i];
+  auto initial = [](const Eigen::Vector3d& base, double yaw) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translate(j.base);
-    T.rotate(Eigen::AngleAxisd(j.yaw, Eigen::Vector3d::UnitZ()));
-    s.jars[i].setQToFitTransform(s.state, to_simtk(T));
-  }
+    T.translate(base);
+    T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    return to_simtk(T);
+  };
+  for (std::size_t i = 0; i < world.jars.size(); ++i)
+    s.bodies[i].setQToFitTransform(s.state, initial(world.jars[i].base, world.jars[i].yaw));
+  for (std::size_t i = 0; i < world.boxes.size(); ++i)
+    s.bodies[world.jars.size() + i].setQToFitTransform(s.state, initial(world.boxes[i].base, world.boxes[i].yaw));
   s.integrator = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(s.system);
   s.integrator->setFixedStepSize(o.step);
   s.stepper = std::make_unique<SimTK::TimeStepper>(s.system, *s.integrator);
@@ -160,7 +181,7 @@ void ObjectPhysics::advance(double dt) {
   if (!options_.sleep) return;
   const auto& st = s.integrator->getState();
   bool still = true;
-  for (const auto& j : s.jars) {
+  for (const auto& j : s.bodies) {
     const SimTK::SpatialVec v = j.getBodyVelocity(st);
     still = still && v[0].norm() < options_.sleep_speed && v[1].norm() < options_.sleep_speed;
   }
@@ -177,19 +198,19 @@ double ObjectPhysics::time() const { return time_; }
 
 Eigen::Isometry3d ObjectPhysics::pose(std::size_t i) const {
   const auto& st = impl_->integrator->getState();
-  return from_simtk(impl_->jars.at(i).getBodyTransform(st));
+  return from_simtk(impl_->bodies.at(i).getBodyTransform(st));
 }
 
 double ObjectPhysics::speed(std::size_t i) const {
   const auto& st = impl_->integrator->getState();
-  return impl_->jars.at(i).getBodyOriginVelocity(st).norm();
+  return impl_->bodies.at(i).getBodyOriginVelocity(st).norm();
 }
 
 void ObjectPhysics::place(std::size_t i, const Eigen::Isometry3d& pose, bool wake_up) {
   auto& s = *impl_;
   SimTK::State st = s.integrator->getState();
-  s.jars.at(i).setQToFitTransform(st, to_simtk(pose));
-  s.jars.at(i).setUToFitVelocity(st, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  s.bodies.at(i).setQToFitTransform(st, to_simtk(pose));
+  s.bodies.at(i).setUToFitVelocity(st, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
   s.stepper->initialize(st);
   if (wake_up) wake();
 }

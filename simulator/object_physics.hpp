@@ -1,12 +1,14 @@
 #pragma once
 /// @file
-/// Contact physics of the movable objects (jars) on Simbody 3.7: free
-/// bodies that rest on the counter, slide and tip when pushed and fall when
-/// dropped, against the world's fixed boxes and the floor.
+/// Contact physics of the movable objects (jars and cereal boxes) on
+/// Simbody 3.7: free bodies that rest on the counter, slide and tip when
+/// pushed and fall when dropped, against the world's fixed boxes and the
+/// floor.
 ///
 /// Built on what facts/simbody.md measured: a jar touches the world through
 /// spheres round its base; counter and table tops are Bricks; Simbody has
-/// no sphere-brick contact, so a small tracker here supplies one (a
+/// no sphere-brick contact, so a small tracker here supplies one (a box
+/// touches through a sphere in each corner; a
 /// circular point contact for the stock Hertz model); SemiExplicitEuler2 at
 /// a fixed 1 ms step, which repeats bitwise. The header is Simbody-free:
 /// translation units that include Simbody must be built without NDEBUG.
@@ -48,13 +50,13 @@ class ObjectPhysics {
   void advance(double dt);
   double time() const;
 
-  /// Jar names, in the world file's order.
+  /// Object names: the jars, then the boxes, in the world file's order.
   const std::vector<std::string>& names() const { return names_; }
-  /// Pose of jar i: the centre of its base, in the world.
+  /// Pose of object i: the centre of its base (bottom face), in the world.
   Eigen::Isometry3d pose(std::size_t i) const;
-  /// Speed of jar i's base centre (m/s).
+  /// Speed of object i's base centre (m/s).
   double speed(std::size_t i) const;
-  /// Puts jar i at `pose` (base centre) at rest, and wakes the objects
+  /// Puts object i at `pose` (base centre) at rest, and wakes the objects
   /// unless `wake` is false (a jar held in the gripper is moved each step
   /// without disturbing the others).
   void place(std::size_t i, const Eigen::Isometry3d& pose, bool wake = true);

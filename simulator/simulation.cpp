@@ -197,6 +197,11 @@ void Simulation::update_scene() {
     T.translate(Eigen::Vector3d(0, 0, world_.jars[i].height / 2));
     scene_.scene.set_pose(scene_.first_jar + static_cast<int>(i), T);
   }
+  for (std::size_t i = 0; i < world_.boxes.size(); ++i) {
+    Eigen::Isometry3d T = physics_->pose(world_.jars.size() + i);
+    T.translate(Eigen::Vector3d(0, 0, world_.boxes[i].size.z() / 2));
+    scene_.scene.set_pose(scene_.first_box + static_cast<int>(i), T);
+  }
   Eigen::Isometry3d base_link = base_footprint();
   base_link.translate(Eigen::Vector3d(0, 0, description().base.base_link_height));
   const auto links = kinematics_.link_poses(servos_.positions());
@@ -229,14 +234,7 @@ RgbdImage Simulation::top_down_image() {
 
 std::vector<ObjectState> Simulation::objects() const {
   std::vector<ObjectState> out;
-  auto pose = [](const Eigen::Vector3d& p, double yaw) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translate(p);
-    T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-    return T;
-  };
-  for (std::size_t i = 0; i < world_.jars.size(); ++i) out.push_back({world_.jars[i].name, physics_->pose(i)});
-  for (const auto& b : world_.boxes) out.push_back({b.name, pose(b.base, b.yaw)});
+  for (std::size_t i = 0; i < physics_->names().size(); ++i) out.push_back({physics_->names()[i], physics_->pose(i)});
   return out;
 }
 

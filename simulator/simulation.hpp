@@ -7,10 +7,12 @@
 /// What is simulated today: the base (wheel-speed commands, acceleration
 /// limit, exact arc integration) stopped by collisions with fixed geometry,
 /// position servos with speed limits on all joints, the jars as Simbody
-/// bodies in contact with the world (ObjectPhysics), the lidar and the
+/// and cereal boxes as bodies in contact with the world (ObjectPhysics), the lidar and the
 /// RGB-D camera by ray casting against the world, the jars and the robot's
-/// own links. Not yet: contact between the robot and the objects (the
-/// force-feedback grasp); cereal boxes stand where the world puts them.
+/// own links, and the grasp: fingers that stall on a jar press with their
+/// force limit, and the jar is attached while both press above the
+/// threshold. Not yet: other contact between the robot and the objects (an
+/// arm cannot push a jar or a box).
 
 #include "common/clock.hpp"
 #include "common/robot/kinematics.hpp"

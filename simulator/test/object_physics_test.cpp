@@ -18,15 +18,15 @@ TEST(ObjectPhysics, JarsLeftOnTheCounterStayPut) {
   ObjectPhysicsOptions awake;
   awake.sleep = false;  // the contact itself must hold them, not sleeping
   ObjectPhysics physics(w, awake);
-  ASSERT_EQ(physics.names().size(), 3u);
+  ASSERT_EQ(physics.names().size(), 6u) << "three jars and three cereal boxes";
   physics.advance(1.0);  // settle into the contact
   std::vector<Eigen::Vector3d> settled;
-  for (std::size_t i = 0; i < 3; ++i) settled.push_back(physics.pose(i).translation());
+  for (std::size_t i = 0; i < 6; ++i) settled.push_back(physics.pose(i).translation());
   physics.advance(60.0);
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 6; ++i) {
     const Eigen::Vector3d p = physics.pose(i).translation();
     EXPECT_LT((p - settled[i]).norm(), 0.001) << physics.names()[i] << " crept";
-    EXPECT_NEAR(p.z(), w.jars[i].base.z(), 0.003) << "rests on the worktop at z = 0.89";
+    EXPECT_NEAR(p.z(), 0.889, 0.003) << physics.names()[i] << " rests on the worktop at z = 0.89";
     EXPECT_LT(tilt_deg(physics.pose(i)), 0.5);
   }
 }
@@ -70,6 +70,17 @@ TEST(ObjectPhysics, RestingObjectsSleepAndPlacingWakesThem) {
   EXPECT_NEAR(physics.pose(2).translation().z(), 0.74, 0.003) << "fell onto the table while awake";
   EXPECT_GT((physics.pose(2).translation() - before.translation()).norm(), 1.0);
   EXPECT_NEAR(physics.time(), 3.0, 1e-9) << "time goes on while asleep";
+}
+
+TEST(ObjectPhysics, ABoxStandingHalfOverTheEdgeTipsOff) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  // Cereal box 1 with more than half its depth beyond the front edge.
+  Eigen::Isometry3d edge = Eigen::Isometry3d::Identity();
+  edge.translate(Eigen::Vector3d(1.44 - 0.005, 0.2, 0.889 + 0.001));
+  physics.place(3, edge);
+  physics.advance(3.0);
+  EXPECT_LT(physics.pose(3).translation().z(), 0.3) << "it fell off the counter";
 }
 
 TEST(ObjectPhysics, RunsRepeatBitwise) {
