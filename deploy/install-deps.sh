@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config git
   # Middleware: Fast DDS 2.9, its CDR library, the IDL generator and CLI.
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # fastddsgen is a Java program: it needs a JRE at build time.
+  default-jre-headless
   # Physics and maths.
   libsimbody-dev libeigen3-dev
   # Perception.
@@ -17,10 +19,9 @@ packages=(
   libompl-dev libboost-filesystem-dev libboost-serialization-dev
   libboost-system-dev libode-dev
   # Tests and benchmarks.
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev
   # Small helpers.
-  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libtinyxml2-dev
-  nlohmann-json3-dev
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev
 )
 
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then

@@ -853,28 +853,30 @@ std::optional<RateStats> rate_stats(const std::vector<double>& arrivals, std::op
 
 // ---- discovery ------------------------------------------------------------
 
+namespace {
+
+/// What discovery tells of an endpoint; writers and readers alike.
+template <class ProxyData> Endpoint endpoint_of(const ProxyData& data, bool writer) {
+  Endpoint e;
+  e.topic = data.topicName().to_string();
+  e.type = data.typeName().to_string();
+  e.writer = writer;
+  e.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
+  e.participant = data.guid().guidPrefix;
+  return e;
+}
+
+}  // namespace
+
 void Discovery::on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) {
   if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) return update(info.info.guid(), std::nullopt);
-  Endpoint e;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.writer = true;
-  e.reliable = info.info.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
-  e.transient_local = info.info.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
-  e.participant = info.info.guid().guidPrefix;
-  update(info.info.guid(), std::move(e));
+  update(info.info.guid(), endpoint_of(info.info, true));
 }
 
 void Discovery::on_subscriber_discovery(fdds::DomainParticipant*, ReaderDiscoveryInfo&& info) {
   if (info.status == ReaderDiscoveryInfo::REMOVED_READER) return update(info.info.guid(), std::nullopt);
-  Endpoint e;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.writer = false;
-  e.reliable = info.info.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
-  e.transient_local = info.info.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
-  e.participant = info.info.guid().guidPrefix;
-  update(info.info.guid(), std::move(e));
+  update(info.info.guid(), endpoint_of(info.info, false));
 }
 
 void Discovery::update(const GUID_t& guid, std::optional<Endpoint> endpoint) {
