@@ -9,7 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(TIAGO_WERROR "Treat warnings as errors" OFF)
+# Warnings are errors in CI (CI=true), so that the build stays clean.
+if("$ENV{CI}" STREQUAL "true")
+  set(tiago_werror_default ON)
+else()
+  set(tiago_werror_default OFF)
+endif()
+option(TIAGO_WERROR "Treat warnings as errors" ${tiago_werror_default})
 option(TIAGO_BUILD_TESTS "Build the tests and benchmarks" ON)
 
 find_package(fastcdr REQUIRED)

@@ -89,10 +89,11 @@ TEST(SimProcess, AParticipantThatFallsSilentIsDroppedAndTimeGoesOn) {
     ASSERT_TRUE(client.run(0.5, [](double) {}));
     // Now it says nothing more: the simulator waits for it, then drops it.
   }
-  const auto stalled = from_msg(clock->get()->clock());
-  EXPECT_EQ(stalled, 500ms) << "lockstep waits for every participant";
-  ASSERT_TRUE(eventually([&] { return from_msg(clock->get()->clock()) > 1s; }, 10s))
-      << "time stopped for good: " << test::read_file(log);
+  auto now = [&] { return clock->get() ? from_msg(clock->get()->clock()) : Nanos{-1}; };
+  ASSERT_TRUE(eventually([&] { return now() >= 500ms; }, 5s));
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(now(), 500ms) << "lockstep waits for every participant";
+  ASSERT_TRUE(eventually([&] { return now() > 1s; }, 10s)) << "time stopped for good: " << test::read_file(log);
   EXPECT_NE(test::read_file(log).find("'quitter' sent no acknowledgement for 2 s: dropped from lockstep"),
             std::string::npos);
   sim.signal(SIGTERM);
