@@ -66,7 +66,7 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
     }
   }
   update_scene();
-  gripper_force_limit_ = d.joint(d.gripper.finger_joints.empty() ? d.joints.back().name : d.gripper.finger_joints[0]).effort;
+  if (!d.gripper.finger_joints.empty()) gripper_force_limit_ = d.joint(d.gripper.finger_joints[0]).effort;
 }
 
 std::optional<std::string> Simulation::command_gripper(double position, double max_force) {
