@@ -11,6 +11,13 @@
 /// its first acknowledgement and leaves with `leaving = true`, or is dropped
 /// with a warning when it stays silent for `ack_timeout` of wall time.
 /// Realtime: the same loop paced by the wall clock times a real-time factor.
+///
+/// Repeatability in lockstep rests on a participant publishing its commands
+/// for a tick before its acknowledgement of that tick: the simulator applies
+/// what has arrived once all acknowledgements are in. Samples of one
+/// participant's writers over shared memory arrive in the order written
+/// (the lockstep test checks that two runs are bit-identical); a command
+/// that arrives late is applied at the next tick.
 
 #include "common/clock.hpp"
 #include "common/dds/types.hpp"
