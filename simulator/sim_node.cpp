@@ -320,6 +320,8 @@ void SimNode::run() {
     if (config_.duration > 0 && sim_.time() >= config_.duration - 1e-9) break;
   }
   publish_tick(false, false);
+  // The last time must reach every reader before the participant goes.
+  clock_pub_->wait_for_acknowledgments(std::chrono::seconds(1));
   write_snapshots("end");
 }
 
