@@ -9,6 +9,13 @@ namespace {
 
 World kitchen() { return load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"); }
 
+/// A pose at (x, y, z), upright.
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(Eigen::Vector3d(x, y, z));
+  return T;
+}
+
 double tilt_deg(const Eigen::Isometry3d& T) {
   return std::acos(std::clamp(T.linear().col(2).z(), -1.0, 1.0)) * 180 / M_PI;
 }
@@ -34,8 +41,7 @@ TEST(ObjectPhysics, JarsLeftOnTheCounterStayPut) {
 TEST(ObjectPhysics, DroppedJarFallsOntoTheTableAndStandsUpright) {
   const World w = kitchen();
   ObjectPhysics physics(w);
-  Eigen::Isometry3d above = Eigen::Isometry3d::Identity();
-  above.translate(Eigen::Vector3d(-0.65, -1.43, 0.74 + 0.02));
+  Eigen::Isometry3d above = at(-0.65, -1.43, 0.74 + 0.02);
   physics.place(0, above);
   physics.advance(2.0);
   const Eigen::Isometry3d T = physics.pose(0);
@@ -49,8 +55,7 @@ TEST(ObjectPhysics, JarPushedOffTheCounterEdgeFallsToTheFloor) {
   const World w = kitchen();
   ObjectPhysics physics(w);
   // Half over the counter's front edge (x = 1.44): it tips and falls.
-  Eigen::Isometry3d edge = Eigen::Isometry3d::Identity();
-  edge.translate(Eigen::Vector3d(1.44 - 0.02, 0.2, 0.89 + 0.001));
+  Eigen::Isometry3d edge = at(1.44 - 0.02, 0.2, 0.89 + 0.001);
   physics.place(0, edge);
   physics.advance(3.0);
   EXPECT_LT(physics.pose(0).translation().z(), 0.2) << "it fell";
@@ -62,8 +67,7 @@ TEST(ObjectPhysics, RestingObjectsSleepAndPlacingWakesThem) {
   physics.advance(2.0);
   EXPECT_TRUE(physics.asleep()) << "three jars at rest on the counter";
   const Eigen::Isometry3d before = physics.pose(2);
-  Eigen::Isometry3d drop = Eigen::Isometry3d::Identity();
-  drop.translate(Eigen::Vector3d(-0.9, -2.0, 0.80));
+  Eigen::Isometry3d drop = at(-0.9, -2.0, 0.80);
   physics.place(2, drop);
   EXPECT_FALSE(physics.asleep());
   physics.advance(1.0);
@@ -76,8 +80,7 @@ TEST(ObjectPhysics, ABoxStandingHalfOverTheEdgeTipsOff) {
   const World w = kitchen();
   ObjectPhysics physics(w);
   // Cereal box 1 with more than half its depth beyond the front edge.
-  Eigen::Isometry3d edge = Eigen::Isometry3d::Identity();
-  edge.translate(Eigen::Vector3d(1.44 - 0.005, 0.2, 0.889 + 0.001));
+  Eigen::Isometry3d edge = at(1.44 - 0.005, 0.2, 0.889 + 0.001);
   physics.place(3, edge);
   physics.advance(3.0);
   EXPECT_LT(physics.pose(3).translation().z(), 0.3) << "it fell off the counter";
@@ -86,8 +89,7 @@ TEST(ObjectPhysics, ABoxStandingHalfOverTheEdgeTipsOff) {
 TEST(ObjectPhysics, RunsRepeatBitwise) {
   const World w = kitchen();
   ObjectPhysics a(w), b(w);
-  Eigen::Isometry3d drop = Eigen::Isometry3d::Identity();
-  drop.translate(Eigen::Vector3d(-0.5, -1.2, 0.9));
+  Eigen::Isometry3d drop = at(-0.5, -1.2, 0.9);
   drop.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
   a.place(1, drop);
   b.place(1, drop);
