@@ -81,20 +81,24 @@ TEST(SimProcess, BadCommandIsRejectedWithAReasonAndTheSimulatorKeepsRunning) {
 TEST(SimProcess, AParticipantThatFallsSilentIsDroppedAndTimeGoesOn) {
   const int domain = test::test_domain(33);
   const auto log = test::temp_log("silent");
-  ChildProcess sim = start_sim(domain, log, 60);
+  // A generous timeout, so that a test thread slowed by a loaded machine
+  // still looks while the simulator waits.
+  const auto config = test::temp_log("silent_config");
+  std::ofstream(config) << "ack_timeout: 4.0\n";
+  ChildProcess sim({TIAGO_SIM, "--config", config, "--wait-for", "1", "--no-camera", "--duration", "60"},
+                   test::dds_env(domain), log);
   Node watcher("watcher", NodeOptions{"shm", domain});
   auto clock = watcher.latest<rosgraph_msgs::msg::Clock>("clock", Qos::reliable());
-  {
-    LockstepClient client(domain, "quitter");
-    ASSERT_TRUE(client.run(0.5, [](double) {}));
-    // Now it says nothing more: the simulator waits for it, then drops it.
-  }
+  // The quitter stays alive but says nothing more after 0.5 s: the
+  // simulator waits for it, then drops it.
+  LockstepClient quitter(domain, "quitter");
+  ASSERT_TRUE(quitter.run(0.5, [](double) {}));
   auto now = [&] { return clock->get() ? from_msg(clock->get()->clock()) : Nanos{-1}; };
   ASSERT_TRUE(eventually([&] { return now() >= 500ms; }, 5s));
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(now(), 500ms) << "lockstep waits for every participant";
-  ASSERT_TRUE(eventually([&] { return now() > 1s; }, 10s)) << "time stopped for good: " << test::read_file(log);
-  EXPECT_NE(test::read_file(log).find("'quitter' sent no acknowledgement for 2 s: dropped from lockstep"),
+  ASSERT_TRUE(eventually([&] { return now() > 1s; }, 15s)) << "time stopped for good: " << test::read_file(log);
+  EXPECT_NE(test::read_file(log).find("'quitter' sent no acknowledgement for 4 s: dropped from lockstep"),
             std::string::npos);
   sim.signal(SIGTERM);
   EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
