@@ -17,6 +17,7 @@ target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGE
   TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_integration_tests tiago_dds_peer)
 
+add_subdirectory(eval)
 add_subdirectory(bench)
 
 # tiago_topic (common/topic) against real processes.

@@ -1,0 +1,124 @@
+#include "services/mapping/occupancy_mapper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace tiago::mapping {
+
+namespace {
+
+float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+}  // namespace
+
+OccupancyMapper::OccupancyMapper(const MapperConfig& config)
+    : config_(config), info_(grid::covering(config.min, config.max, config.resolution)) {
+  if (!(config.occupied_above > 0.5 && config.occupied_above < 1) ||
+      !(config.free_below > 0 && config.free_below < 0.5))
+    throw std::invalid_argument("mapper: thresholds must satisfy 0 < free_below < 0.5 < occupied_above < 1");
+  log_odds_.assign(info_.size(), 0.0f);
+  seen_.assign(info_.size(), 0);
+}
+
+void OccupancyMapper::update(int index, float delta) {
+  auto& l = log_odds_[static_cast<std::size_t>(index)];
+  l = std::clamp(l + delta, static_cast<float>(config_.log_odds_min), static_cast<float>(config_.log_odds_max));
+  seen_[static_cast<std::size_t>(index)] = 1;
+  ++cells_updated_;
+}
+
+void OccupancyMapper::grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  const grid::Cell c0 = info_.cell_of(lo), c1 = info_.cell_of(hi);
+  if (info_.contains(c0) && info_.contains(c1)) return;
+  // Grow by whole cells (the old cells keep their place) and by a metre
+  // more than needed, so that a robot at the edge does not regrow each scan.
+  const int pad = static_cast<int>(std::ceil(1.0 / info_.resolution));
+  const int left = c0.x < 0 ? pad - c0.x : 0;
+  const int bottom = c0.y < 0 ? pad - c0.y : 0;
+  const int right = c1.x >= info_.width ? c1.x - info_.width + 1 + pad : 0;
+  const int top = c1.y >= info_.height ? c1.y - info_.height + 1 + pad : 0;
+  grid::GridInfo grown = info_;
+  grown.width += left + right;
+  grown.height += bottom + top;
+  grown.origin -= info_.resolution * Eigen::Vector2d(left, bottom);
+  std::vector<float> l(grown.size(), 0.0f);
+  std::vector<std::uint8_t> s(grown.size(), 0);
+  for (int y = 0; y < info_.height; ++y) {
+    const auto from = static_cast<std::size_t>(y * info_.width);
+    const auto to = static_cast<std::size_t>((y + bottom) * grown.width + left);
+    std::copy_n(log_odds_.begin() + static_cast<long>(from), info_.width, l.begin() + static_cast<long>(to));
+    std::copy_n(seen_.begin() + static_cast<long>(from), info_.width, s.begin() + static_cast<long>(to));
+  }
+  info_ = grown;
+  log_odds_.swap(l);
+  seen_.swap(s);
+}
+
+void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
+  const Eigen::Vector2d origin(lidar.x, lidar.y);
+  const float hit = static_cast<float>(config_.log_odds_hit);
+  const float miss = static_cast<float>(config_.log_odds_miss);
+  const double res = info_.resolution;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (std::isnan(r) || r < scan.range_min) continue;
+    const bool returned = std::isfinite(r) && r < scan.range_max;
+    const double reach = returned ? r : scan.range_max;
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const Eigen::Vector2d dir_lidar(std::cos(a), std::sin(a));
+    if (returned && config_.body_radius > 0 && (r * dir_lidar - config_.body_centre).norm() < config_.body_radius)
+      continue;
+    const double wa = lidar.yaw + a;
+    const Eigen::Vector2d end = origin + reach * Eigen::Vector2d(std::cos(wa), std::sin(wa));
+    if (config_.grow) grow_to_contain(origin, end);
+
+    // Walk the cells the beam crosses (Amanatides and Woo, "A fast voxel
+    // traversal algorithm for ray tracing", 1987): every cell the segment
+    // touches, so that no free cell is skipped at a corner.
+    grid::Cell c = info_.cell_of(origin);
+    const grid::Cell last = info_.cell_of(end);
+    const Eigen::Vector2d d = end - origin;
+    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+    const Eigen::Vector2d corner = info_.origin + res * Eigen::Vector2d(c.x + (sx > 0), c.y + (sy > 0));
+    double tx = d.x() != 0 ? (corner.x() - origin.x()) / d.x() : INFINITY;
+    double ty = d.y() != 0 ? (corner.y() - origin.y()) / d.y() : INFINITY;
+    const double dtx = d.x() != 0 ? res / std::abs(d.x()) : INFINITY;
+    const double dty = d.y() != 0 ? res / std::abs(d.y()) : INFINITY;
+    // At most one step per cell boundary crossed: guards against rounding.
+    int steps = std::abs(last.x - c.x) + std::abs(last.y - c.y);
+    while (!(c == last) && steps-- > 0) {
+      if (info_.contains(c)) update(info_.index(c), miss);
+      if (tx < ty) {
+        c.x += sx;
+        tx += dtx;
+      } else {
+        c.y += sy;
+        ty += dty;
+      }
+    }
+    if (info_.contains(last)) update(info_.index(last), returned ? hit : miss);
+  }
+  ++scans_;
+}
+
+grid::OccupancyGrid OccupancyMapper::occupancy() const {
+  grid::OccupancyGrid out(info_, grid::kUnknown);
+  const float occ = logit(config_.occupied_above), fr = logit(config_.free_below);
+  for (std::size_t i = 0; i < log_odds_.size(); ++i) {
+    if (!seen_[i]) continue;
+    const float l = log_odds_[i];
+    if (l >= occ) {
+      out.data[i] = grid::kOccupied;
+    } else if (l <= fr) {
+      out.data[i] = grid::kFree;
+    } else {
+      const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l)));
+      out.data[i] = static_cast<std::int8_t>(std::clamp(std::lround(100 * p), 1L, 99L));
+    }
+  }
+  return out;
+}
+
+}  // namespace tiago::mapping

@@ -1,0 +1,59 @@
+#include "services/mapping/cspace.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::mapping {
+namespace {
+
+grid::OccupancyGrid free_room(double size = 3.0, double res = 0.025) {
+  return grid::OccupancyGrid(grid::covering({0, 0}, {size, size}, res), grid::kFree);
+}
+
+TEST(Cspace, CellsWithinTheRobotRadiusPlusMarginOfAnObstacleAreForbidden) {
+  auto map = free_room();
+  const grid::Cell post = map.info.cell_of({1.5, 1.5});
+  map[post] = grid::kOccupied;
+  InflationConfig c;  // 0.265 + 0.05 m
+  const auto cs = inflate(map, c);
+  auto at = [&](double dx) { return cs[map.info.cell_of({1.5 + 0.0125 + dx, 1.5 + 0.0125})]; };
+  EXPECT_EQ(at(0), 100);
+  EXPECT_EQ(at(0.30), 100) << "0.3 m from the post's centre, 0.2875 m from its face";
+  EXPECT_LT(at(0.35), 100);
+  EXPECT_GT(at(0.35), 0);
+  EXPECT_EQ(at(0.7), 0) << "beyond the cost radius";
+}
+
+TEST(Cspace, CostFallsOffWithDistanceFromTheObstacle) {
+  auto map = free_room();
+  for (int y = 0; y < map.info.height; ++y) map[{0, y}] = grid::kOccupied;  // a wall along x = 0
+  const auto cs = inflate(map, InflationConfig{});
+  std::int8_t previous = 100;
+  for (int x = 1; x < 40; ++x) {
+    const auto v = cs[{x, 60}];
+    EXPECT_LE(v, previous) << "x cell " << x;
+    previous = v;
+  }
+  EXPECT_EQ(previous, 0);
+}
+
+TEST(Cspace, UnknownCellsBlockUnlessConfiguredOtherwise) {
+  auto map = free_room();
+  for (int x = 0; x < map.info.width; ++x) map[{x, 0}] = grid::kUnknown;
+  InflationConfig c;
+  EXPECT_EQ(inflate(map, c)[grid::Cell({50, 5})], 100);
+  c.unknown_is_obstacle = false;
+  const auto cs = inflate(map, c);
+  EXPECT_EQ(cs[grid::Cell({50, 0})], grid::kUnknown);
+  EXPECT_EQ(cs[grid::Cell({50, 5})], 0);
+}
+
+TEST(Cspace, ObstacleDistanceIsEuclidean) {
+  auto map = free_room(1.0, 0.1);
+  map[{0, 0}] = grid::kOccupied;
+  const auto d = obstacle_distance(map, InflationConfig{});
+  EXPECT_NEAR((d[{3, 4}]), 0.5, 1e-4);
+  EXPECT_FLOAT_EQ((d[{0, 0}]), 0.0f);
+}
+
+}  // namespace
+}  // namespace tiago::mapping

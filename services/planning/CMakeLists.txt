@@ -1,0 +1,21 @@
+# tiago::planning — A*, path shortening and the OMPL planners on the
+# configuration space. No DDS.
+find_package(ompl REQUIRED)
+add_library(tiago_planning_lib STATIC
+  astar.cpp
+  ompl_planner.cpp
+  path_shortening.cpp
+  planner.cpp
+  traversability.cpp)
+add_library(tiago::planning ALIAS tiago_planning_lib)
+target_link_libraries(tiago_planning_lib PUBLIC tiago::common Eigen3::Eigen PRIVATE ${OMPL_LIBRARIES})
+target_include_directories(tiago_planning_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+tiago_warnings(tiago_planning_lib)
+
+if(TIAGO_BUILD_TESTS)
+  tiago_add_gtest(planning_unit_tests
+    SOURCES test/astar_test.cpp test/path_shortening_test.cpp test/planner_test.cpp
+    LIBS tiago::planning tiago::eval tiago::mapping
+    LABELS "unit;planning" TIMEOUT 120)
+  target_compile_definitions(planning_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,16 @@
+# tiago::eval — evaluation against the world file (ground truth). Never
+# linked into a robot service.
+add_library(tiago_eval STATIC world_raster.cpp)
+add_library(tiago::eval ALIAS tiago_eval)
+target_link_libraries(tiago_eval PUBLIC tiago::sim_world)
+tiago_warnings(tiago_eval)
+
+add_executable(tiago_map_iou map_iou_main.cpp)
+target_link_libraries(tiago_map_iou PRIVATE tiago::eval tiago::mapping)
+tiago_warnings(tiago_map_iou)
+
+tiago_add_gtest(eval_unit_tests
+  SOURCES world_raster_test.cpp
+  LIBS tiago::eval
+  LABELS "unit;mapping" TIMEOUT 30)
+target_compile_definitions(eval_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
