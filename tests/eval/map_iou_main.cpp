@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-iou", min_iou, "fail (exit 1) under this IoU")->check(CLI::Range(0.0, 1.0));
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_map_iou", [&] {
-    const auto world = tiago::sim::load_world(world_file.empty() ? tiago::sim::default_world_file() : world_file);
+    const auto world = tiago::sim::load_world(world_file.empty() ? tiago::sim::default_world_file() : std::filesystem::path(world_file));
     const auto map = tiago::mapping::load_map(map_file);
     const auto raster = tiago::eval::rasterise(world, map.info, height);
     const Eigen::Vector2d start(world.robot_start.x, world.robot_start.y);
