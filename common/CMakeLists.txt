@@ -15,11 +15,13 @@ tiago_warnings(tiago_common)
 # tiago::dds — the typed DDS layer over Fast DDS.
 add_library(tiago_dds STATIC
   dds/action.cpp
+  dds/conversions.cpp
+  dds/lockstep.cpp
   dds/node.cpp
   dds/qos.cpp
   dds/sim_clock.cpp)
 add_library(tiago::dds ALIAS tiago_dds)
-target_link_libraries(tiago_dds PUBLIC tiago::common tiago::msgs fastrtps fastcdr)
+target_link_libraries(tiago_dds PUBLIC tiago::common tiago::msgs fastrtps fastcdr Eigen3::Eigen)
 target_compile_definitions(tiago_dds PRIVATE
   TIAGO_DDS_PROFILES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/deploy/dds")
 tiago_warnings(tiago_dds)

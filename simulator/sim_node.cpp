@@ -1,6 +1,7 @@
 #include "simulator/sim_node.hpp"
 
 #include "common/config.hpp"
+#include "common/dds/conversions.hpp"
 #include "common/dds/sim_clock.hpp"
 #include "common/logging.hpp"
 #include "common/shutdown.hpp"
@@ -15,15 +16,9 @@ namespace tiago::sim {
 namespace {
 
 using Steady = std::chrono::steady_clock;
+using dds::header;
 
 double seconds_since(Steady::time_point t0) { return std::chrono::duration<double>(Steady::now() - t0).count(); }
-
-std_msgs::msg::Header header(Nanos t, const std::string& frame) {
-  std_msgs::msg::Header h;
-  h.stamp(dds::to_msg(t));
-  h.frame_id(frame);
-  return h;
-}
 
 geometry_msgs::msg::Pose to_pose(const Eigen::Isometry3d& T) {
   geometry_msgs::msg::Pose p;

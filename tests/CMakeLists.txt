@@ -36,3 +36,12 @@ tiago_add_gtest(sim_integration_tests
   LABELS "integration;simulator" TIMEOUT 120)
 target_compile_definitions(sim_integration_tests PRIVATE TIAGO_SIM="$<TARGET_FILE:tiago_sim>")
 add_dependencies(sim_integration_tests tiago_sim)
+
+# tiago_planning as a process, on a configuration space the test publishes.
+tiago_add_gtest(planning_integration_tests
+  SOURCES integration/planning_process_test.cpp
+  LIBS tiago::dds tiago::test_support tiago::eval tiago::mapping
+  LABELS "integration;planning" TIMEOUT 120)
+target_compile_definitions(planning_integration_tests PRIVATE TIAGO_PLANNING="$<TARGET_FILE:tiago_planning>"
+  TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(planning_integration_tests tiago_planning)

@@ -103,6 +103,19 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
   ++scans_;
 }
 
+void OccupancyMapper::seed(const grid::OccupancyGrid& map) {
+  info_ = map.info;
+  log_odds_.assign(info_.size(), 0.0f);
+  seen_.assign(info_.size(), 0);
+  for (std::size_t i = 0; i < map.data.size() && i < log_odds_.size(); ++i) {
+    const int v = map.data[i];
+    if (v < 0) continue;
+    const double p = std::clamp(v / 100.0, 0.01, 0.99);
+    log_odds_[i] = std::clamp(logit(p), static_cast<float>(config_.log_odds_min), static_cast<float>(config_.log_odds_max));
+    seen_[i] = 1;
+  }
+}
+
 grid::OccupancyGrid OccupancyMapper::occupancy() const {
   grid::OccupancyGrid out(info_, grid::kUnknown);
   const float occ = logit(config_.occupied_above), fr = logit(config_.free_below);

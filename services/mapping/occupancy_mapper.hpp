@@ -56,6 +56,10 @@ class OccupancyMapper {
   /// nothing.
   void integrate(const Pose2& lidar, const Scan& scan);
 
+  /// Starts over from a saved map: its shape, and each known cell's
+  /// probability as log-odds (clamped); unknown cells stay unobserved.
+  void seed(const grid::OccupancyGrid& map);
+
   /// The map as nav_msgs/OccupancyGrid values: -1 where no beam has been,
   /// 0 free, 100 occupied, and in between the probability in percent.
   grid::OccupancyGrid occupancy() const;

@@ -19,3 +19,13 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;planning" TIMEOUT 120)
   target_compile_definitions(planning_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# tiago::planning_node — the DDS adapter, and the tiago_planning executable.
+add_library(tiago_planning_node STATIC planning_node.cpp)
+add_library(tiago::planning_node ALIAS tiago_planning_node)
+target_link_libraries(tiago_planning_node PUBLIC tiago::planning tiago::dds)
+tiago_warnings(tiago_planning_node)
+
+add_executable(tiago_planning main.cpp)
+target_link_libraries(tiago_planning PRIVATE tiago::planning_node)
+tiago_warnings(tiago_planning)

@@ -1,0 +1,79 @@
+#include "common/dds/lockstep.hpp"
+
+#include "common/dds/sim_clock.hpp"
+
+namespace tiago::dds {
+
+LockstepParticipant::LockstepParticipant(Node& node, std::string name, std::function<void(Nanos)> on_tick,
+                                         bool enabled)
+    : name_(std::move(name)), on_tick_(std::move(on_tick)), enabled_(enabled) {
+  ack_pub_ = node.publisher<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50));
+  clock_sub_ = node.subscribe<rosgraph_msgs::msg::Clock>(
+      "clock", Qos::reliable(), [this](const rosgraph_msgs::msg::Clock& c) { on_clock(c); });
+  if (enabled_) keep_alive_ = std::thread([this] { keep_alive(); });
+}
+
+LockstepParticipant::~LockstepParticipant() {
+  clock_sub_.reset();  // no more ticks
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    if (enabled_) ack_locked(latest_, true);
+  }
+  cv_.notify_all();
+  if (keep_alive_.joinable()) keep_alive_.join();
+}
+
+void LockstepParticipant::on_clock(const rosgraph_msgs::msg::Clock& c) {
+  const Nanos t = from_msg(c.clock());
+  {
+    std::lock_guard lock(mutex_);
+    // The simulator repeats time 0 while it waits for its participants.
+    if (t == latest_ && t == acked_) {
+      ack_locked(t);
+      return;
+    }
+    latest_ = t;
+  }
+  if (on_tick_) on_tick_(t);
+  std::lock_guard lock(mutex_);
+  if (enabled_ && holds_ == 0) ack_locked(t);
+}
+
+void LockstepParticipant::hold() {
+  std::lock_guard lock(mutex_);
+  ++holds_;
+}
+
+void LockstepParticipant::release() {
+  std::lock_guard lock(mutex_);
+  if (holds_ > 0 && --holds_ == 0 && enabled_ && latest_ > acked_) ack_locked(latest_);
+}
+
+Nanos LockstepParticipant::now() const {
+  std::lock_guard lock(mutex_);
+  return latest_ < Nanos{0} ? Nanos{0} : latest_;
+}
+
+void LockstepParticipant::ack_locked(Nanos t, bool leaving) {
+  if (t < Nanos{0} && !leaving) return;
+  tiago_msgs::msg::ClockAck a;
+  a.participant(name_);
+  a.stamp(to_msg(std::max(t, Nanos{0})));
+  a.leaving(leaving);
+  // The simulator's acknowledgement callback takes no lock of ours, so
+  // publishing under the mutex cannot deadlock even in one process.
+  ack_pub_->publish(a);
+  if (!leaving) acked_ = std::max(acked_, t);
+}
+
+void LockstepParticipant::keep_alive() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    cv_.wait_for(lock, std::chrono::milliseconds(500));
+    // Busy, not gone: repeat the last acknowledgement, which moves no time.
+    if (!stopping_ && holds_ > 0 && acked_ >= Nanos{0}) ack_locked(acked_);
+  }
+}
+
+}  // namespace tiago::dds

@@ -1,0 +1,178 @@
+#include "services/mapping/mapping_node.hpp"
+
+#include "common/config.hpp"
+#include "common/dds/conversions.hpp"
+#include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+#include "common/robot/kinematics.hpp"
+#include "common/robot/robot_description.hpp"
+#include "services/mapping/map_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+namespace tiago::mapping {
+
+template <class V> void MappingConfig::visit(V& v) {
+  v("resolution", resolution, config::Range{0.005, 1.0});
+  v("min", min, config::Numbers{2});
+  v("max", max, config::Numbers{2});
+  v("grow", grow);
+  v("publish_period", publish_period, config::GreaterThan{0});
+  v("margin", margin, config::Range{0, 1});
+  v("cost_radius", cost_radius, config::Range{0, 5});
+  v("cost_scaling", cost_scaling, config::AtLeast{0});
+  v("unknown_is_obstacle", unknown_is_obstacle);
+  v("robot", robot);
+  v("load", load);
+  v("save", save);
+  v("save_period", save_period, config::AtLeast{0});
+  v("lockstep", lockstep);
+}
+
+MappingConfig load_mapping_config(const std::string& path) { return config::load<MappingConfig>(path); }
+
+namespace {
+
+MapperConfig mapper_config(const MappingConfig& c, const robot::RobotDescription& robot, const Pose2& lidar) {
+  MapperConfig m;
+  m.resolution = c.resolution;
+  m.min = {c.min[0], c.min[1]};
+  m.max = {c.max[0], c.max[1]};
+  m.grow = c.grow;
+  // The footprint seen from the lidar: readings that end in it are the
+  // robot itself (an arm hanging low, say).
+  m.body_centre = {-lidar.x, -lidar.y};
+  m.body_radius = robot.base.footprint_radius + 0.02;
+  return m;
+}
+
+Pose2 lidar_mount(const robot::RobotDescription& robot) {
+  const robot::Kinematics k(robot);
+  const Eigen::Isometry3d t = k.pose(robot.lidar.frame, k.neutral());
+  const Eigen::Vector3d x = t.linear().col(0);
+  return {t.translation().x(), t.translation().y(), std::atan2(x.y(), x.x())};
+}
+
+std::filesystem::path cspace_path(const std::string& yaml) {
+  std::filesystem::path p(yaml);
+  return p.parent_path() / (p.stem().string() + "_cspace.yaml");
+}
+
+}  // namespace
+
+MappingNode::MappingNode(dds::Node& node, const MappingConfig& config)
+    : MappingNode(node, config,
+                  robot::load_robot(config.robot.empty() ? robot::default_robot_file()
+                                                         : std::filesystem::path(config.robot))) {}
+
+MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const robot::RobotDescription& robot)
+    : config_(config), lidar_in_base_(lidar_mount(robot)), mapper_(mapper_config(config, robot, lidar_in_base_)) {
+  inflation_.robot_radius = robot.base.footprint_radius;
+  inflation_.margin = config.margin;
+  inflation_.cost_radius = config.cost_radius;
+  inflation_.cost_scaling = config.cost_scaling;
+  inflation_.unknown_is_obstacle = config.unknown_is_obstacle;
+  if (!config.load.empty()) {
+    mapper_.seed(load_map(config.load));
+    log::info("mapping: starting from {} ({} x {} cells)", config.load, mapper_.info().width, mapper_.info().height);
+  }
+  using dds::Qos;
+  map_pub_ = node.publisher<nav_msgs::msg::OccupancyGrid>("map", Qos::latched());
+  cspace_pub_ = node.publisher<nav_msgs::msg::OccupancyGrid>("cspace", Qos::latched());
+  scan_sub_ = node.subscribe<sensor_msgs::msg::LaserScan>("scan", Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    scan_ = m;
+  });
+  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    gps_ = m;
+  });
+  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    compass_ = m;
+  });
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); },
+                                                         config.lockstep);
+}
+
+MappingNode::~MappingNode() {
+  lockstep_.reset();
+  if (!config_.save.empty()) {
+    try {
+      save(config_.save);
+    } catch (const std::exception& e) {
+      log::error("mapping: could not save the map: {}", e.what());
+    }
+  }
+}
+
+void MappingNode::on_tick(Nanos t) {
+  bool publish_now = false, save_now = false;
+  {
+    std::lock_guard lock(mutex_);
+    now_ = t;
+    // The scan of this tick and the pose of this tick: the simulator sends
+    // the scan before the pose, so both are here only once the clock is.
+    if (scan_ && gps_ && compass_) {
+      const Nanos ts = dds::from_msg(scan_->header().stamp());
+      if (ts == dds::from_msg(gps_->header().stamp()) && ts == dds::from_msg(compass_->header().stamp())) {
+        const double yaw = compass_->yaw();
+        const double c = std::cos(yaw), s = std::sin(yaw);
+        const Pose2 lidar{gps_->point().x() + c * lidar_in_base_.x - s * lidar_in_base_.y,
+                          gps_->point().y() + s * lidar_in_base_.x + c * lidar_in_base_.y, yaw + lidar_in_base_.yaw};
+        Scan scan;
+        scan.angle_min = scan_->angle_min();
+        scan.angle_increment = scan_->angle_increment();
+        scan.range_min = scan_->range_min();
+        scan.range_max = scan_->range_max();
+        scan.ranges = scan_->ranges();
+        mapper_.integrate(lidar, scan);
+      } else {
+        ++stale_scans_;
+      }
+      scan_.reset();
+    }
+    publish_now = t - last_publish_ >= std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(config_.publish_period));
+    save_now = !config_.save.empty() && config_.save_period > 0 &&
+               t - last_save_ >= std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(config_.save_period));
+  }
+  if (publish_now) publish();
+  if (save_now) {
+    save(config_.save);
+    std::lock_guard lock(mutex_);
+    last_save_ = t;
+  }
+}
+
+void MappingNode::publish() {
+  grid::OccupancyGrid map;
+  Nanos t;
+  {
+    std::lock_guard lock(mutex_);
+    map = mapper_.occupancy();
+    t = now_;
+    last_publish_ = t;
+  }
+  const auto cs = inflate(map, inflation_);
+  map_pub_->publish(dds::to_msg(map, t));
+  cspace_pub_->publish(dds::to_msg(cs, t));
+}
+
+void MappingNode::save(const std::string& yaml_path) {
+  grid::OccupancyGrid map;
+  {
+    std::lock_guard lock(mutex_);
+    map = mapper_.occupancy();
+  }
+  save_map(map, yaml_path);
+  save_map(inflate(map, inflation_), cspace_path(yaml_path));
+  log::info("mapping: saved {} and {} ({} scans)", yaml_path, cspace_path(yaml_path).string(), scans_integrated());
+}
+
+std::uint64_t MappingNode::scans_integrated() const {
+  std::lock_guard lock(mutex_);
+  return mapper_.scans_integrated();
+}
+
+}  // namespace tiago::mapping

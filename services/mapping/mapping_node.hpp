@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// tiago_mapping's DDS adapter: scans and the robot's pose (gps, compass)
+/// in, the occupancy grid and the configuration space out on `map` and
+/// `cspace` (latched, at most once per `publish_period` of simulation time),
+/// and the map on disk in map_server format when asked to.
+
+#include "common/dds/lockstep.hpp"
+#include "common/dds/node.hpp"
+#include "common/dds/types.hpp"
+#include "common/robot/robot_description.hpp"
+#include "services/mapping/cspace.hpp"
+#include "services/mapping/occupancy_mapper.hpp"
+
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tiago::mapping {
+
+struct MappingConfig {
+  double resolution{0.025};                ///< m per cell
+  std::vector<double> min{-2.5, -4.2};     ///< m, the rectangle mapped at first (the kitchen's)
+  std::vector<double> max{2.5, 1.95};      ///< m
+  bool grow{true};                         ///< extend the grid when a beam ends outside it
+  double publish_period{1.0};              ///< s of simulation time between map publications
+  double margin{0.05};                     ///< m of clearance beyond the footprint radius
+  double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
+  double cost_scaling{6.0};                ///< 1/m
+  bool unknown_is_obstacle{true};
+  std::string robot;                       ///< robot description; empty: deploy/robots/tiago.yaml
+  std::string load;                        ///< map YAML to start from; empty: an empty map
+  std::string save;                        ///< map YAML to write (atomically) at each save and on exit
+  double save_period{0};                   ///< s of simulation time between saves; 0: only on exit
+  bool lockstep{true};                     ///< take part in the simulator's lockstep
+
+  template <class V> void visit(V& v);
+};
+
+MappingConfig load_mapping_config(const std::string& path);
+
+class MappingNode {
+ public:
+  /// @throws tiago::config::ConfigError for a bad robot file or map file.
+  MappingNode(dds::Node& node, const MappingConfig& config);
+  /// Saves the map if `save` is set.
+  ~MappingNode();
+
+  /// Publishes map and cspace now, and saves if `save` is set.
+  void publish();
+  /// Writes the map (and `<stem>_cspace.yaml` beside it) now.
+  void save(const std::string& yaml_path);
+
+  std::uint64_t scans_integrated() const;
+
+ private:
+  MappingNode(dds::Node& node, const MappingConfig& config, const robot::RobotDescription& robot);
+  void on_tick(Nanos t);
+
+  MappingConfig config_;
+  InflationConfig inflation_;
+  Pose2 lidar_in_base_;  ///< the lidar's mounting in the base frame
+  mutable std::mutex mutex_;
+  OccupancyMapper mapper_;
+  std::optional<sensor_msgs::msg::LaserScan> scan_;
+  std::optional<geometry_msgs::msg::PointStamped> gps_;
+  std::optional<tiago_msgs::msg::Compass> compass_;
+  Nanos last_publish_{-1'000'000'000'000};
+  Nanos last_save_{0};
+  Nanos now_{0};
+  std::uint64_t stale_scans_{0};
+  std::unique_ptr<dds::Publisher<nav_msgs::msg::OccupancyGrid>> map_pub_, cspace_pub_;
+  std::unique_ptr<dds::Subscriber<sensor_msgs::msg::LaserScan>> scan_sub_;
+  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
+  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::LockstepParticipant> lockstep_;  // last: ticks may come at once
+};
+
+}  // namespace tiago::mapping
