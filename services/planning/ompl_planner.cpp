@@ -11,6 +11,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 
 namespace tiago::planning {
@@ -58,7 +59,9 @@ ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationP
   if (name == "rrtconnect") return std::make_shared<og::RRTConnect>(si);
   if (name == "rrtstar") return std::make_shared<og::RRTstar>(si);
   if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
-  if (name == "bitstar") return std::make_shared<og::BITstar>(si);
+  // BIT* with k-nearest neighbours insists on the name "kBITstar" and
+  // warns on every construction under any other.
+  if (name == "bitstar") return std::make_shared<og::BITstar>(si, "kBITstar");
   throw std::invalid_argument("unknown planner '" + name + "'");
 }
 
@@ -70,8 +73,13 @@ const std::vector<std::string>& ompl_planner_names() {
 }
 
 void init_ompl(std::uint32_t seed) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  ompl::RNG::setSeed(seed);
+  // OMPL takes a seed only before its first random number; later calls
+  // would only print an error.
+  static std::once_flag once;
+  std::call_once(once, [&] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(seed);
+  });
 }
 
 OmplResult plan_with_ompl(const grid::OccupancyGrid& cs, const Traversability& trav, const std::string& planner,

@@ -30,8 +30,8 @@ struct OmplResult {
 OmplResult plan_with_ompl(const grid::OccupancyGrid& cspace, const Traversability& trav, const std::string& planner,
                           const Eigen::Vector2d& start, const Eigen::Vector2d& goal, double time_limit);
 
-/// Seeds OMPL's random generators (once per process, before the first plan)
-/// and quiets its logging to warnings.
+/// Seeds OMPL's random generators and quiets its logging to warnings. Call
+/// it before the first plan; only the first call in a process counts.
 void init_ompl(std::uint32_t seed);
 
 }  // namespace tiago::planning

@@ -24,12 +24,13 @@ using Waypoints = std::vector<Eigen::Vector2d>;
 Waypoints shorten(const grid::OccupancyGrid& cspace, const Traversability& trav,
                   const std::vector<grid::Cell>& cells, const Eigen::Vector2d& start, const Eigen::Vector2d& goal);
 
-/// Moves each interior waypoint, a few passes over the path, along the line
-/// towards the straight segment between its neighbours as far as both of
-/// its segments stay free (a "taut string"); drops waypoints that become
-/// redundant. The path never gets longer.
+/// Pulls the path taut like an elastic band: adds a vertex every four
+/// cells, slides each towards the midpoint of its neighbours as far as
+/// both its segments stay free (up to `passes` sweeps, fewer once a sweep
+/// gains under 0.1 mm), then drops the vertices whose neighbours see each
+/// other. Every segment of the result is free; it is never longer.
 void pull_taut(const grid::OccupancyGrid& cspace, const Traversability& trav, Waypoints& path, int max_cost = 100,
-               int passes = 4);
+               int passes = 30);
 
 /// Sum of segment lengths, m.
 double length(const Waypoints& path);

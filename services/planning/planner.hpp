@@ -36,7 +36,7 @@ struct PlannerConfig {
   double start_search_radius{0.5};  ///< m: how far from an occupied start a free cell is sought
   double goal_tolerance{0.3};       ///< m
   double default_time_limit{1.0};   ///< s, for OMPL planners
-  int taut_passes{4};               ///< corner-pulling passes after line-of-sight shortening
+  int taut_passes{30};              ///< elastic-band sweeps after line-of-sight shortening
 };
 
 struct PlanOutcome {

@@ -13,3 +13,8 @@ add_executable(bench_raycast bench_raycast.cpp)
 target_link_libraries(bench_raycast PRIVATE tiago::sim_world benchmark::benchmark)
 target_compile_definitions(bench_raycast PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(bench_raycast)
+
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE tiago::planning tiago::mapping tiago::eval tiago::common)
+target_compile_definitions(bench_planning PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(bench_planning)

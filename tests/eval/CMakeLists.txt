@@ -2,7 +2,7 @@
 # linked into a robot service.
 add_library(tiago_eval STATIC world_raster.cpp)
 add_library(tiago::eval ALIAS tiago_eval)
-target_link_libraries(tiago_eval PUBLIC tiago::sim_world)
+target_link_libraries(tiago_eval PUBLIC tiago::sim_world tiago::mapping)
 tiago_warnings(tiago_eval)
 
 add_executable(tiago_map_iou map_iou_main.cpp)

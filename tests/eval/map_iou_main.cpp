@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
       "Prints the intersection-over-union of occupied cells against the world's visible surface and the\n"
       "fraction of the floor the map knows, as FIGURE lines. Exits 1 if the IoU is under --min-iou."};
   std::string map_file, world_file;
-  double height = 0.0945, min_iou = 0;
+  double height = tiago::eval::kLidarHeight, min_iou = 0;
   app.add_option("--map", map_file, "map YAML written by tiago_mapping")->required()->check(CLI::ExistingFile);
   app.add_option("--world", world_file, "world file (default deploy/worlds/kitchen.yaml)")->check(CLI::ExistingFile);
   app.add_option("--height", height, "height of the cut, m (the lidar's: 0.0985 - 0.004)")->check(CLI::Range(0.0, 3.0));

@@ -68,6 +68,11 @@ grid::OccupancyGrid rasterise(const sim::World& world, const grid::GridInfo& inf
   return out;
 }
 
+grid::OccupancyGrid perfect_cspace(const sim::World& world, double resolution,
+                                   const mapping::InflationConfig& inflation) {
+  return mapping::inflate(rasterise(world, grid::covering(world.min, world.max, resolution), kLidarHeight), inflation);
+}
+
 MapAgreement compare(const grid::OccupancyGrid& map, const grid::OccupancyGrid& world, const Eigen::Vector2d& inside,
                      int occupied_from) {
   if (!(map.info == world.info)) throw std::invalid_argument("compare: the map and the world raster differ in shape");

@@ -5,13 +5,23 @@
 /// the robot agrees with it.
 
 #include "common/grid/grid.hpp"
+#include "services/mapping/cspace.hpp"
 #include "simulator/world.hpp"
 
 namespace tiago::eval {
 
+/// Height of the lidar's scan plane above the floor, m: base_link at
+/// 0.0985, the lidar 0.004 below it (deploy/robots/tiago.yaml).
+inline constexpr double kLidarHeight = 0.0945;
+
 /// 100 in every cell that a fixture's cross-section at height `z` (m)
 /// overlaps, 0 elsewhere. Movable objects (jars, boxes) are left out.
 grid::OccupancyGrid rasterise(const sim::World& world, const grid::GridInfo& info, double z);
+
+/// The configuration space a perfect lidar map of `world` would give: the
+/// world cut at the lidar's height on a grid over its bounds, inflated.
+grid::OccupancyGrid perfect_cspace(const sim::World& world, double resolution = 0.025,
+                                   const mapping::InflationConfig& inflation = {});
 
 struct MapAgreement {
   double iou{0};                ///< see compare()

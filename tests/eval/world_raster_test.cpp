@@ -62,7 +62,7 @@ TEST(WorldRaster, UnseenFacesDoNotCount) {
 TEST(WorldRaster, TheKitchenCutAtLidarHeightHasItsWallsAndTableLegs) {
   const auto w = sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
   const auto info = grid::covering(w.min, w.max, 0.025);
-  const auto r = rasterise(w, info, 0.0945);
+  const auto r = rasterise(w, info, eval::kLidarHeight);
   EXPECT_EQ(r[info.cell_of({2.3, 0.0})], 100) << "east wall";
   EXPECT_EQ(r[info.cell_of({-1.10, -2.28})], 100) << "a table leg";
   EXPECT_EQ(r[info.cell_of({-0.65, -1.43})], 0) << "under the table";

@@ -21,11 +21,6 @@ using namespace std::chrono_literals;
 namespace ErrorCode = tiago_msgs::msg::ErrorCode_Constants;
 using test::ChildProcess;
 
-grid::OccupancyGrid kitchen_cspace() {
-  const auto w = sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
-  return mapping::inflate(eval::rasterise(w, grid::covering(w.min, w.max, 0.025), 0.0945), mapping::InflationConfig{});
-}
-
 tiago_msgs::msg::PlanGoal goal_to(double x, double y, const std::string& planner = "") {
   tiago_msgs::msg::PlanGoal g;
   g.start().x(0);
@@ -49,7 +44,7 @@ TEST(PlanningProcess, PlansOnThePublishedConfigurationSpaceAndSaysWhyWhenItCanno
   EXPECT_EQ(r.error_code(), ErrorCode::PLAN_NO_MAP) << r.message();
 
   auto cspace_pub = node.publisher<nav_msgs::msg::OccupancyGrid>("cspace", Qos::latched());
-  cspace_pub->publish(to_msg(kitchen_cspace(), Nanos{0}));
+  cspace_pub->publish(to_msg(eval::perfect_cspace(sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml")), Nanos{0}));
   // The map reaches the planner asynchronously: ask until it has it.
   ASSERT_TRUE(test::eventually([&] {
     r = client.call(goal_to(1.05, 0.5), 10s);

@@ -42,6 +42,7 @@ TEST(Planner, AnOccupiedGoalMovesToTheNearestFreeCellWithinTheTolerance) {
 }
 
 TEST(Planner, SaysWhyItCannotPlan) {
+  init_ompl(7);
   Planner p;
   EXPECT_EQ(p.plan(grid::OccupancyGrid{}, {}).error, PlanError::kNoMap);
   EXPECT_EQ(p.plan(corridor(), {{0.5, 0.5}, {9, 0.5}}).error, PlanError::kInvalid);
@@ -59,16 +60,9 @@ TEST(Planner, SaysWhyItCannotPlan) {
   EXPECT_EQ(p.plan(blocked, r).error, PlanError::kTimeout) << "a sampling planner cannot prove there is no path";
 }
 
-/// The kitchen's configuration space as a perfect lidar map would give it.
-grid::OccupancyGrid kitchen_cspace() {
-  const auto w = sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
-  const auto map = eval::rasterise(w, grid::covering(w.min, w.max, 0.025), 0.0945);
-  return mapping::inflate(map, mapping::InflationConfig{});
-}
-
 TEST(Planner, OmplAndAStarAgreeOnWhatIsReachableInTheKitchen) {
   init_ompl(7);
-  const auto cs = kitchen_cspace();
+  const auto cs = eval::perfect_cspace(sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"));
   const Traversability trav;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(cs.info.origin.x(), cs.info.max().x());
@@ -93,7 +87,7 @@ TEST(Planner, OmplAndAStarAgreeOnWhatIsReachableInTheKitchen) {
 }
 
 TEST(Planner, PlansFromTheStartToTheJarCounterAndTheTableInTheKitchen) {
-  const auto cs = kitchen_cspace();
+  const auto cs = eval::perfect_cspace(sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"));
   Planner p;
   for (const Eigen::Vector2d& goal : {Eigen::Vector2d(1.05, 0.5), Eigen::Vector2d(-0.65, -0.1),
                                      Eigen::Vector2d(0.2, -2.9)}) {
