@@ -20,6 +20,8 @@
 /// whose message says which.
 
 #include "common/clock.hpp"
+#include "common/dds/lockstep.hpp"
+#include "common/dds/sim_clock.hpp"
 #include "common/dds/types.hpp"
 #include "common/request_tracker.hpp"
 #include "common/shutdown.hpp"
@@ -46,6 +48,19 @@ inline bool operator==(const GoalId& a, const GoalId& b) { return a.seq() == b.s
 /// latched result of an earlier run is never taken for one of ours.
 std::string unique_client_name(const std::string& node_name);
 
+/// True if a message stamped by its sender (GoalId::stamp) was sent before
+/// the tick `now`: in lockstep, what a peer sent during tick t is acted on
+/// at tick t + 1, never at t, however early it arrived.
+inline bool sent_before(const GoalId& id, Nanos now) { return from_msg(id.stamp()) < now; }
+
+/// How long a goal holds the sender's lockstep participant, so that the
+/// exchange happens between two ticks whatever the machine's speed.
+enum class Hold {
+  kNone,
+  kUntilAccepted,  ///< until the server has the goal (it starts it on its next tick)
+  kUntilResult,    ///< until the result is here (a request that takes no simulation time)
+};
+
 template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
  public:
   ActionClient(Node& node, const std::string& action, const Clock& clock)
@@ -59,19 +74,27 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
         feedback_sub_(node.subscribe<FeedbackT>(action + "/feedback", Qos::sensor(10),
                                                 [this](const FeedbackT& f) { on_feedback(f); })),
         result_sub_(node.subscribe<ResultT>(action + "/result", Qos::latched(kResultHistory),
-                                            [this](const ResultT& r) { on_result(r); })) {}
+                                            [this](const ResultT& r) { on_result(r); })),
+        receipt_pub_(node.publisher<GoalCancel>(action + "/result_receipt", Qos::reliable(20))) {}
 
   /// Starts a goal (its goal_id is filled in) that must finish within
   /// `timeout` on the client's clock. Never blocks: a goal is held back
   /// until a server has matched, and sent then.
-  std::uint64_t send(GoalT goal, Nanos timeout) {
+  ///
+  /// With a lockstep participant and a Hold, the participant acknowledges
+  /// no tick until the server has accepted the goal or answered it.
+  std::uint64_t send(GoalT goal, Nanos timeout, LockstepParticipant* lockstep = nullptr, Hold hold = Hold::kNone) {
     std::uint64_t seq = 0;
+    // Held before the goal leaves: the answer may come at once.
+    if (lockstep && hold != Hold::kNone) lockstep->hold();
     {
       std::lock_guard lock(mutex_);
       seq = tracker_.start(clock_.now(), timeout);
       goal.goal_id().client(client_);
       goal.goal_id().seq(seq);
-      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {}};
+      goal.goal_id().stamp(to_msg(clock_.now()));
+      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {},
+                              hold == Hold::kNone ? nullptr : lockstep, hold};
     }
     update();
     return seq;
@@ -91,7 +114,8 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   }
 
   /// The result once the goal is final: the server's, or a TIMEOUT result
-  /// made by the client.
+  /// made by the client. A client in lockstep should act on a server's
+  /// result only at a tick after its goal_id().stamp (see sent_before).
   std::optional<ResultT> result(std::uint64_t seq) {
     update();
     std::lock_guard lock(mutex_);
@@ -103,6 +127,8 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   /// result (or a timeout). A goal not yet sent ends at once.
   void cancel(std::uint64_t seq) {
     GoalCancel c;
+    LockstepParticipant* held = nullptr;
+    bool to_server = false;
     {
       std::lock_guard lock(mutex_);
       auto state = tracker_.state(seq);
@@ -111,19 +137,29 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
       if (state == GoalState::kWaitingForServer) {
         tracker_.on_result(seq);
         p.result = make_result(seq, ErrorCode::CANCELLED, "cancelled before any server took it");
-        return;
+        held = std::exchange(p.held, nullptr);
+      } else {
+        c.goal_id() = p.goal.goal_id();
+        c.goal_id().stamp(to_msg(clock_.now()));
+        tracker_.mark_cancelling(seq);
+        to_server = true;
       }
-      c.goal_id() = p.goal.goal_id();
-      tracker_.mark_cancelling(seq);
     }
-    cancel_pub_->publish(c);
+    if (held) held->release();
+    if (to_server) cancel_pub_->publish(c);
   }
 
   /// Drops the records of a final goal.
   void forget(std::uint64_t seq) {
-    std::lock_guard lock(mutex_);
-    pending_.erase(seq);
-    tracker_.forget(seq);
+    LockstepParticipant* held = nullptr;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = pending_.find(seq);
+      if (it != pending_.end()) held = std::exchange(it->second.held, nullptr);
+      pending_.erase(seq);
+      tracker_.forget(seq);
+    }
+    if (held) held->release();
   }
 
   /// Sends a goal and waits for its result. Waits on the client's clock,
@@ -167,6 +203,8 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     std::optional<FeedbackT> feedback;
     std::optional<ResultT> result;
     std::chrono::steady_clock::time_point last_sent{};
+    LockstepParticipant* held{nullptr};  ///< released when `hold` is met
+    Hold hold{Hold::kNone};
   };
 
   ResultT make_result(std::uint64_t seq, std::uint16_t code, const std::string& message) const {
@@ -183,6 +221,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   /// synchronously, so a server here may answer before publish() returns.
   void update() {
     std::vector<GoalT> to_send;
+    std::vector<LockstepParticipant*> release;
     {
       std::lock_guard lock(mutex_);
       const auto wall = std::chrono::steady_clock::now();
@@ -195,14 +234,16 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
           }
         }
       }
-      expire_locked();
+      expire_locked(release);
     }
     for (const auto& g : to_send) goal_pub_->publish(g);
+    for (auto* l : release) l->release();
   }
 
-  void expire_locked() {
+  void expire_locked(std::vector<LockstepParticipant*>& release) {
     for (auto [seq, was] : tracker_.expire(clock_.now())) {
       auto& p = pending_.at(seq);
+      if (p.held) release.push_back(std::exchange(p.held, nullptr));
       const double t = to_seconds(p.timeout);
       std::string why = was == GoalState::kWaitingForServer
                             ? fmt::format("no server for '{}' within {} s: is the service running?", action_, t)
@@ -215,8 +256,14 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
   void on_status(const GoalStatus& s) {
     if (!ours(s.goal_id())) return;
-    std::lock_guard lock(mutex_);
-    tracker_.on_feedback(s.goal_id().seq());
+    LockstepParticipant* held = nullptr;
+    {
+      std::lock_guard lock(mutex_);
+      tracker_.on_feedback(s.goal_id().seq());
+      auto it = pending_.find(s.goal_id().seq());
+      if (it != pending_.end() && it->second.hold == Hold::kUntilAccepted) held = std::exchange(it->second.held, nullptr);
+    }
+    if (held) held->release();
   }
 
   void on_feedback(const FeedbackT& f) {
@@ -230,12 +277,19 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
   void on_result(const ResultT& r) {
     if (!ours(r.goal_id())) return;
+    LockstepParticipant* held = nullptr;
     {
       std::lock_guard lock(mutex_);
       auto it = pending_.find(r.goal_id().seq());
       if (it == pending_.end() || !tracker_.on_result(it->first)) return;
       it->second.result = r;
+      held = std::exchange(it->second.held, nullptr);
     }
+    // The server may hold its time until it knows the result is here.
+    GoalCancel receipt;
+    receipt.goal_id() = r.goal_id();
+    receipt_pub_->publish(receipt);
+    if (held) held->release();
     cv_.notify_all();
   }
 
@@ -251,6 +305,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   std::unique_ptr<Subscriber<GoalStatus>> status_sub_;
   std::unique_ptr<Subscriber<FeedbackT>> feedback_sub_;
   std::unique_ptr<Subscriber<ResultT>> result_sub_;
+  std::unique_ptr<Publisher<GoalCancel>> receipt_pub_;
 };
 
 /// The serving side: calls `on_goal` for each new goal and `on_cancel` for
@@ -271,10 +326,26 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
         goal_sub_(node.subscribe<GoalT>(action + "/goal", Qos::reliable(), [this](const GoalT& g) { take(g); })),
         cancel_sub_(node.subscribe<GoalCancel>(action + "/cancel", Qos::reliable(), [this](const GoalCancel& c) {
           if (on_cancel_) on_cancel_(*this, c.goal_id());
-        })) {}
+        })),
+        receipt_sub_(node.subscribe<GoalCancel>(action + "/result_receipt", Qos::reliable(20),
+                                                [this](const GoalCancel& c) { on_receipt(c.goal_id()); })) {}
 
   void publish_feedback(const FeedbackT& f) { feedback_pub_->publish(f); }
-  void send_result(const ResultT& r) { result_pub_->publish(r); }
+  /// Sends a result. A server in lockstep (see hold_results_in) then holds
+  /// its time until the client confirms it has the result, so the client
+  /// sees it on the very next tick, whatever the machine's speed.
+  void send_result(ResultT r) {
+    if (lockstep_) r.goal_id().stamp(to_msg(lockstep_->now()));
+    if (lockstep_) {
+      const auto token = lockstep_->hold_for(std::chrono::seconds(2), "the receipt of " + to_string(r.goal_id()));
+      std::lock_guard lock(mutex_);
+      awaiting_receipt_[to_string(r.goal_id())] = token;
+    }
+    result_pub_->publish(r);
+  }
+
+  /// Makes send_result() hold `lockstep` until the client has the result.
+  void hold_results_in(LockstepParticipant* lockstep) { lockstep_ = lockstep; }
   /// Clients matched on the goal topic right now.
   int clients() const { return goal_sub_->matched(); }
 
@@ -285,11 +356,25 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
       std::lock_guard lock(mutex_);
       first = seen_.insert(to_string(g.goal_id())).second;
     }
+    // The goal is taken before the receipt goes: a client that waits for
+    // the receipt may count on the server having the goal.
+    if (first) on_goal_(*this, g);
     GoalStatus s;
     s.goal_id() = g.goal_id();
     s.accepted(true);
     status_pub_->publish(s);
-    if (first) on_goal_(*this, g);
+  }
+
+  void on_receipt(const GoalId& id) {
+    std::optional<std::uint64_t> token;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = awaiting_receipt_.find(to_string(id));
+      if (it == awaiting_receipt_.end()) return;
+      token = it->second;
+      awaiting_receipt_.erase(it);
+    }
+    lockstep_->release(*token);
   }
 
   GoalCallback on_goal_;
@@ -301,6 +386,9 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
   std::unique_ptr<Publisher<ResultT>> result_pub_;
   std::unique_ptr<Subscriber<GoalT>> goal_sub_;
   std::unique_ptr<Subscriber<GoalCancel>> cancel_sub_;
+  LockstepParticipant* lockstep_{nullptr};
+  std::map<std::string, std::uint64_t> awaiting_receipt_;  ///< goal id -> hold token
+  std::unique_ptr<Subscriber<GoalCancel>> receipt_sub_;  // last: its callback uses the above
 };
 
 using PlanClient = ActionClient<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;

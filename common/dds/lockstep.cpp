@@ -1,6 +1,9 @@
 #include "common/dds/lockstep.hpp"
 
 #include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+
+#include <algorithm>
 
 namespace tiago::dds {
 
@@ -24,10 +27,23 @@ LockstepParticipant::~LockstepParticipant() {
   if (keep_alive_.joinable()) keep_alive_.join();
 }
 
+void LockstepParticipant::join_when(std::function<bool()> ready, std::chrono::milliseconds max_wait) {
+  std::lock_guard lock(mutex_);
+  ready_ = std::move(ready);
+  ready_deadline_ = std::chrono::steady_clock::now() + max_wait;
+}
+
 void LockstepParticipant::on_clock(const rosgraph_msgs::msg::Clock& c) {
   const Nanos t = from_msg(c.clock());
   {
     std::lock_guard lock(mutex_);
+    if (!joined_ && enabled_ && ready_) {
+      if (!ready_()) {
+        if (std::chrono::steady_clock::now() < ready_deadline_) return;
+        log::warn("{}: joining lockstep before all its topics matched: this run may not repeat", name_);
+      }
+      joined_ = true;
+    }
     // The simulator repeats time 0 while it waits for its participants.
     if (t == latest_ && t == acked_) {
       ack_locked(t);
@@ -45,8 +61,27 @@ void LockstepParticipant::hold() {
   ++holds_;
 }
 
+std::uint64_t LockstepParticipant::hold_for(std::chrono::milliseconds max, std::string what) {
+  std::lock_guard lock(mutex_);
+  ++holds_;
+  timed_.push_back({next_token_, std::chrono::steady_clock::now() + max, std::move(what)});
+  return next_token_++;
+}
+
+void LockstepParticipant::release(std::uint64_t token) {
+  std::lock_guard lock(mutex_);
+  const auto it = std::find_if(timed_.begin(), timed_.end(), [&](const TimedHold& h) { return h.token == token; });
+  if (it == timed_.end()) return;
+  timed_.erase(it);
+  release_locked();
+}
+
 void LockstepParticipant::release() {
   std::lock_guard lock(mutex_);
+  release_locked();
+}
+
+void LockstepParticipant::release_locked() {
   if (holds_ > 0 && --holds_ == 0 && enabled_ && latest_ > acked_) ack_locked(latest_);
 }
 
@@ -70,9 +105,23 @@ void LockstepParticipant::ack_locked(Nanos t, bool leaving) {
 void LockstepParticipant::keep_alive() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
-    cv_.wait_for(lock, std::chrono::milliseconds(500));
+    cv_.wait_for(lock, std::chrono::milliseconds(100));
+    if (stopping_) break;
+    const auto now = std::chrono::steady_clock::now();
+    for (auto it = timed_.begin(); it != timed_.end();) {
+      if (it->until > now) {
+        ++it;
+        continue;
+      }
+      log::warn("{}: gave up waiting for {}: this run may not repeat", name_, it->what);
+      it = timed_.erase(it);
+      release_locked();
+    }
     // Busy, not gone: repeat the last acknowledgement, which moves no time.
-    if (!stopping_ && holds_ > 0 && acked_ >= Nanos{0}) ack_locked(acked_);
+    if (holds_ > 0 && acked_ >= Nanos{0} && now - last_keep_alive_ > std::chrono::milliseconds(500)) {
+      ack_locked(acked_);
+      last_keep_alive_ = now;
+    }
   }
 }
 

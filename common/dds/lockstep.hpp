@@ -21,10 +21,12 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace tiago::dds {
 
-class LockstepParticipant {
+/// It is also the service's clock: now() is the newest simulation time.
+class LockstepParticipant final : public Clock {
  public:
   /// `on_tick(t)` runs on the DDS thread for each new time, before the
   /// acknowledgement. With `enabled` false nothing is acknowledged (the
@@ -32,33 +34,57 @@ class LockstepParticipant {
   /// but `on_tick` still runs.
   LockstepParticipant(Node& node, std::string name, std::function<void(Nanos)> on_tick, bool enabled = true);
   /// Tells the simulator to stop waiting for this participant.
-  ~LockstepParticipant();
+  ~LockstepParticipant() override;
   LockstepParticipant(const LockstepParticipant&) = delete;
   LockstepParticipant& operator=(const LockstepParticipant&) = delete;
 
+  /// Joins the lockstep (acknowledges its first tick) only once `ready`
+  /// says the service's connections are up (its topics matched), or after
+  /// `max_wait` of wall time with a warning: a request that waits for
+  /// discovery at some tick or other would make a run unrepeatable.
+  void join_when(std::function<bool()> ready, std::chrono::milliseconds max_wait = std::chrono::seconds(10));
+
   /// From now until release(), ticks are not acknowledged.
   void hold();
+  /// The same, but released by itself after `max` of wall time (with a
+  /// warning: the run may not repeat), for a hold that waits on a peer that
+  /// may be gone. Returns the token to release it with.
+  std::uint64_t hold_for(std::chrono::milliseconds max, std::string what);
+  /// Releases a hold_for() hold, unless it has expired already.
+  void release(std::uint64_t token);
   /// Acknowledges the newest tick seen while held.
   void release();
 
-  /// The newest time seen on the clock.
-  Nanos now() const;
+  /// The newest time seen on the clock (0 before the first).
+  Nanos now() const override;
   const std::string& name() const { return name_; }
 
  private:
   void on_clock(const rosgraph_msgs::msg::Clock& c);
   void ack_locked(Nanos t, bool leaving = false);
+  void release_locked();
   void keep_alive();
 
   std::string name_;
   std::function<void(Nanos)> on_tick_;
   bool enabled_;
+  std::function<bool()> ready_;
+  std::chrono::steady_clock::time_point ready_deadline_{};
+  bool joined_{false};
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   Nanos latest_{-1};
   Nanos acked_{-1};
   int holds_{0};
+  struct TimedHold {
+    std::uint64_t token;
+    std::chrono::steady_clock::time_point until;
+    std::string what;
+  };
+  std::vector<TimedHold> timed_;  ///< holds the keep-alive releases when they expire
+  std::uint64_t next_token_{1};
   bool stopping_{false};
+  std::chrono::steady_clock::time_point last_keep_alive_{};
   std::unique_ptr<Publisher<tiago_msgs::msg::ClockAck>> ack_pub_;
   std::unique_ptr<Subscriber<rosgraph_msgs::msg::Clock>> clock_sub_;
   std::thread keep_alive_;

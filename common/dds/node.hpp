@@ -147,7 +147,8 @@ template <class T> class Publisher {
   }
 
   /// Waits up to `timeout` until every reliable reader acknowledged all
-  /// samples written so far.
+  /// samples written so far. Never from a DDS callback: the
+  /// acknowledgements arrive on the thread that would be waiting.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count() / 1000.0)) ==
            ReturnCode_t::RETCODE_OK;

@@ -27,6 +27,12 @@ template <class DdsQos> void apply_common(const Qos& preset, DdsQos& qos) {
     qos.resource_limits().max_samples_per_instance = preset.depth;
   qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
   qos.liveliness().lease_duration = to_duration(kLivelinessLease);
+  // Fast DDS delivers samples of bounded types (rosgraph_msgs/Clock) by
+  // data sharing, on a thread of its own, and the rest through the
+  // shared-memory transport: then a tick's clock can overtake that tick's
+  // compass, and lockstep runs stop repeating. One path keeps the order in
+  // which one participant wrote its samples.
+  qos.data_sharing().off();
 }
 
 }  // namespace

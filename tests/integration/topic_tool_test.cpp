@@ -667,6 +667,9 @@ nodes:  # 3 items, the first 2 shown
       {"PlanResult", formatted(plan_result_of(5), 8), R"(goal_id:
   client: cc
   seq: 21474836487
+  stamp:
+    sec: 0
+    nanosec: 0
 error_code: 5
 message: mm
 path:
@@ -712,6 +715,9 @@ planning_time: 0.005
       {"ManipulateGoal", formatted(manipulate_goal_of(2), 8), R"(goal_id:
   client: ccc
   seq: 8589934599
+  stamp:
+    sec: 0
+    nanosec: 0
 action: 2
 pose_name: pp
 target:
