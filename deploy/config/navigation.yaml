@@ -1,0 +1,16 @@
+# tiago_navigation settings (every key optional; these are the defaults).
+p1: 4.0                    # the seed's heading gain: wheel rad/s per rad of heading error
+p2: 10.0                   # the seed's distance gain: wheel rad/s per m (the seed used 2; see controller.hpp)
+max_wheel_speed: 10.15     # rad/s (1.0 m/s)
+max_wheel_acceleration: 5.0  # rad/s^2
+lookahead: 0.35            # m along the path to the steering point
+position_tolerance: 0.02   # m, when a request gives none
+heading_tolerance: 0.035   # rad (2 degrees), when a request gives none
+stop_margin: 0.02          # m kept between the footprint and what the lidar sees ahead
+replan_after: 1.5          # s blocked before asking the planner for a new path
+blocked_timeout: 10.0      # s blocked before giving up (NAV_BLOCKED)
+plan_timeout: 10.0         # s of simulation time for a plan request
+speed_for_timeout: 0.1     # m/s: a goal times out after its length / this + 20 s
+feedback_period: 0.2       # s between feedback messages
+robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
+lockstep: true             # take part in the simulator's lockstep

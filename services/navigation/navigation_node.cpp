@@ -1,0 +1,342 @@
+#include "services/navigation/navigation_node.hpp"
+
+#include "common/config.hpp"
+#include "common/dds/conversions.hpp"
+#include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+#include "common/robot/kinematics.hpp"
+#include "common/robot/robot_description.hpp"
+
+#include <cmath>
+
+namespace tiago::navigation {
+
+namespace Code = tiago_msgs::msg::ErrorCode_Constants;
+namespace Mode = tiago_msgs::msg::NavigateGoal_Constants;
+
+template <class V> void NavigationConfig::visit(V& v) {
+  v("p1", p1, config::AtLeast{0});
+  v("p2", p2, config::GreaterThan{0});
+  v("max_wheel_speed", max_wheel_speed, config::GreaterThan{0});
+  v("max_wheel_acceleration", max_wheel_acceleration, config::GreaterThan{0});
+  v("lookahead", lookahead, config::Range{0.05, 2});
+  v("position_tolerance", position_tolerance, config::Range{0.005, 1});
+  v("heading_tolerance", heading_tolerance, config::Range{0.001, 1});
+  v("stop_margin", stop_margin, config::Range{0, 0.5});
+  v("replan_after", replan_after, config::AtLeast{0});
+  v("blocked_timeout", blocked_timeout, config::GreaterThan{0});
+  v("plan_timeout", plan_timeout, config::GreaterThan{0});
+  v("speed_for_timeout", speed_for_timeout, config::GreaterThan{0});
+  v("feedback_period", feedback_period, config::GreaterThan{0});
+  v("robot", robot);
+  v("lockstep", lockstep);
+}
+
+NavigationConfig load_navigation_config(const std::string& path) { return config::load<NavigationConfig>(path); }
+
+namespace {
+
+double seconds(Nanos t) { return std::chrono::duration<double>(t).count(); }
+Nanos nanos(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s)); }
+
+mapping::Scan to_scan(const sensor_msgs::msg::LaserScan& m) {
+  mapping::Scan s;
+  s.angle_min = m.angle_min();
+  s.angle_increment = m.angle_increment();
+  s.range_min = m.range_min();
+  s.range_max = m.range_max();
+  s.ranges = m.ranges();
+  return s;
+}
+
+}  // namespace
+
+/// The goal being served.
+struct NavigationNode::Active {
+  enum class Phase { kPlanning, kFollowing, kStraight, kTurning };
+  tiago_msgs::msg::NavigateGoal goal;
+  std::string id;
+  Phase phase{Phase::kFollowing};
+  std::optional<PathFollower> follower;
+  std::uint64_t plan_seq{0};
+  Nanos deadline{0}, last_tick{-1}, last_feedback{-1'000'000'000'000}, blocked_since{-1};
+  bool replanned{false};
+  Pose2 start, last_pose;
+  double driven{0};
+  double tolerance{0.02}, heading_tolerance{0.035};
+};
+
+NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) : config_(config) {
+  const auto robot = robot::load_robot(config.robot.empty() ? robot::default_robot_file()
+                                                            : std::filesystem::path(config.robot));
+  wheel_radius_ = robot.base.wheel_radius;
+  wheel_separation_ = robot.base.wheel_separation;
+  footprint_radius_ = robot.base.footprint_radius;
+  const robot::Kinematics k(robot);
+  lidar_in_base_ = k.pose(robot.lidar.frame, k.neutral()).translation().head<2>();
+
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); },
+                                                         config.lockstep);
+  wheels_pub_ = node.publisher<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", dds::Qos::reliable());
+  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    Pose2 p = pose_.value_or(Pose2{});
+    p.x = m.point().x();
+    p.y = m.point().y();
+    pose_ = p;
+  });
+  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", dds::Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    Pose2 p = pose_.value_or(Pose2{});
+    p.yaw = m.yaw();
+    pose_ = p;
+  });
+  scan_sub_ = node.subscribe<sensor_msgs::msg::LaserScan>("scan", dds::Qos::sensor(), [this](const auto& m) {
+    std::lock_guard lock(mutex_);
+    scan_ = m;
+  });
+  planner_ = std::make_unique<dds::PlanClient>(node, "plan", *lockstep_);
+  server_ = std::make_unique<dds::NavigateServer>(
+      node, "navigate", [this](dds::NavigateServer&, const auto& g) { on_goal(g); },
+      [this](dds::NavigateServer&, const auto& id) { on_cancel(id); });
+  server_->hold_results_in(lockstep_.get());
+  lockstep_->join_when([this] {
+    return wheels_pub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0 &&
+           scan_sub_->matched() > 0 && planner_->servers() > 0;
+  });
+  ready_ = true;
+}
+
+NavigationNode::~NavigationNode() {
+  ready_ = false;
+  server_->hold_results_in(nullptr);  // nobody will wait for a last receipt
+  {
+    std::lock_guard lock(mutex_);
+    if (active_) finish_locked(Code::CANCELLED, "navigation is stopping");
+  }
+  lockstep_.reset();  // no more ticks
+}
+
+std::uint64_t NavigationNode::goals_served() const {
+  std::lock_guard lock(mutex_);
+  return served_;
+}
+
+FollowerConfig NavigationNode::follower() const {
+  FollowerConfig f;
+  f.controller = {config_.p1, config_.p2, config_.max_wheel_speed, 0.03};
+  f.lookahead = config_.lookahead;
+  f.max_wheel_acceleration = config_.max_wheel_acceleration;
+  f.wheel_radius = wheel_radius_;
+  f.wheel_separation = wheel_separation_;
+  return f;
+}
+
+void NavigationNode::send_wheels(const WheelSpeeds& w) {
+  tiago_msgs::msg::WheelSpeeds m;
+  m.header(dds::header(lockstep_->now(), "base_link"));
+  m.left(w.left);
+  m.right(w.right);
+  last_sent_ = w;
+  wheels_pub_->publish(m);
+}
+
+void NavigationNode::finish_locked(std::uint16_t code, const std::string& message) {
+  send_wheels({0, 0});
+  tiago_msgs::msg::NavigateResult r;
+  r.goal_id(active_->goal.goal_id());
+  r.error_code(code);
+  r.message(message);
+  const Pose2 p = pose_.value_or(Pose2{});
+  r.final_pose().x(p.x);
+  r.final_pose().y(p.y);
+  r.final_pose().theta(p.yaw);
+  r.distance_driven(active_->driven);
+  const auto line = fmt::format("navigation: {} ends: {} at ({:.2f}, {:.2f}, {:.3f})", active_->id, message, p.x,
+                                p.y, p.yaw);
+  if (code == Code::OK)
+    log::info("{}", line);
+  else
+    log::warn("{}", line);
+  server_->send_result(r);
+  active_.reset();
+  ++served_;
+}
+
+void NavigationNode::on_cancel(const tiago_msgs::msg::GoalId& id) {
+  std::lock_guard lock(mutex_);
+  cancels_.push_back(id);
+}
+
+void NavigationNode::on_goal(const tiago_msgs::msg::NavigateGoal& g) {
+  std::lock_guard lock(mutex_);
+  goals_.push_back(g);
+}
+
+void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
+  if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
+  active_ = std::make_unique<Active>();
+  auto& a = *active_;
+  a.goal = g;
+  a.id = dds::to_string(g.goal_id());
+  a.tolerance = g.position_tolerance() > 0 ? g.position_tolerance() : config_.position_tolerance;
+  a.heading_tolerance = g.heading_tolerance() > 0 ? g.heading_tolerance() : config_.heading_tolerance;
+  const Nanos now = lockstep_->now();
+  if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on gps and compass");
+  a.start = a.last_pose = *pose_;
+  const auto path = dds::from_path(g.path());
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  bool finite = std::isfinite(g.goal().x()) && std::isfinite(g.goal().y()) && std::isfinite(g.goal().theta()) &&
+                std::isfinite(g.distance());
+  for (const auto& p : path) finite = finite && p.allFinite();
+  if (!finite) return finish_locked(Code::INVALID_GOAL, "a goal value is not finite");
+  switch (g.mode()) {
+    case Mode::STOP:
+      return finish_locked(Code::OK, "stopped");
+    case Mode::TURN_TO:
+      a.phase = Active::Phase::kTurning;
+      break;
+    case Mode::DRIVE_STRAIGHT:
+      if (std::abs(g.distance()) > 2.0) return finish_locked(Code::INVALID_GOAL, "drive straight: at most 2 m");
+      a.phase = Active::Phase::kStraight;
+      length = std::abs(g.distance());
+      break;
+    case Mode::FOLLOW_PATH:
+      if (path.empty()) {
+        tiago_msgs::msg::PlanGoal pg;
+        pg.start().x(pose_->x);
+        pg.start().y(pose_->y);
+        pg.goal(g.goal());
+        a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
+        a.phase = Active::Phase::kPlanning;
+        length = std::hypot(g.goal().x() - pose_->x, g.goal().y() - pose_->y) * 1.5;
+      } else {
+        a.follower.emplace(follower(), path,
+                           g.use_final_heading() ? std::optional<double>(g.goal().theta()) : std::nullopt,
+                           a.tolerance);
+      }
+      break;
+    default:
+      return finish_locked(Code::INVALID_GOAL, fmt::format("unknown mode {}", g.mode()));
+  }
+  a.deadline = now + nanos(length / config_.speed_for_timeout + 20.0 + (a.plan_seq ? config_.plan_timeout : 0.0));
+  log::info("navigation: {} accepted (mode {}, {} waypoints)", a.id, g.mode(), path.size());
+}
+
+void NavigationNode::on_tick(Nanos t) {
+  if (!ready_) return;
+  std::lock_guard lock(mutex_);
+  // Requests take effect on the tick after they arrive, whatever the
+  // machine's speed: what the robot does repeats run after run.
+  std::erase_if(cancels_, [&](const tiago_msgs::msg::GoalId& id) {
+    if (!dds::sent_before(id, t)) return false;
+    if (active_ && active_->id == dds::to_string(id)) finish_locked(Code::CANCELLED, "cancelled");
+    return true;
+  });
+  std::erase_if(goals_, [&](const tiago_msgs::msg::NavigateGoal& g) {
+    if (!dds::sent_before(g.goal_id(), t)) return false;
+    start_locked(g);
+    return true;
+  });
+  if (!active_ || !pose_) return;
+  auto& a = *active_;
+  const double dt = a.last_tick < Nanos{0} ? 0.01 : std::max(1e-3, seconds(t - a.last_tick));
+  a.last_tick = t;
+  const Pose2 p = *pose_;
+  a.driven += std::hypot(p.x - a.last_pose.x, p.y - a.last_pose.y);
+  a.last_pose = p;
+  if (t > a.deadline) return finish_locked(Code::TIMEOUT, "did not arrive in time");
+
+  WheelSpeeds w{0, 0};
+  double remaining = 0;
+  switch (a.phase) {
+    case Active::Phase::kPlanning: {
+      const auto r = planner_->result(a.plan_seq);
+      if (!r || !dds::sent_before(r->goal_id(), t)) break;
+      planner_->forget(a.plan_seq);
+      if (r->error_code() != Code::OK) return finish_locked(r->error_code(), "planning failed: " + r->message());
+      a.follower.emplace(follower(), dds::from_path(r->path()),
+                         a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
+                         a.tolerance);
+      a.phase = Active::Phase::kFollowing;
+      [[fallthrough]];
+    }
+    case Active::Phase::kFollowing: {
+      w = a.follower->update(p, dt);
+      if (a.follower->state() == FollowState::kDone) return finish_locked(Code::OK, "reached");
+      remaining = a.follower->remaining();
+      break;
+    }
+    case Active::Phase::kTurning: {
+      const double e = wrap_angle(a.goal.goal().theta() - p.yaw);
+      if (std::abs(e) <= a.heading_tolerance) return finish_locked(Code::OK, "turned");
+      w = turn_towards(p, a.goal.goal().theta(), follower());
+      break;
+    }
+    case Active::Phase::kStraight: {
+      const double d = a.goal.distance();
+      const double along = (p.x - a.start.x) * std::cos(a.start.yaw) + (p.y - a.start.y) * std::sin(a.start.yaw);
+      remaining = std::abs(d) - std::copysign(1.0, d) * along;
+      if (remaining <= a.tolerance) return finish_locked(Code::OK, "drove straight");
+      // The seed's distance law, and its heading law holding the start's heading.
+      const double v = std::clamp(config_.p2 * remaining, 1.0, config_.max_wheel_speed / 2);
+      const double turn = config_.p1 * wrap_angle(a.start.yaw - p.yaw);
+      w = d > 0 ? WheelSpeeds{v - turn, v + turn} : WheelSpeeds{-v - turn, -v + turn};
+      if (d < 0) remaining = 0;  // the lidar cannot see behind: no guard
+      break;
+    }
+  }
+  // The guard: forward motion no faster than the robot can brake from
+  // before anything the lidar sees in its way.
+  if (scan_ && w.left + w.right > 0) {
+    GuardConfig g;
+    g.footprint_radius = footprint_radius_;
+    g.stop_margin = config_.stop_margin;
+    g.deceleration = 0.8 * config_.max_wheel_acceleration * wheel_radius_;
+    g.lidar_in_base = lidar_in_base_;
+    const double safe = safe_speed(to_scan(*scan_), remaining, g);
+    const double speed = wheel_radius_ * (w.left + w.right) / 2;
+    if (speed > safe) {
+      const double k = safe / speed;
+      w = {w.left * k, w.right * k};
+    }
+    if (safe < 0.02) {
+      if (a.blocked_since < Nanos{0}) {
+        a.blocked_since = t;
+        log::warn("navigation: {} stops: something {:.2f} m ahead", a.id, clearance_ahead(to_scan(*scan_), g));
+      }
+      const double blocked = seconds(t - a.blocked_since);
+      if (blocked > config_.blocked_timeout) return finish_locked(Code::NAV_BLOCKED, "the way stayed blocked");
+      if (blocked > config_.replan_after && !a.replanned && a.goal.mode() == Mode::FOLLOW_PATH &&
+          a.goal.path().poses().empty()) {
+        // The map has the obstacle by now: ask for a way round it.
+        a.replanned = true;
+        tiago_msgs::msg::PlanGoal pg;
+        pg.start().x(p.x);
+        pg.start().y(p.y);
+        pg.goal(a.goal.goal());
+        a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
+        a.phase = Active::Phase::kPlanning;
+        log::info("navigation: {} asks for a new path", a.id);
+      }
+    } else if (a.blocked_since >= Nanos{0}) {
+      a.blocked_since = Nanos{-1};
+      log::info("navigation: {} moves on", a.id);
+    }
+  }
+  log::trace("navigation: t {} pose {:.6f} {:.6f} {:.6f} wheels {:.6f} {:.6f}", t.count(), p.x, p.y, p.yaw, w.left, w.right);
+  send_wheels(w);
+  if (t - a.last_feedback >= nanos(config_.feedback_period)) {
+    a.last_feedback = t;
+    tiago_msgs::msg::NavigateFeedback f;
+    f.goal_id(a.goal.goal_id());
+    f.distance_remaining(remaining);
+    f.pose().x(p.x);
+    f.pose().y(p.y);
+    f.pose().theta(p.yaw);
+    server_->publish_feedback(f);
+  }
+}
+
+}  // namespace tiago::navigation
