@@ -94,6 +94,7 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
   });
   lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); },
                                                          config.lockstep);
+  lockstep_->join_when([this] { return scan_sub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0; });
 }
 
 MappingNode::~MappingNode() {
@@ -128,6 +129,7 @@ void MappingNode::on_tick(Nanos t) {
         scan.range_max = scan_->range_max();
         scan.ranges = scan_->ranges();
         mapper_.integrate(lidar, scan);
+        mapper_.observe_free_disc({gps_->point().x(), gps_->point().y()}, inflation_.robot_radius);
       } else {
         ++stale_scans_;
       }

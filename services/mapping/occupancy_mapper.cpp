@@ -103,6 +103,16 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
   ++scans_;
 }
 
+void OccupancyMapper::observe_free_disc(const Eigen::Vector2d& centre, double radius) {
+  if (config_.grow) grow_to_contain(centre - Eigen::Vector2d::Constant(radius), centre + Eigen::Vector2d::Constant(radius));
+  const grid::Cell lo = info_.cell_of(centre - Eigen::Vector2d::Constant(radius));
+  const grid::Cell hi = info_.cell_of(centre + Eigen::Vector2d::Constant(radius));
+  for (int y = std::max(0, lo.y); y <= std::min(info_.height - 1, hi.y); ++y)
+    for (int x = std::max(0, lo.x); x <= std::min(info_.width - 1, hi.x); ++x)
+      if ((info_.centre({x, y}) - centre).norm() <= radius)
+        update(info_.index({x, y}), static_cast<float>(config_.log_odds_miss));
+}
+
 void OccupancyMapper::seed(const grid::OccupancyGrid& map) {
   info_ = map.info;
   log_odds_.assign(info_.size(), 0.0f);

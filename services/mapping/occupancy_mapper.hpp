@@ -56,6 +56,10 @@ class OccupancyMapper {
   /// nothing.
   void integrate(const Pose2& lidar, const Scan& scan);
 
+  /// Counts the cells of a disc as seen free once: where the robot stands
+  /// nothing else can be, though its own lidar never looks there.
+  void observe_free_disc(const Eigen::Vector2d& centre, double radius);
+
   /// Starts over from a saved map: its shape, and each known cell's
   /// probability as log-odds (clamped); unknown cells stay unobserved.
   void seed(const grid::OccupancyGrid& map);

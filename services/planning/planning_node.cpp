@@ -73,6 +73,9 @@ PlanningNode::PlanningNode(dds::Node& node, const PlanningConfig& config)
         }
       });
   lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), nullptr, config.lockstep);
+  // Plans need a map: join once the mapping service is there (or alone,
+  // after the participant's wait, when it is not).
+  lockstep_->join_when([this] { return cspace_sub_->matched() > 0; });
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<dds::PlanServer>(
       node, "plan", [this](dds::PlanServer&, const tiago_msgs::msg::PlanGoal& g) { on_goal(g); },

@@ -71,6 +71,16 @@ TEST(OccupancyMapper, ReadingsOfTheRobotsOwnBodyAreDropped) {
   EXPECT_GT(m.cells_updated(), 0u);
 }
 
+TEST(OccupancyMapper, TheGroundUnderTheRobotIsFree) {
+  OccupancyMapper m(small_map());
+  m.observe_free_disc({0, 0}, 0.265);
+  EXPECT_EQ(value_at(m, 0.15, -0.15), 40) << "one look is evidence, not certainty";
+  m.observe_free_disc({0, 0}, 0.265);
+  m.observe_free_disc({0, 0}, 0.265);
+  EXPECT_EQ(value_at(m, 0.15, -0.15), 0);
+  EXPECT_EQ(value_at(m, 0.35, 0), -1);
+}
+
 TEST(OccupancyMapper, DiagonalBeamsLeaveNoGapsInTheFreeSpace) {
   OccupancyMapper m(small_map());
   Scan s = one_beam(1.5f);
