@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   std::string config_file, world, robot, mode;
   double rtf = 0, duration = -1;
   int wait_for = -1;
-  bool no_camera = false;
+  bool no_camera = false, stop_on_leave = false;
   std::string snapshots;
   app.add_option("--config", config_file, "YAML file of simulator settings (see deploy/config/sim.yaml)")
       ->check(CLI::ExistingFile);
@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for", wait_for, "lockstep: synchronous participants to wait for before time starts")
       ->check(CLI::Range(0, 64));
   app.add_flag("--no-camera", no_camera, "do not render the head camera");
+  app.add_flag("--stop-on-leave", stop_on_leave,
+               "lockstep: stop when a synchronous participant leaves (a run's driver that is done)");
   app.add_option("--snapshots", snapshots,
                  "write top_down_{start,end}.png and head_camera_{start,end}.png into this folder");
   tiago::parse_cli(app, argc, argv);
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
     if (duration >= 0) cfg.duration = duration;
     if (wait_for >= 0) cfg.wait_for = wait_for;
     if (no_camera) cfg.camera = false;
+    if (stop_on_leave) cfg.stop_on_leave = true;
     if (!snapshots.empty()) cfg.snapshot_dir = snapshots;
     tiago::dds::Node node("tiago_sim");
     tiago::sim::SimNode sim(node, cfg);

@@ -49,6 +49,7 @@ template <class V> void SimNodeConfig::visit(V& v) {
   v("lidar_noise", lidar_noise, config::AtLeast{0});
   v("seed", seed);
   v("snapshot_dir", snapshot_dir);
+  v("stop_on_leave", stop_on_leave);
 }
 
 SimNodeConfig load_sim_config(const std::string& path) { return config::load<SimNodeConfig>(path); }
@@ -88,6 +89,11 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
                                                        [this](const auto& m) { on_ack(m); });
 }
 
+bool SimNode::stopping() const {
+  std::lock_guard lock(mutex_);
+  return stop_;
+}
+
 std::size_t SimNode::synchronous_participants() const {
   std::lock_guard lock(mutex_);
   return participants_.size();
@@ -98,6 +104,10 @@ void SimNode::on_ack(const tiago_msgs::msg::ClockAck& ack) {
     std::lock_guard lock(mutex_);
     if (ack.leaving()) {
       if (participants_.erase(ack.participant())) log::info("sim: '{}' left lockstep", ack.participant());
+      if (config_.stop_on_leave && !stop_) {
+        log::info("sim: stopping, as '{}' left (stop_on_leave)", ack.participant());
+        stop_ = true;
+      }
     } else {
       auto [it, added] = participants_.try_emplace(ack.participant());
       if (added) log::info("sim: '{}' joined lockstep", ack.participant());
@@ -111,7 +121,7 @@ void SimNode::on_ack(const tiago_msgs::msg::ClockAck& ack) {
 bool SimNode::wait_for_acks(Nanos stamp) {
   const auto t0 = Steady::now();
   std::unique_lock lock(mutex_);
-  while (!shutdown::requested()) {
+  while (!shutdown::requested() && !stop_) {
     bool all = true;
     const auto now = Steady::now();
     for (auto it = participants_.begin(); it != participants_.end();) {
@@ -132,7 +142,7 @@ bool SimNode::wait_for_acks(Nanos stamp) {
     acked_.wait_for(lock, std::chrono::milliseconds(20));
   }
   stats_.wait_s += seconds_since(t0);
-  return !shutdown::requested();
+  return !shutdown::requested() && !stop_;
 }
 
 void SimNode::apply_commands() {
@@ -292,7 +302,7 @@ void SimNode::run() {
   write_snapshots("start");
   const auto wall0 = Steady::now();
   double last_report = 0;
-  while (!shutdown::requested()) {
+  while (!shutdown::requested() && !stopping()) {
     const long step = static_cast<long>(stats_.steps);
     publish_tick(step % lidar_every == 0, config_.camera && step % camera_every == 0);
     if (lockstep) {

@@ -43,6 +43,8 @@ struct SimNodeConfig {
   double lidar_noise{0.0};           ///< m, Gaussian; 0 keeps the robot file's value
   unsigned seed{1};
   std::string snapshot_dir;          ///< write spectator and camera PNGs at start and end here
+  bool stop_on_leave{false};         ///< lockstep: stop as soon as a participant leaves (the run's driver
+                                     ///< is done); with it holding its last tick, the end is repeatable
 
   template <class V> void visit(V& v);
 };
@@ -67,6 +69,8 @@ class SimNode {
   const SimStats& stats() const { return stats_; }
   /// Synchronous participants right now.
   std::size_t synchronous_participants() const;
+  /// True once a participant left with stop_on_leave set.
+  bool stopping() const;
 
  private:
   void publish_tick(bool lidar_due, bool camera_due);
@@ -92,6 +96,7 @@ class SimNode {
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::GroundTruth>> truth_pub_;
 
   mutable std::mutex mutex_;  ///< guards the pending commands and the participants
+  bool stop_{false};          ///< a participant left with stop_on_leave set (under mutex_)
   std::condition_variable acked_;
   std::optional<tiago_msgs::msg::WheelSpeeds> wheels_;
   std::vector<tiago_msgs::msg::JointCommand> joint_cmds_;

@@ -13,3 +13,4 @@ camera: true              # render and publish the head camera
 lidar_noise: 0.0          # m, Gaussian; 0 keeps the robot file's value
 seed: 1                   # seeds every random generator of the simulation
 snapshot_dir: ""          # write top-down and head-camera PNGs at start and end here
+stop_on_leave: false      # lockstep: stop when a synchronous participant leaves (the run's driver is done)
