@@ -2,7 +2,9 @@
 # linked into a robot service.
 add_library(tiago_eval STATIC world_raster.cpp)
 add_library(tiago::eval ALIAS tiago_eval)
-target_link_libraries(tiago_eval PUBLIC tiago::sim_world tiago::mapping)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(tiago_eval PUBLIC tiago::sim_world tiago::mapping PRIVATE ${OpenCV_LIBS})
+target_include_directories(tiago_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 tiago_warnings(tiago_eval)
 
 add_executable(tiago_map_iou map_iou_main.cpp)

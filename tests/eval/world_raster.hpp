@@ -35,11 +35,21 @@ struct MapAgreement {
 /// the occupied world cells that share a side with a floor cell (a free
 /// cell joined to `inside`, a point on the room's floor) which the map has
 /// observed; the lidar cannot see inside a wall, or a face it never faced.
-/// iou = |surface ∩ map| / (|surface| + |map cells on free world cells|).
-/// A map cell is occupied from `occupied_from`. The grids must have the
-/// same GridInfo.
+/// A surface cell is found if the map has an occupied cell within
+/// `tolerance` cells of it; a map cell on the world's free floor is wrong
+/// if no world obstacle is within `tolerance` cells (a face that lies on a
+/// cell boundary is drawn on one side by the raster and hit on either by
+/// the lidar). iou = found / (surface + wrong). A map cell is occupied
+/// from `occupied_from`. The grids must have the same GridInfo.
 /// @throws std::invalid_argument if they do not, or `inside` is not on the floor.
 MapAgreement compare(const grid::OccupancyGrid& map, const grid::OccupancyGrid& world, const Eigen::Vector2d& inside,
-                     int occupied_from = 65);
+                     int tolerance = 1, int occupied_from = 65);
+
+/// A picture of the comparison, 1 cell `scale` pixels, north up: white
+/// floor the map knows, grey unknown, green surface found, blue surface
+/// missed, red wrong map cells, dark grey the rest of the world's
+/// obstacles. Otherwise the arguments of compare().
+void write_comparison_png(const std::string& path, const grid::OccupancyGrid& map, const grid::OccupancyGrid& world,
+                          const Eigen::Vector2d& inside, int scale = 3, int tolerance = 1, int occupied_from = 65);
 
 }  // namespace tiago::eval

@@ -43,8 +43,12 @@ TEST(WorldRaster, AMapOfTheVisibleFacesScoresOneAndAStrayCellLowersIt) {
   map[{15, 15}] = 100;
   a = compare(map, r, {1.9, 1.9});
   EXPECT_DOUBLE_EQ(a.iou, 12.0 / 13.0);
-  map[{3, 4}] = 0;  // a face cell missed
-  EXPECT_DOUBLE_EQ(compare(map, r, {1.9, 1.9}).iou, 11.0 / 13.0);
+  map[{3, 4}] = 0;  // a face cell missed, but its neighbours are there
+  EXPECT_DOUBLE_EQ(compare(map, r, {1.9, 1.9}).iou, 12.0 / 13.0);
+  EXPECT_DOUBLE_EQ(compare(map, r, {1.9, 1.9}, 0).iou, 11.0 / 13.0) << "no tolerance";
+  map[{2, 4}] = 100;  // beside the face: within the tolerance, not wrong
+  EXPECT_DOUBLE_EQ(compare(map, r, {1.9, 1.9}).iou, 12.0 / 13.0);
+  EXPECT_DOUBLE_EQ(compare(map, r, {1.9, 1.9}, 0).iou, 11.0 / 14.0);
 }
 
 TEST(WorldRaster, UnseenFacesDoNotCount) {
