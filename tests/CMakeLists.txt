@@ -45,3 +45,12 @@ tiago_add_gtest(planning_integration_tests
 target_compile_definitions(planning_integration_tests PRIVATE TIAGO_PLANNING="$<TARGET_FILE:tiago_planning>"
   TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(planning_integration_tests tiago_planning)
+
+# End to end: the mapping phase through deploy/compose.sh and tiago_route.
+tiago_add_gtest(exploration_e2e_tests
+  SOURCES e2e/exploration_test.cpp
+  LIBS tiago::test_support tiago::eval tiago::mapping
+  LABELS "e2e;mapping;planning;navigation" TIMEOUT 600)
+target_compile_definitions(exploration_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}" TIAGO_ROUTE="$<TARGET_FILE:tiago_route>")
+add_dependencies(exploration_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_route)

@@ -18,3 +18,8 @@ add_executable(bench_planning bench_planning.cpp)
 target_link_libraries(bench_planning PRIVATE tiago::planning tiago::mapping tiago::eval tiago::common)
 target_compile_definitions(bench_planning PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(bench_planning)
+
+add_executable(bench_mapping bench_mapping.cpp)
+target_link_libraries(bench_mapping PRIVATE tiago::mapping tiago::planning tiago::eval tiago::sim_world benchmark::benchmark)
+target_compile_definitions(bench_mapping PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(bench_mapping)
