@@ -47,7 +47,7 @@ if(TIAGO_BUILD_TESTS)
     LIBS tiago::robot
     LABELS "unit;common;simulator" TIMEOUT 30)
   tiago_add_gtest(dds_unit_tests
-    SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp
+    SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp dds/test/lockstep_test.cpp
     LIBS tiago::dds tiago::test_support
     LABELS "unit;common" TIMEOUT 60)
 endif()

@@ -34,11 +34,11 @@ exe() {
     mapping) echo "$build/services/mapping/tiago_mapping" ;;
     planning) echo "$build/services/planning/tiago_planning" ;;
     navigation) echo "$build/services/navigation/tiago_navigation" ;;
-    *) echo "compose: unknown service '$1' (sim, mapping, planning, navigation)" >&2; exit 2 ;;
   esac
 }
 participants=1  # the driver
 for s in $services; do
+  case "$s" in sim|mapping|planning|navigation) ;; *) echo "compose: unknown service '$s' (sim, mapping, planning, navigation)" >&2; exit 2 ;; esac
   [[ -x "$(exe "$s")" ]] || { echo "compose: $(exe "$s") is missing: run deploy/build.sh first" >&2; exit 1; }
   [[ "$s" == sim ]] || participants=$((participants + 1))
 done
@@ -88,7 +88,10 @@ while true; do
     driver_pid=
     break
   fi
-  for s in "${order[@]}"; do
+  # The services before the simulator: one that dies makes the simulator
+  # stop too, and the report must name the first.
+  for ((i = ${#order[@]} - 1; i >= 0; i--)); do
+    s=${order[$i]}
     if ! kill -0 "${pid[$s]}" 2>/dev/null; then
       set +e; wait "${pid[$s]}"; src=$?; set -e
       if [[ "$s" == sim && $src -eq 0 ]]; then

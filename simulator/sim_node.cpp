@@ -103,8 +103,9 @@ void SimNode::on_ack(const tiago_msgs::msg::ClockAck& ack) {
   {
     std::lock_guard lock(mutex_);
     if (ack.leaving()) {
-      if (participants_.erase(ack.participant())) log::info("sim: '{}' left lockstep", ack.participant());
-      if (config_.stop_on_leave && !stop_) {
+      const bool was_in = participants_.erase(ack.participant()) > 0;
+      if (was_in) log::info("sim: '{}' left lockstep", ack.participant());
+      if (was_in && config_.stop_on_leave && !stop_) {
         log::info("sim: stopping, as '{}' left (stop_on_leave)", ack.participant());
         stop_ = true;
       }

@@ -61,6 +61,15 @@ enum class Hold {
   kUntilResult,    ///< until the result is here (a request that takes no simulation time)
 };
 
+/// A hold a goal keeps on its sender's lockstep participant.
+struct Held {
+  LockstepParticipant* participant{nullptr};
+  std::uint64_t token{0};
+  void release() const {
+    if (participant) participant->release(token);
+  }
+};
+
 template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
  public:
   ActionClient(Node& node, const std::string& action, const Clock& clock)
@@ -69,13 +78,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
         clock_(clock),
         goal_pub_(node.publisher<GoalT>(action + "/goal", Qos::reliable())),
         cancel_pub_(node.publisher<GoalCancel>(action + "/cancel", Qos::reliable())),
+        receipt_pub_(node.publisher<GoalCancel>(action + "/result_receipt", Qos::reliable(20))),
         status_sub_(node.subscribe<GoalStatus>(action + "/status", Qos::reliable(),
                                                [this](const GoalStatus& s) { on_status(s); })),
         feedback_sub_(node.subscribe<FeedbackT>(action + "/feedback", Qos::sensor(10),
                                                 [this](const FeedbackT& f) { on_feedback(f); })),
         result_sub_(node.subscribe<ResultT>(action + "/result", Qos::latched(kResultHistory),
-                                            [this](const ResultT& r) { on_result(r); })),
-        receipt_pub_(node.publisher<GoalCancel>(action + "/result_receipt", Qos::reliable(20))) {}
+                                            [this](const ResultT& r) { on_result(r); })) {}
 
   /// Starts a goal (its goal_id is filled in) that must finish within
   /// `timeout` on the client's clock. Never blocks: a goal is held back
@@ -85,16 +94,19 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   /// no tick until the server has accepted the goal or answered it.
   std::uint64_t send(GoalT goal, Nanos timeout, LockstepParticipant* lockstep = nullptr, Hold hold = Hold::kNone) {
     std::uint64_t seq = 0;
-    // Held before the goal leaves: the answer may come at once.
-    if (lockstep && hold != Hold::kNone) lockstep->hold();
+    // Held before the goal leaves: the answer may come at once. A server
+    // that never answers costs 2 s of wall time, then time moves on (and
+    // the goal is sent again).
+    Held held;
+    if (lockstep && hold != Hold::kNone)
+      held = {lockstep, lockstep->hold_for(std::chrono::seconds(2), "'" + action_ + "' to answer")};
     {
       std::lock_guard lock(mutex_);
       seq = tracker_.start(clock_.now(), timeout);
       goal.goal_id().client(client_);
       goal.goal_id().seq(seq);
       goal.goal_id().stamp(to_msg(clock_.now()));
-      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {},
-                              hold == Hold::kNone ? nullptr : lockstep, hold};
+      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {}, held, hold};
     }
     update();
     return seq;
@@ -127,7 +139,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   /// result (or a timeout). A goal not yet sent ends at once.
   void cancel(std::uint64_t seq) {
     GoalCancel c;
-    LockstepParticipant* held = nullptr;
+    Held held;
     bool to_server = false;
     {
       std::lock_guard lock(mutex_);
@@ -137,7 +149,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
       if (state == GoalState::kWaitingForServer) {
         tracker_.on_result(seq);
         p.result = make_result(seq, ErrorCode::CANCELLED, "cancelled before any server took it");
-        held = std::exchange(p.held, nullptr);
+        held = std::exchange(p.held, Held{});
       } else {
         c.goal_id() = p.goal.goal_id();
         c.goal_id().stamp(to_msg(clock_.now()));
@@ -145,21 +157,21 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
         to_server = true;
       }
     }
-    if (held) held->release();
+    held.release();
     if (to_server) cancel_pub_->publish(c);
   }
 
   /// Drops the records of a final goal.
   void forget(std::uint64_t seq) {
-    LockstepParticipant* held = nullptr;
+    Held held;
     {
       std::lock_guard lock(mutex_);
       auto it = pending_.find(seq);
-      if (it != pending_.end()) held = std::exchange(it->second.held, nullptr);
+      if (it != pending_.end()) held = std::exchange(it->second.held, Held{});
       pending_.erase(seq);
       tracker_.forget(seq);
     }
-    if (held) held->release();
+    held.release();
   }
 
   /// Sends a goal and waits for its result. Waits on the client's clock,
@@ -203,7 +215,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     std::optional<FeedbackT> feedback;
     std::optional<ResultT> result;
     std::chrono::steady_clock::time_point last_sent{};
-    LockstepParticipant* held{nullptr};  ///< released when `hold` is met
+    Held held;                 ///< released when `hold` is met
     Hold hold{Hold::kNone};
   };
 
@@ -221,7 +233,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   /// synchronously, so a server here may answer before publish() returns.
   void update() {
     std::vector<GoalT> to_send;
-    std::vector<LockstepParticipant*> release;
+    std::vector<Held> release;
     {
       std::lock_guard lock(mutex_);
       const auto wall = std::chrono::steady_clock::now();
@@ -237,13 +249,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
       expire_locked(release);
     }
     for (const auto& g : to_send) goal_pub_->publish(g);
-    for (auto* l : release) l->release();
+    for (const auto& h : release) h.release();
   }
 
-  void expire_locked(std::vector<LockstepParticipant*>& release) {
+  void expire_locked(std::vector<Held>& release) {
     for (auto [seq, was] : tracker_.expire(clock_.now())) {
       auto& p = pending_.at(seq);
-      if (p.held) release.push_back(std::exchange(p.held, nullptr));
+      release.push_back(std::exchange(p.held, Held{}));
       const double t = to_seconds(p.timeout);
       std::string why = was == GoalState::kWaitingForServer
                             ? fmt::format("no server for '{}' within {} s: is the service running?", action_, t)
@@ -256,14 +268,14 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
   void on_status(const GoalStatus& s) {
     if (!ours(s.goal_id())) return;
-    LockstepParticipant* held = nullptr;
+    Held held;
     {
       std::lock_guard lock(mutex_);
       tracker_.on_feedback(s.goal_id().seq());
       auto it = pending_.find(s.goal_id().seq());
-      if (it != pending_.end() && it->second.hold == Hold::kUntilAccepted) held = std::exchange(it->second.held, nullptr);
+      if (it != pending_.end() && it->second.hold == Hold::kUntilAccepted) held = std::exchange(it->second.held, Held{});
     }
-    if (held) held->release();
+    held.release();
   }
 
   void on_feedback(const FeedbackT& f) {
@@ -277,19 +289,20 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
   void on_result(const ResultT& r) {
     if (!ours(r.goal_id())) return;
-    LockstepParticipant* held = nullptr;
+    // The server may hold its time until it knows the result is here, even
+    // one this client no longer waits for.
+    GoalCancel receipt;
+    receipt.goal_id() = r.goal_id();
+    receipt_pub_->publish(receipt);
+    Held held;
     {
       std::lock_guard lock(mutex_);
       auto it = pending_.find(r.goal_id().seq());
       if (it == pending_.end() || !tracker_.on_result(it->first)) return;
       it->second.result = r;
-      held = std::exchange(it->second.held, nullptr);
+      held = std::exchange(it->second.held, Held{});
     }
-    // The server may hold its time until it knows the result is here.
-    GoalCancel receipt;
-    receipt.goal_id() = r.goal_id();
-    receipt_pub_->publish(receipt);
-    if (held) held->release();
+    held.release();
     cv_.notify_all();
   }
 
@@ -302,10 +315,11 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   std::map<std::uint64_t, Pending> pending_;
   std::unique_ptr<Publisher<GoalT>> goal_pub_;
   std::unique_ptr<Publisher<GoalCancel>> cancel_pub_;
+  std::unique_ptr<Publisher<GoalCancel>> receipt_pub_;
+  // Subscribers last: their callbacks use everything above.
   std::unique_ptr<Subscriber<GoalStatus>> status_sub_;
   std::unique_ptr<Subscriber<FeedbackT>> feedback_sub_;
   std::unique_ptr<Subscriber<ResultT>> result_sub_;
-  std::unique_ptr<Publisher<GoalCancel>> receipt_pub_;
 };
 
 /// The serving side: calls `on_goal` for each new goal and `on_cancel` for
@@ -335,7 +349,9 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
   /// its time until the client confirms it has the result, so the client
   /// sees it on the very next tick, whatever the machine's speed.
   void send_result(ResultT r) {
-    if (lockstep_) r.goal_id().stamp(to_msg(lockstep_->now()));
+    // Never stamped before its goal: a server that saw the goal before the
+    // tick it was sent in still answers after it.
+    if (lockstep_) r.goal_id().stamp(to_msg(std::max(lockstep_->now(), from_msg(r.goal_id().stamp()))));
     if (lockstep_) {
       const auto token = lockstep_->hold_for(std::chrono::seconds(2), "the receipt of " + to_string(r.goal_id()));
       std::lock_guard lock(mutex_);

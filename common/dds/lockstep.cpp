@@ -8,8 +8,12 @@
 namespace tiago::dds {
 
 LockstepParticipant::LockstepParticipant(Node& node, std::string name, std::function<void(Nanos)> on_tick,
-                                         bool enabled)
-    : name_(std::move(name)), on_tick_(std::move(on_tick)), enabled_(enabled) {
+                                         bool enabled, std::function<bool()> ready, std::chrono::milliseconds max_wait)
+    : name_(std::move(name)),
+      on_tick_(std::move(on_tick)),
+      enabled_(enabled),
+      ready_(std::move(ready)),
+      ready_deadline_(std::chrono::steady_clock::now() + max_wait) {
   ack_pub_ = node.publisher<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50));
   clock_sub_ = node.subscribe<rosgraph_msgs::msg::Clock>(
       "clock", Qos::reliable(), [this](const rosgraph_msgs::msg::Clock& c) { on_clock(c); });
@@ -27,11 +31,7 @@ LockstepParticipant::~LockstepParticipant() {
   if (keep_alive_.joinable()) keep_alive_.join();
 }
 
-void LockstepParticipant::join_when(std::function<bool()> ready, std::chrono::milliseconds max_wait) {
-  std::lock_guard lock(mutex_);
-  ready_ = std::move(ready);
-  ready_deadline_ = std::chrono::steady_clock::now() + max_wait;
-}
+void LockstepParticipant::stop() { clock_sub_.reset(); }
 
 void LockstepParticipant::on_clock(const rosgraph_msgs::msg::Clock& c) {
   const Nanos t = from_msg(c.clock());
@@ -50,9 +50,11 @@ void LockstepParticipant::on_clock(const rosgraph_msgs::msg::Clock& c) {
       return;
     }
     latest_ = t;
+    in_tick_ = true;
   }
   if (on_tick_) on_tick_(t);
   std::lock_guard lock(mutex_);
+  in_tick_ = false;
   if (enabled_ && holds_ == 0) ack_locked(t);
 }
 
@@ -82,7 +84,9 @@ void LockstepParticipant::release() {
 }
 
 void LockstepParticipant::release_locked() {
-  if (holds_ > 0 && --holds_ == 0 && enabled_ && latest_ > acked_) ack_locked(latest_);
+  // During on_tick the tick is acknowledged when on_tick ends, after the
+  // commands it sends.
+  if (holds_ > 0 && --holds_ == 0 && enabled_ && !in_tick_ && latest_ > acked_) ack_locked(latest_);
 }
 
 Nanos LockstepParticipant::now() const {

@@ -32,17 +32,22 @@ class LockstepParticipant final : public Clock {
   /// acknowledgement. With `enabled` false nothing is acknowledged (the
   /// service runs free, as against a real robot or a realtime simulator)
   /// but `on_tick` still runs.
-  LockstepParticipant(Node& node, std::string name, std::function<void(Nanos)> on_tick, bool enabled = true);
+  ///
+  /// The participant joins the lockstep (acknowledges its first tick) only
+  /// once `ready` says the service's connections are up (its topics
+  /// matched), or after `max_wait` of wall time with a warning: a request
+  /// that waits for discovery at some tick or other would make a run
+  /// unrepeatable. `ready` may run before the service's constructor ends.
+  LockstepParticipant(Node& node, std::string name, std::function<void(Nanos)> on_tick, bool enabled = true,
+                      std::function<bool()> ready = {}, std::chrono::milliseconds max_wait = std::chrono::seconds(10));
   /// Tells the simulator to stop waiting for this participant.
   ~LockstepParticipant() override;
   LockstepParticipant(const LockstepParticipant&) = delete;
   LockstepParticipant& operator=(const LockstepParticipant&) = delete;
 
-  /// Joins the lockstep (acknowledges its first tick) only once `ready`
-  /// says the service's connections are up (its topics matched), or after
-  /// `max_wait` of wall time with a warning: a request that waits for
-  /// discovery at some tick or other would make a run unrepeatable.
-  void join_when(std::function<bool()> ready, std::chrono::milliseconds max_wait = std::chrono::seconds(10));
+  /// No more ticks from now on (the service is going; the participant
+  /// still answers for its holds until it is destroyed).
+  void stop();
 
   /// From now until release(), ticks are not acknowledged.
   void hold();
@@ -71,6 +76,7 @@ class LockstepParticipant final : public Clock {
   std::function<bool()> ready_;
   std::chrono::steady_clock::time_point ready_deadline_{};
   bool joined_{false};
+  bool in_tick_{false};  ///< on_tick is running: a release must not acknowledge yet
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   Nanos latest_{-1};

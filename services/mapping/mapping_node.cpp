@@ -92,9 +92,9 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
     std::lock_guard lock(mutex_);
     compass_ = m;
   });
-  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); },
-                                                         config.lockstep);
-  lockstep_->join_when([this] { return scan_sub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0; });
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(
+      node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep,
+      [this] { return scan_sub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0; });
 }
 
 MappingNode::~MappingNode() {

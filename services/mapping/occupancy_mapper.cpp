@@ -28,10 +28,12 @@ void OccupancyMapper::update(int index, float delta) {
   ++cells_updated_;
 }
 
-void OccupancyMapper::grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+bool OccupancyMapper::grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  const Eigen::Vector2d new_lo = lo.cwiseMin(info_.origin), new_hi = hi.cwiseMax(info_.max());
+  if (!((new_hi - new_lo).maxCoeff() <= config_.max_extent)) return false;
   const grid::Cell c0 = info_.cell_of(lo), c1 = info_.cell_of(hi);
-  if (info_.contains(c0) && info_.contains(c1)) return;
+  if (info_.contains(c0) && info_.contains(c1)) return true;
   // Grow by whole cells (the old cells keep their place) and by a metre
   // more than needed, so that a robot at the edge does not regrow each scan.
   const int pad = static_cast<int>(std::ceil(1.0 / info_.resolution));
@@ -54,9 +56,11 @@ void OccupancyMapper::grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vec
   info_ = grown;
   log_odds_.swap(l);
   seen_.swap(s);
+  return true;
 }
 
 void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
+  if (!std::isfinite(lidar.x) || !std::isfinite(lidar.y) || !std::isfinite(lidar.yaw)) return;
   const Eigen::Vector2d origin(lidar.x, lidar.y);
   const float hit = static_cast<float>(config_.log_odds_hit);
   const float miss = static_cast<float>(config_.log_odds_miss);
@@ -66,13 +70,14 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
     if (std::isnan(r) || r < scan.range_min) continue;
     const bool returned = std::isfinite(r) && r < scan.range_max;
     const double reach = returned ? r : scan.range_max;
+    if (!std::isfinite(reach)) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const Eigen::Vector2d dir_lidar(std::cos(a), std::sin(a));
     if (returned && config_.body_radius > 0 && (r * dir_lidar - config_.body_centre).norm() < config_.body_radius)
       continue;
     const double wa = lidar.yaw + a;
     const Eigen::Vector2d end = origin + reach * Eigen::Vector2d(std::cos(wa), std::sin(wa));
-    if (config_.grow) grow_to_contain(origin, end);
+    if (config_.grow && !grow_to_contain(origin, end)) continue;
 
     // Walk the cells the beam crosses (Amanatides and Woo, "A fast voxel
     // traversal algorithm for ray tracing", 1987): every cell the segment
@@ -104,7 +109,10 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
 }
 
 void OccupancyMapper::observe_free_disc(const Eigen::Vector2d& centre, double radius) {
-  if (config_.grow) grow_to_contain(centre - Eigen::Vector2d::Constant(radius), centre + Eigen::Vector2d::Constant(radius));
+  if (!centre.allFinite()) return;
+  if (config_.grow &&
+      !grow_to_contain(centre - Eigen::Vector2d::Constant(radius), centre + Eigen::Vector2d::Constant(radius)))
+    return;
   const grid::Cell lo = info_.cell_of(centre - Eigen::Vector2d::Constant(radius));
   const grid::Cell hi = info_.cell_of(centre + Eigen::Vector2d::Constant(radius));
   for (int y = std::max(0, lo.y); y <= std::min(info_.height - 1, hi.y); ++y)

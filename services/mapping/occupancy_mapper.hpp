@@ -33,6 +33,7 @@ struct MapperConfig {
   Eigen::Vector2d min{-1, -1};  ///< m, world rectangle the grid covers at first
   Eigen::Vector2d max{1, 1};    ///< m
   bool grow{true};              ///< extend the grid when a beam ends outside it
+  double max_extent{100.0};     ///< m: the grid never grows beyond this on a side (beams past it are dropped)
   double log_odds_hit{0.85};    ///< added to the cell a beam ends in (p = 0.7)
   double log_odds_miss{-0.4};   ///< added to each cell a beam crosses (p = 0.4)
   double log_odds_min{-4.0};    ///< clamps, so that a changed world can be relearnt
@@ -53,7 +54,7 @@ class OccupancyMapper {
   /// Folds one scan, taken at `lidar` (the lidar's pose, not the base's),
   /// into the map. A reading at or beyond range_max (or infinite) frees
   /// the cells up to range_max; a NaN or a reading under range_min teaches
-  /// nothing.
+  /// nothing, nor does a scan from a pose that is not finite.
   void integrate(const Pose2& lidar, const Scan& scan);
 
   /// Counts the cells of a disc as seen free once: where the robot stands
@@ -76,7 +77,8 @@ class OccupancyMapper {
   std::uint64_t scans_integrated() const { return scans_; }
 
  private:
-  void grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  /// False if that would make the grid larger than max_extent.
+  bool grow_to_contain(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
   void update(int index, float delta);
 
   MapperConfig config_;

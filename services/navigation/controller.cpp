@@ -47,8 +47,12 @@ WheelSpeeds turn_towards(const Pose2& pose, double heading, const FollowerConfig
 }
 
 PathFollower::PathFollower(FollowerConfig config, std::vector<Eigen::Vector2d> path,
-                           std::optional<double> final_heading, double position_tolerance)
-    : config_(config), path_(std::move(path)), final_heading_(final_heading), tolerance_(position_tolerance) {
+                           std::optional<double> final_heading, double position_tolerance, WheelSpeeds start)
+    : config_(config),
+      path_(std::move(path)),
+      final_heading_(final_heading),
+      tolerance_(position_tolerance),
+      ramp_(config.max_wheel_acceleration, config.controller.max_wheel_speed, start) {
   if (path_.empty()) throw std::invalid_argument("path follower: empty path");
   if (path_.size() == 1) path_.push_back(path_.front());
   along_.assign(path_.size(), 0.0);
@@ -56,19 +60,17 @@ PathFollower::PathFollower(FollowerConfig config, std::vector<Eigen::Vector2d> p
   remaining_ = along_.back();
 }
 
-WheelSpeeds PathFollower::limit(WheelSpeeds w, double dt) {
-  // In forward (f) and turning (d) parts, a wheel changes by df -/+ dd, so
-  // |df| + |dd| <= step keeps both wheels within the acceleration limit.
-  // Turning goes first: a steering command that lags behind the forward
-  // ramp makes the robot overshoot its heading.
-  const double step = config_.max_wheel_acceleration * dt;
+WheelSpeeds WheelRamp::apply(WheelSpeeds w, double dt) {
+  // In forward (f) and turning (d) parts a wheel changes by df -/+ dd, so
+  // |df| + |dd| <= step keeps both wheels within the limit.
+  const double step = max_acceleration_ * dt;
   const double df = (w.left + w.right - last_.left - last_.right) / 2;
   const double dd = (w.right - w.left - last_.right + last_.left) / 2;
   const double d = std::clamp(dd, -step, step);
   const double f = std::clamp(df, -(step - std::abs(d)), step - std::abs(d));
   // Clamping towards a value within the limit only shrinks the change.
-  const double m = config_.controller.max_wheel_speed;
-  last_ = {std::clamp(last_.left + f - d, -m, m), std::clamp(last_.right + f + d, -m, m)};
+  last_ = {std::clamp(last_.left + f - d, -max_speed_, max_speed_),
+           std::clamp(last_.right + f + d, -max_speed_, max_speed_)};
   return last_;
 }
 

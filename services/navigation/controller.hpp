@@ -61,14 +61,31 @@ struct FollowerConfig {
   double wheel_separation{0.4044};   ///< m
 };
 
+/// Ramps wheel commands within an acceleration limit. Turning has the
+/// first claim on the limit: a steering command that lags behind the
+/// forward ramp makes the robot overshoot its heading.
+class WheelRamp {
+ public:
+  WheelRamp(double max_acceleration, double max_speed, WheelSpeeds start = {})
+      : max_acceleration_(max_acceleration), max_speed_(max_speed), last_(start) {}
+  /// The command nearest to `w` that is reachable within `dt` seconds.
+  WheelSpeeds apply(WheelSpeeds w, double dt);
+  const WheelSpeeds& last() const { return last_; }
+
+ private:
+  double max_acceleration_, max_speed_;
+  WheelSpeeds last_;
+};
+
 enum class FollowState { kDriving, kTurning, kDone };
 
 /// Follows one path, tick by tick. The path is in the world frame; its
 /// first point is where the robot starts (or near it).
 class PathFollower {
  public:
+  /// `start` is the wheel command in force when the follower takes over.
   PathFollower(FollowerConfig config, std::vector<Eigen::Vector2d> path, std::optional<double> final_heading,
-               double position_tolerance);
+               double position_tolerance, WheelSpeeds start = {});
 
   /// Wheel speeds for this tick at `pose`, `dt` seconds after the last one.
   WheelSpeeds update(const Pose2& pose, double dt);
@@ -80,7 +97,7 @@ class PathFollower {
   double cross_track() const { return cross_track_; }
 
  private:
-  WheelSpeeds limit(WheelSpeeds w, double dt);
+  WheelSpeeds limit(WheelSpeeds w, double dt) { return ramp_.apply(w, dt); }
 
   FollowerConfig config_;
   std::vector<Eigen::Vector2d> path_;
@@ -90,7 +107,7 @@ class PathFollower {
   std::size_t segment_{0};     ///< the segment the robot is on (never goes back)
   FollowState state_{FollowState::kDriving};
   double remaining_{0}, cross_track_{0};
-  WheelSpeeds last_;
+  WheelRamp ramp_;
 };
 
 /// Wheel speeds that turn the robot in place towards `heading`.

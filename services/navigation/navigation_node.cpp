@@ -64,6 +64,7 @@ struct NavigationNode::Active {
   Pose2 start, last_pose;
   double driven{0};
   double tolerance{0.02}, heading_tolerance{0.035};
+  WheelRamp ramp{5.0, 10.15};  ///< turning and driving straight
 };
 
 NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) : config_(config) {
@@ -75,8 +76,11 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
   const robot::Kinematics k(robot);
   lidar_in_base_ = k.pose(robot.lidar.frame, k.neutral()).translation().head<2>();
 
-  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); },
-                                                         config.lockstep);
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(
+      node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
+        return ready_ && wheels_pub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0 &&
+               scan_sub_->matched() > 0 && planner_->servers() > 0;
+      });
   wheels_pub_ = node.publisher<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", dds::Qos::reliable());
   gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
@@ -100,21 +104,20 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
       node, "navigate", [this](dds::NavigateServer&, const auto& g) { on_goal(g); },
       [this](dds::NavigateServer&, const auto& id) { on_cancel(id); });
   server_->hold_results_in(lockstep_.get());
-  lockstep_->join_when([this] {
-    return wheels_pub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0 &&
-           scan_sub_->matched() > 0 && planner_->servers() > 0;
-  });
   ready_ = true;
 }
 
 NavigationNode::~NavigationNode() {
   ready_ = false;
-  server_->hold_results_in(nullptr);  // nobody will wait for a last receipt
+  lockstep_->stop();  // no more ticks
   {
     std::lock_guard lock(mutex_);
     if (active_) finish_locked(Code::CANCELLED, "navigation is stopping");
   }
-  lockstep_.reset();  // no more ticks
+  // The server and the client hold pointers to the participant: they go first.
+  server_.reset();
+  planner_.reset();
+  lockstep_.reset();
 }
 
 std::uint64_t NavigationNode::goals_served() const {
@@ -184,6 +187,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
   const Nanos now = lockstep_->now();
   if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on gps and compass");
   a.start = a.last_pose = *pose_;
+  a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, last_sent_);
   const auto path = dds::from_path(g.path());
   double length = 0;
   for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
@@ -214,7 +218,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
       } else {
         a.follower.emplace(follower(), path,
                            g.use_final_heading() ? std::optional<double>(g.goal().theta()) : std::nullopt,
-                           a.tolerance);
+                           a.tolerance, last_sent_);
       }
       break;
     default:
@@ -258,7 +262,7 @@ void NavigationNode::on_tick(Nanos t) {
       if (r->error_code() != Code::OK) return finish_locked(r->error_code(), "planning failed: " + r->message());
       a.follower.emplace(follower(), dds::from_path(r->path()),
                          a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
-                         a.tolerance);
+                         a.tolerance, last_sent_);
       a.phase = Active::Phase::kFollowing;
       [[fallthrough]];
     }
@@ -271,7 +275,7 @@ void NavigationNode::on_tick(Nanos t) {
     case Active::Phase::kTurning: {
       const double e = wrap_angle(a.goal.goal().theta() - p.yaw);
       if (std::abs(e) <= a.heading_tolerance) return finish_locked(Code::OK, "turned");
-      w = turn_towards(p, a.goal.goal().theta(), follower());
+      w = a.ramp.apply(turn_towards(p, a.goal.goal().theta(), follower()), dt);
       break;
     }
     case Active::Phase::kStraight: {
@@ -282,7 +286,7 @@ void NavigationNode::on_tick(Nanos t) {
       // The seed's distance law, and its heading law holding the start's heading.
       const double v = std::clamp(config_.p2 * remaining, 1.0, config_.max_wheel_speed / 2);
       const double turn = config_.p1 * wrap_angle(a.start.yaw - p.yaw);
-      w = d > 0 ? WheelSpeeds{v - turn, v + turn} : WheelSpeeds{-v - turn, -v + turn};
+      w = a.ramp.apply(d > 0 ? WheelSpeeds{v - turn, v + turn} : WheelSpeeds{-v - turn, -v + turn}, dt);
       if (d < 0) remaining = 0;  // the lidar cannot see behind: no guard
       break;
     }

@@ -37,14 +37,16 @@ Nanos nanos(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::du
 
 RouteRunner::RouteRunner(dds::Node& node, RouteFile route, bool lockstep) : route_(std::move(route)) {
   next_try_ = nanos(route_.start_after);
-  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); }, lockstep);
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), [this](Nanos t) { on_tick(t); }, lockstep,
+                                                         [this] { return ready_ && client_->servers() > 0; });
   client_ = std::make_unique<dds::NavigateClient>(node, "navigate", *lockstep_);
-  lockstep_->join_when([this] { return client_->servers() > 0; });
   ready_ = true;
 }
 
 RouteRunner::~RouteRunner() {
   ready_ = false;
+  lockstep_->stop();
+  client_.reset();  // it holds a pointer to the participant
   lockstep_.reset();
 }
 

@@ -26,7 +26,10 @@ const char* to_string(PlanError e) {
 std::optional<grid::Cell> nearest_free(const grid::OccupancyGrid& cs, const Traversability& trav, grid::Cell from,
                                        double radius) {
   if (trav.free(cs, from)) return from;
-  const int r = static_cast<int>(std::ceil(radius / cs.info.resolution));
+  // No further than the grid reaches, whatever the radius asked.
+  const double cells = std::min(radius / cs.info.resolution, static_cast<double>(std::max(cs.info.width, cs.info.height)));
+  if (!(cells >= 0)) return std::nullopt;
+  const int r = static_cast<int>(std::ceil(cells));
   std::optional<grid::Cell> best;
   long best_d2 = static_cast<long>(r) * r + 1;
   for (int dy = -r; dy <= r; ++dy)
@@ -67,6 +70,8 @@ PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req)
   const auto s = nearest_free(cs, trav, sc, config_.start_search_radius);
   if (!s) return fail(PlanError::kStartOccupied,
                       fmt::format("no free cell within {} m of the start", config_.start_search_radius));
+  if (std::isnan(req.goal_tolerance) || req.goal_tolerance > 10)
+    return fail(PlanError::kInvalid, fmt::format("goal tolerance {} m is not in [0, 10]", req.goal_tolerance));
   const double tolerance = req.goal_tolerance >= 0 ? req.goal_tolerance : config_.goal_tolerance;
   const auto g = nearest_free(cs, trav, gc, tolerance);
   if (!g) return fail(PlanError::kGoalOccupied, fmt::format("no free cell within {} m of the goal", tolerance));

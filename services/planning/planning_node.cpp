@@ -72,27 +72,30 @@ PlanningNode::PlanningNode(dds::Node& node, const PlanningConfig& config)
           log::warn("planning: ignored a configuration space: {}", e.what());
         }
       });
-  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), nullptr, config.lockstep);
   // Plans need a map: join once the mapping service is there (or alone,
   // after the participant's wait, when it is not).
-  lockstep_->join_when([this] { return cspace_sub_->matched() > 0; });
-  worker_ = std::thread([this] { work(); });
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(node, node.name(), nullptr, config.lockstep,
+                                                         [this] { return cspace_sub_->matched() > 0; });
   server_ = std::make_unique<dds::PlanServer>(
       node, "plan", [this](dds::PlanServer&, const tiago_msgs::msg::PlanGoal& g) { on_goal(g); },
       [this](dds::PlanServer&, const tiago_msgs::msg::GoalId& id) {
         std::lock_guard lock(mutex_);
         cancelled_.insert(dds::to_string(id));
       });
+  // Only now: a goal can arrive while the server is being made, and the
+  // worker answers through server_. Such a goal waits in the queue.
+  worker_ = std::thread([this] { work(); });
 }
 
 PlanningNode::~PlanningNode() {
-  server_.reset();
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    queue_.clear();
   }
   cv_.notify_all();
-  worker_.join();
+  worker_.join();  // a plan under way still answers through server_
+  server_.reset();
 }
 
 std::uint64_t PlanningNode::plans_served() const {
@@ -117,7 +120,7 @@ void PlanningNode::work() {
     {
       std::unique_lock lock(mutex_);
       cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) return;
+      if (stopping_ || queue_.empty()) return;
       goal = queue_.front();
       queue_.pop_front();
     }

@@ -44,11 +44,19 @@ TEST(Exploration, TheRouteMapsTheKitchenToTheTargetWithoutTouchingAnythingAndThe
   std::cout << "map IoU " << agreement.iou << ", floor coverage " << agreement.coverage << "\n";
   EXPECT_GE(agreement.iou, 0.9) << "issue 4's target";
   EXPECT_GE(agreement.coverage, 0.85);
-  const auto sim_log = test::read_file((a / "sim.log").string());
-  EXPECT_NE(sim_log.find("after 0 collision(s)"), std::string::npos) << sim_log;
-  EXPECT_EQ(test::read_file((a / "map.pgm").string()), test::read_file((b / "map.pgm").string()))
-      << "two lockstep runs gave different maps";
-  EXPECT_FALSE(test::read_file((a / "map_cspace.pgm").string()).empty());
+  // The simulator's last line: where the base ended and how often it hit something.
+  auto last_pose = [](const std::filesystem::path& run) {
+    const auto log = test::read_file((run / "sim.log").string());
+    const auto at = log.find("the base ends at");
+    return at == std::string::npos ? std::string("(none)") : log.substr(at, log.find('\n', at) - at);
+  };
+  for (const auto& run : {a, b}) EXPECT_NE(last_pose(run).find("after 0 collision(s)"), std::string::npos) << last_pose(run);
+  EXPECT_EQ(last_pose(a), last_pose(b)) << "two lockstep runs ended in different places";
+  for (const char* file : {"map.pgm", "map_cspace.pgm"}) {
+    EXPECT_FALSE(test::read_file((a / file).string()).empty()) << file;
+    EXPECT_EQ(test::read_file((a / file).string()), test::read_file((b / file).string()))
+        << "two lockstep runs gave different " << file;
+  }
   std::filesystem::remove_all(a);
   std::filesystem::remove_all(b);
 }

@@ -58,6 +58,18 @@ TEST(OccupancyMapper, ReadingsUnderMinimumRangeOrNanTeachNothing) {
   EXPECT_EQ(m.cells_updated(), 0u);
 }
 
+TEST(OccupancyMapper, APoseOrRangeThatIsNotFiniteTeachesNothingAndTheGridStaysBounded) {
+  MapperConfig c = small_map();
+  c.grow = true;
+  c.max_extent = 10;
+  OccupancyMapper m(c);
+  m.integrate({NAN, 0, 0}, one_beam(1.0f));
+  m.integrate({0, 0, 0}, one_beam(std::numeric_limits<float>::infinity(), INFINITY));
+  m.integrate({0, 0, 0}, one_beam(50.0f, 100.0));  // would grow the grid to 50 m
+  EXPECT_EQ(m.cells_updated(), 0u);
+  EXPECT_EQ(m.info().width, 40);
+}
+
 TEST(OccupancyMapper, ReadingsOfTheRobotsOwnBodyAreDropped) {
   MapperConfig c = small_map();
   c.body_centre = {-0.2, 0};

@@ -52,6 +52,9 @@ TEST(Planner, SaysWhyItCannotPlan) {
   const auto out = p.plan(corridor(), r);
   EXPECT_EQ(out.error, PlanError::kInvalid);
   EXPECT_NE(out.message.find("dijkstra"), std::string::npos);
+  PlanRequest far{{0.5, 0.5}, {2.5, 0.5}};
+  far.goal_tolerance = INFINITY;
+  EXPECT_EQ(p.plan(corridor(), far).error, PlanError::kInvalid);
   auto blocked = corridor();
   for (int y = 0; y < 10; ++y) blocked[{15, y}] = 100;
   EXPECT_EQ(p.plan(blocked, {{0.5, 0.5}, {2.5, 0.5}}).error, PlanError::kNoPath);

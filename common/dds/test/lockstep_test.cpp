@@ -1,0 +1,97 @@
+// A service's part in the lockstep, against a stand-in simulator in the same
+// process (real DDS participants over shared memory).
+#include "common/dds/lockstep.hpp"
+
+#include "common/dds/sim_clock.hpp"
+#include "tests/support/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+namespace tiago::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using test::eventually;
+
+/// Publishes clock ticks and keeps the newest acknowledgement of each participant.
+struct StandInSimulator {
+  explicit StandInSimulator(int domain)
+      : node("stand_in_sim", NodeOptions{"shm", domain}),
+        clock(node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::reliable())),
+        acks(node.latest<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50))) {}
+  void tick(Nanos t) {
+    rosgraph_msgs::msg::Clock c;
+    c.clock(to_msg(t));
+    clock->publish(c);
+  }
+  Nanos acked() const { return acks->get() ? from_msg(acks->get()->stamp()) : Nanos{-1}; }
+  Node node;
+  std::unique_ptr<Publisher<rosgraph_msgs::msg::Clock>> clock;
+  std::unique_ptr<Latest<tiago_msgs::msg::ClockAck>> acks;
+};
+
+TEST(LockstepParticipant, AcknowledgesEachTickAfterItsWorkAndNoneWhileHeld) {
+  const int domain = test::test_domain(80);
+  StandInSimulator sim(domain);
+  Node node("service", NodeOptions{"shm", domain});
+  std::atomic<int> ticks{0};
+  LockstepParticipant p(node, "service", [&](Nanos) { ++ticks; });
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  ASSERT_TRUE(eventually([&] {
+    sim.tick(10ms);
+    return sim.acked() == 10ms;
+  }, 5s));
+  EXPECT_EQ(p.now(), 10ms);
+  p.hold();
+  sim.tick(20ms);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(sim.acked(), 10ms) << "a held participant acknowledges nothing new";
+  EXPECT_EQ(p.now(), 20ms);
+  p.release();
+  EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 2s)) << "release acknowledges the newest tick";
+  EXPECT_GE(ticks.load(), 2);
+}
+
+TEST(LockstepParticipant, ATimedHoldGivesUpAndATokenReleasesOnlyItsOwnHold) {
+  const int domain = test::test_domain(81);
+  StandInSimulator sim(domain);
+  Node node("service", NodeOptions{"shm", domain});
+  LockstepParticipant p(node, "service", nullptr);
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  ASSERT_TRUE(eventually([&] {
+    sim.tick(10ms);
+    return sim.acked() == 10ms;
+  }, 5s));
+  const auto a = p.hold_for(300ms, "a test peer");
+  p.hold_for(300ms, "another");
+  sim.tick(20ms);
+  p.release(a);
+  p.release(a);  // twice: the second must not release the other hold
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(sim.acked(), 10ms);
+  EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 2s)) << "the other hold expired";
+}
+
+TEST(LockstepParticipant, JoinsOnlyOnceItsTopicsAreUp) {
+  const int domain = test::test_domain(82);
+  StandInSimulator sim(domain);
+  Node node("service", NodeOptions{"shm", domain});
+  std::atomic<bool> ready{false};
+  LockstepParticipant p(node, "service", nullptr, true, [&] { return ready.load(); });
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  for (int i = 0; i < 5; ++i) {
+    sim.tick(Nanos{0});
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_FALSE(sim.acks->get().has_value()) << "joined before it was ready";
+  ready = true;
+  EXPECT_TRUE(eventually([&] {
+    sim.tick(Nanos{0});
+    return sim.acks->get().has_value();
+  }, 2s));
+}
+
+}  // namespace
+}  // namespace tiago::dds
