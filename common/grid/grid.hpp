@@ -57,6 +57,49 @@ inline GridInfo covering(const Eigen::Vector2d& min, const Eigen::Vector2d& max,
   return info;
 }
 
+/// Visits, from a to b, every cell the segment a-b passes through
+/// (Amanatides and Woo, "A fast voxel traversal algorithm for ray tracing",
+/// 1987), the cells of a and b included and in order. Where the segment
+/// passes exactly through a cell corner, both cells beside the corner are
+/// visited before the diagonal one, so that a segment never slips between
+/// two cells that meet at a corner. `visit(Cell)` returns false to stop the
+/// walk; the function returns false if it was stopped. Cells may lie
+/// outside the grid.
+template <class Visit>
+bool walk_segment(const GridInfo& info, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Visit&& visit) {
+  Cell c = info.cell_of(a);
+  const Cell last = info.cell_of(b);
+  if (!visit(c)) return false;
+  const Eigen::Vector2d d = b - a;
+  const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+  const double res = info.resolution;
+  const Eigen::Vector2d corner = info.origin + res * Eigen::Vector2d(c.x + (sx > 0), c.y + (sy > 0));
+  double tx = d.x() != 0 ? (corner.x() - a.x()) / d.x() : INFINITY;
+  double ty = d.y() != 0 ? (corner.y() - a.y()) / d.y() : INFINITY;
+  const double dtx = d.x() != 0 ? res / std::abs(d.x()) : INFINITY;
+  const double dty = d.y() != 0 ? res / std::abs(d.y()) : INFINITY;
+  // One step per cell boundary crossed at most: a guard against rounding.
+  int steps = std::abs(last.x - c.x) + std::abs(last.y - c.y);
+  while (!(c == last) && steps-- > 0) {
+    if (std::abs(tx - ty) < 1e-12) {
+      if (!visit(Cell{c.x + sx, c.y}) || !visit(Cell{c.x, c.y + sy})) return false;
+      c.x += sx;
+      c.y += sy;
+      tx += dtx;
+      ty += dty;
+      --steps;
+    } else if (tx < ty) {
+      c.x += sx;
+      tx += dtx;
+    } else {
+      c.y += sy;
+      ty += dty;
+    }
+    if (!visit(c)) return false;
+  }
+  return true;
+}
+
 /// Values of type T over a GridInfo.
 template <class T>
 struct Grid {

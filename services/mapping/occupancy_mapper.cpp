@@ -64,7 +64,6 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
   const Eigen::Vector2d origin(lidar.x, lidar.y);
   const float hit = static_cast<float>(config_.log_odds_hit);
   const float miss = static_cast<float>(config_.log_odds_miss);
-  const double res = info_.resolution;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     if (std::isnan(r) || r < scan.range_min) continue;
@@ -79,30 +78,12 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
     const Eigen::Vector2d end = origin + reach * Eigen::Vector2d(std::cos(wa), std::sin(wa));
     if (config_.grow && !grow_to_contain(origin, end)) continue;
 
-    // Walk the cells the beam crosses (Amanatides and Woo, "A fast voxel
-    // traversal algorithm for ray tracing", 1987): every cell the segment
-    // touches, so that no free cell is skipped at a corner.
-    grid::Cell c = info_.cell_of(origin);
+    // Every cell the beam crosses is free, so that none is skipped at a corner.
     const grid::Cell last = info_.cell_of(end);
-    const Eigen::Vector2d d = end - origin;
-    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
-    const Eigen::Vector2d corner = info_.origin + res * Eigen::Vector2d(c.x + (sx > 0), c.y + (sy > 0));
-    double tx = d.x() != 0 ? (corner.x() - origin.x()) / d.x() : INFINITY;
-    double ty = d.y() != 0 ? (corner.y() - origin.y()) / d.y() : INFINITY;
-    const double dtx = d.x() != 0 ? res / std::abs(d.x()) : INFINITY;
-    const double dty = d.y() != 0 ? res / std::abs(d.y()) : INFINITY;
-    // At most one step per cell boundary crossed: guards against rounding.
-    int steps = std::abs(last.x - c.x) + std::abs(last.y - c.y);
-    while (!(c == last) && steps-- > 0) {
-      if (info_.contains(c)) update(info_.index(c), miss);
-      if (tx < ty) {
-        c.x += sx;
-        tx += dtx;
-      } else {
-        c.y += sy;
-        ty += dty;
-      }
-    }
+    grid::walk_segment(info_, origin, end, [&](grid::Cell c) {
+      if (!(c == last) && info_.contains(c)) update(info_.index(c), miss);
+      return true;
+    });
     if (info_.contains(last)) update(info_.index(last), returned ? hit : miss);
   }
   ++scans_;

@@ -93,18 +93,29 @@ TEST(OccupancyMapper, TheGroundUnderTheRobotIsFree) {
   EXPECT_EQ(value_at(m, 0.35, 0), -1);
 }
 
+int cells_seen(const OccupancyMapper& m) {
+  int seen = 0;
+  for (auto v : m.occupancy().data) seen += v >= 0;
+  return seen;
+}
+
 TEST(OccupancyMapper, DiagonalBeamsLeaveNoGapsInTheFreeSpace) {
   OccupancyMapper m(small_map());
   Scan s = one_beam(1.5f);
   s.angle_min = M_PI / 4;
-  m.integrate({0.05, 0.05, 0}, s);
-  // Every cell of the traversal touches the previous one by a side.
-  const auto occ = m.occupancy();
-  int seen = 0;
-  for (auto v : occ.data) seen += v >= 0;
-  // 1.5 m at 45 degrees crosses about 2 * 1.06 / 0.1 cells plus the start.
-  EXPECT_GE(seen, 21);
-  EXPECT_LE(seen, 23);
+  m.integrate({0.06, 0.05, 0}, s);
+  // Each cell of the walk shares a side with the one before: 1.5 m at 45
+  // degrees crosses about 2 * 1.06 / 0.1 cell boundaries.
+  EXPECT_GE(cells_seen(m), 21);
+  EXPECT_LE(cells_seen(m), 23);
+}
+
+TEST(OccupancyMapper, ABeamThroughCellCornersFreesTheCellsOnBothSides) {
+  OccupancyMapper m(small_map());
+  Scan s = one_beam(1.5f);
+  s.angle_min = M_PI / 4;
+  m.integrate({0.05, 0.05, 0}, s);  // from a cell centre: through every corner
+  EXPECT_EQ(cells_seen(m), 12 + 2 * 11) << "12 cells on the diagonal, two beside each of 11 corners";
 }
 
 TEST(OccupancyMapper, GrowsToHoldABeamThatEndsOutsideAndKeepsWhatItKnew) {
