@@ -7,6 +7,7 @@
 #include "common/robot/kinematics.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/mapping/map_io.hpp"
+#include "services/mapping/scan_msg.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -122,16 +123,13 @@ void MappingNode::on_tick(Nanos t) {
         const double c = std::cos(yaw), s = std::sin(yaw);
         const Pose2 lidar{gps_->point().x() + c * lidar_in_base_.x - s * lidar_in_base_.y,
                           gps_->point().y() + s * lidar_in_base_.x + c * lidar_in_base_.y, yaw + lidar_in_base_.yaw};
-        Scan scan;
-        scan.angle_min = scan_->angle_min();
-        scan.angle_increment = scan_->angle_increment();
-        scan.range_min = scan_->range_min();
-        scan.range_max = scan_->range_max();
-        scan.ranges = scan_->ranges();
-        mapper_.integrate(lidar, scan);
+        mapper_.integrate(lidar, to_scan(*scan_));
         mapper_.observe_free_disc({gps_->point().x(), gps_->point().y()}, inflation_.robot_radius);
-      } else {
-        ++stale_scans_;
+      } else if (ts == t && stale_scans_++ == 0) {
+        // A pose sample of this tick was lost (sensor data is best effort).
+        // (An older scan is the one of time 0, sent while every participant
+        // had acknowledged time 0 already: it is never ticked, every run.)
+        log::warn("mapping: a scan had no pose of its own tick and was left out; this run may not repeat");
       }
       scan_.reset();
     }

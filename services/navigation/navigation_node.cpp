@@ -6,6 +6,7 @@
 #include "common/logging.hpp"
 #include "common/robot/kinematics.hpp"
 #include "common/robot/robot_description.hpp"
+#include "services/mapping/scan_msg.hpp"
 
 #include <cmath>
 
@@ -38,16 +39,6 @@ namespace {
 
 double seconds(Nanos t) { return std::chrono::duration<double>(t).count(); }
 Nanos nanos(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s)); }
-
-mapping::Scan to_scan(const sensor_msgs::msg::LaserScan& m) {
-  mapping::Scan s;
-  s.angle_min = m.angle_min();
-  s.angle_increment = m.angle_increment();
-  s.range_min = m.range_min();
-  s.range_max = m.range_max();
-  s.ranges = m.ranges();
-  return s;
-}
 
 }  // namespace
 
@@ -299,7 +290,8 @@ void NavigationNode::on_tick(Nanos t) {
     g.stop_margin = config_.stop_margin;
     g.deceleration = 0.8 * config_.max_wheel_acceleration * wheel_radius_;
     g.lidar_in_base = lidar_in_base_;
-    const double safe = safe_speed(to_scan(*scan_), remaining, g);
+    const auto scan = mapping::to_scan(*scan_);
+    const double safe = safe_speed(scan, remaining, g);
     const double speed = wheel_radius_ * (w.left + w.right) / 2;
     if (speed > safe) {
       const double k = safe / speed;
@@ -308,7 +300,7 @@ void NavigationNode::on_tick(Nanos t) {
     if (safe < 0.02) {
       if (a.blocked_since < Nanos{0}) {
         a.blocked_since = t;
-        log::warn("navigation: {} stops: something {:.2f} m ahead", a.id, clearance_ahead(to_scan(*scan_), g));
+        log::warn("navigation: {} stops: something {:.2f} m ahead", a.id, clearance_ahead(scan, g));
       }
       const double blocked = seconds(t - a.blocked_since);
       if (blocked > config_.blocked_timeout) return finish_locked(Code::NAV_BLOCKED, "the way stayed blocked");
