@@ -400,11 +400,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
   std::unique_ptr<Publisher<GoalStatus>> status_pub_;
   std::unique_ptr<Publisher<FeedbackT>> feedback_pub_;
   std::unique_ptr<Publisher<ResultT>> result_pub_;
-  std::unique_ptr<Subscriber<GoalT>> goal_sub_;
-  std::unique_ptr<Subscriber<GoalCancel>> cancel_sub_;
   LockstepParticipant* lockstep_{nullptr};
   std::map<std::string, std::uint64_t> awaiting_receipt_;  ///< goal id -> hold token
-  std::unique_ptr<Subscriber<GoalCancel>> receipt_sub_;  // last: its callback uses the above
+  // Subscribers last: a goal may arrive, and be answered, before the
+  // constructor returns, and their callbacks use everything above.
+  std::unique_ptr<Subscriber<GoalT>> goal_sub_;
+  std::unique_ptr<Subscriber<GoalCancel>> cancel_sub_;
+  std::unique_ptr<Subscriber<GoalCancel>> receipt_sub_;
 };
 
 using PlanClient = ActionClient<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;
