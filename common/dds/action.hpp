@@ -106,7 +106,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
       goal.goal_id().client(client_);
       goal.goal_id().seq(seq);
       goal.goal_id().stamp(to_msg(clock_.now()));
-      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {}, held, hold};
+      pending_[seq] = Pending{std::move(goal), timeout, std::nullopt, std::nullopt, {}, held, hold, {}};
     }
     update();
     return seq;
@@ -136,8 +136,10 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   }
 
   /// Asks the server to cancel; the goal ends with the server's CANCELLED
-  /// result (or a timeout). A goal not yet sent ends at once.
-  void cancel(std::uint64_t seq) {
+  /// result (or a timeout). A goal not yet sent ends at once. With a
+  /// lockstep participant, it acknowledges no tick until the server has the
+  /// cancel (so the server acts on it on its very next tick).
+  void cancel(std::uint64_t seq, LockstepParticipant* lockstep = nullptr) {
     GoalCancel c;
     Held held;
     bool to_server = false;
@@ -155,6 +157,9 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
         c.goal_id().stamp(to_msg(clock_.now()));
         tracker_.mark_cancelling(seq);
         to_server = true;
+        // Held before the cancel leaves: the receipt may come at once.
+        if (lockstep && !p.cancel_held.participant)
+          p.cancel_held = {lockstep, lockstep->hold_for(std::chrono::seconds(2), "'" + action_ + "' to get a cancel")};
       }
     }
     held.release();
@@ -163,15 +168,19 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
 
   /// Drops the records of a final goal.
   void forget(std::uint64_t seq) {
-    Held held;
+    Held held, cancel_held;
     {
       std::lock_guard lock(mutex_);
       auto it = pending_.find(seq);
-      if (it != pending_.end()) held = std::exchange(it->second.held, Held{});
+      if (it != pending_.end()) {
+        held = std::exchange(it->second.held, Held{});
+        cancel_held = std::exchange(it->second.cancel_held, Held{});
+      }
       pending_.erase(seq);
       tracker_.forget(seq);
     }
     held.release();
+    cancel_held.release();
   }
 
   /// Sends a goal and waits for its result. Waits on the client's clock,
@@ -217,6 +226,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     std::chrono::steady_clock::time_point last_sent{};
     Held held;                 ///< released when `hold` is met
     Hold hold{Hold::kNone};
+    Held cancel_held;          ///< released when the server has the cancel
   };
 
   ResultT make_result(std::uint64_t seq, std::uint16_t code, const std::string& message) const {
@@ -256,6 +266,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     for (auto [seq, was] : tracker_.expire(clock_.now())) {
       auto& p = pending_.at(seq);
       release.push_back(std::exchange(p.held, Held{}));
+      release.push_back(std::exchange(p.cancel_held, Held{}));
       const double t = to_seconds(p.timeout);
       std::string why = was == GoalState::kWaitingForServer
                             ? fmt::format("no server for '{}' within {} s: is the service running?", action_, t)
@@ -271,9 +282,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     Held held;
     {
       std::lock_guard lock(mutex_);
-      tracker_.on_feedback(s.goal_id().seq());
       auto it = pending_.find(s.goal_id().seq());
-      if (it != pending_.end() && it->second.hold == Hold::kUntilAccepted) held = std::exchange(it->second.held, Held{});
+      if (!s.accepted()) {  // the receipt of a cancel
+        if (it != pending_.end()) held = std::exchange(it->second.cancel_held, Held{});
+      } else {
+        tracker_.on_feedback(s.goal_id().seq());
+        if (it != pending_.end() && it->second.hold == Hold::kUntilAccepted) held = std::exchange(it->second.held, Held{});
+      }
     }
     held.release();
   }
@@ -294,15 +309,17 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     GoalCancel receipt;
     receipt.goal_id() = r.goal_id();
     receipt_pub_->publish(receipt);
-    Held held;
+    Held held, cancel_held;
     {
       std::lock_guard lock(mutex_);
       auto it = pending_.find(r.goal_id().seq());
       if (it == pending_.end() || !tracker_.on_result(it->first)) return;
       it->second.result = r;
       held = std::exchange(it->second.held, Held{});
+      cancel_held = std::exchange(it->second.cancel_held, Held{});
     }
     held.release();
+    cancel_held.release();
     cv_.notify_all();
   }
 
@@ -340,6 +357,13 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
         goal_sub_(node.subscribe<GoalT>(action + "/goal", Qos::reliable(), [this](const GoalT& g) { take(g); })),
         cancel_sub_(node.subscribe<GoalCancel>(action + "/cancel", Qos::reliable(), [this](const GoalCancel& c) {
           if (on_cancel_) on_cancel_(*this, c.goal_id());
+          // The cancel's receipt (accepted false): a client in lockstep
+          // holds its tick until it has it.
+          GoalStatus s;
+          s.goal_id() = c.goal_id();
+          s.accepted(false);
+          s.message("cancel received");
+          status_pub_->publish(s);
         })),
         receipt_sub_(node.subscribe<GoalCancel>(action + "/result_receipt", Qos::reliable(20),
                                                 [this](const GoalCancel& c) { on_receipt(c.goal_id()); })) {}

@@ -2,6 +2,8 @@
 // process (real DDS participants over shared memory).
 #include "common/dds/lockstep.hpp"
 
+#include "common/dds/action.hpp"
+
 #include "common/dds/sim_clock.hpp"
 #include "tests/support/process.hpp"
 
@@ -91,6 +93,40 @@ TEST(LockstepParticipant, JoinsOnlyOnceItsTopicsAreUp) {
     sim.tick(Nanos{0});
     return sim.acks->get().has_value();
   }, 2s));
+}
+
+TEST(LockstepParticipant, ACancelHoldsTheSendersTickUntilTheServerHasIt) {
+  const int domain = test::test_domain(83);
+  StandInSimulator sim(domain);
+  Node server_node("server", NodeOptions{"shm", domain});
+  std::atomic<bool> has_goal{false}, has_cancel{false};
+  // A slow server: the cancel takes 300 ms to be taken.
+  NavigateServer server(
+      server_node, "navigate", [&](NavigateServer&, const auto&) { has_goal = true; },
+      [&](NavigateServer&, const auto&) {
+        std::this_thread::sleep_for(300ms);
+        has_cancel = true;
+      });
+  Node node("client", NodeOptions{"shm", domain});
+  LockstepParticipant p(node, "client", nullptr);
+  NavigateClient client(node, "navigate", p);
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  ASSERT_TRUE(eventually([&] {
+    sim.tick(10ms);
+    return sim.acked() == 10ms;
+  }, 5s));
+  const auto seq = client.send({}, 10s);
+  ASSERT_TRUE(eventually([&] { return client.state(seq) == GoalState::kActive && has_goal; }, 5s));
+  // Within one process DDS delivers in the sender's thread: the cancel is
+  // sent from a thread of its own, which the slow server keeps 300 ms.
+  std::thread canceller([&] { client.cancel(seq, &p); });
+  std::this_thread::sleep_for(50ms);
+  sim.tick(20ms);
+  std::this_thread::sleep_for(150ms);
+  EXPECT_EQ(sim.acked(), 10ms) << "acknowledged a tick before the server had the cancel";
+  EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 1s)) << "the cancel's receipt released the tick";
+  EXPECT_TRUE(has_cancel.load());
+  canceller.join();
 }
 
 }  // namespace
