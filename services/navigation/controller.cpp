@@ -46,6 +46,15 @@ WheelSpeeds turn_towards(const Pose2& pose, double heading, const FollowerConfig
   return {-w, w};
 }
 
+WheelSpeeds turn_on_the_spot(WheelRamp& ramp, const Pose2& pose, double heading, const FollowerConfig& c, double dt) {
+  // Stopped first: the ramp gives turning the first claim on the wheels'
+  // acceleration, so a turn begun while rolling would roll on for
+  // centimetres (8 cm at the end of a path, in the simulator).
+  const auto& now = ramp.last();
+  if (std::abs(now.left + now.right) / 2 > 0.05) return ramp.apply({0, 0}, dt);
+  return ramp.apply(turn_towards(pose, heading, c), dt);
+}
+
 PathFollower::PathFollower(FollowerConfig config, std::vector<Eigen::Vector2d> path,
                            std::optional<double> final_heading, double position_tolerance, WheelSpeeds start)
     : config_(config),
@@ -83,7 +92,7 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
       state_ = FollowState::kDone;
       return limit({0, 0}, dt);
     }
-    return limit(turn_towards(pose, *final_heading_, config_), dt);
+    return turn_on_the_spot(ramp_, pose, *final_heading_, config_, dt);
   }
   // Project the robot on the path, from its current segment onwards (a
   // path that passes near itself must not make the robot jump ahead).
@@ -103,6 +112,7 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
   }
   segment_ = seg_best;
   cross_track_ = best;
+  progress_ = s_best;
   const Eigen::Vector2d goal = path_.back();
   remaining_ = std::max(along_.back() - s_best, (goal - p).norm());
   if ((goal - p).norm() <= tolerance_) {
@@ -159,7 +169,10 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
     brake = std::min(brake, std::sqrt(corner * corner + 2 * decel * room_to_brake / config_.wheel_radius));
   }
   const double room = std::max(0.0, std::min(c.max_wheel_speed, brake) - c.p1 * std::abs(alpha)) / c.p2;
-  const double rho = std::clamp(remaining_, std::min(config_.min_drive_speed / c.p2, room), room);
+  // Near the end the distance left gives way to the braking curve: with
+  // rho itself the last metre is an exponential approach with a time
+  // constant of 1 / (p2 r) = 1 s, and the robot creeps for seconds.
+  const double rho = std::clamp(std::max(remaining_, brake / c.p2), std::min(config_.min_drive_speed / c.p2, room), room);
   return limit(seed_control(pose, target, c, rho), dt);
 }
 

@@ -95,6 +95,9 @@ class PathFollower {
   double remaining() const { return remaining_; }
   /// Distance from the robot to the path (cross-track error), m.
   double cross_track() const { return cross_track_; }
+  /// How far along the path the robot's projection on it is, m.
+  double progress() const { return progress_; }
+  const std::vector<Eigen::Vector2d>& path() const { return path_; }
 
  private:
   WheelSpeeds limit(WheelSpeeds w, double dt) { return ramp_.apply(w, dt); }
@@ -106,11 +109,14 @@ class PathFollower {
   double tolerance_;
   std::size_t segment_{0};     ///< the segment the robot is on (never goes back)
   FollowState state_{FollowState::kDriving};
-  double remaining_{0}, cross_track_{0};
+  double remaining_{0}, cross_track_{0}, progress_{0};
   WheelRamp ramp_;
 };
 
 /// Wheel speeds that turn the robot in place towards `heading`.
 WheelSpeeds turn_towards(const Pose2& pose, double heading, const FollowerConfig& c);
+
+/// The same through `ramp`, once the robot has stopped rolling forward.
+WheelSpeeds turn_on_the_spot(WheelRamp& ramp, const Pose2& pose, double heading, const FollowerConfig& c, double dt);
 
 }  // namespace tiago::navigation
