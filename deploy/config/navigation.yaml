@@ -7,7 +7,9 @@ lookahead: 0.35            # m along the path to the steering point
 position_tolerance: 0.02   # m, when a request gives none
 heading_tolerance: 0.035   # rad (2 degrees), when a request gives none
 stop_margin: 0.02          # m kept between the footprint and what the lidar sees ahead
-replan_after: 1.5          # s blocked before asking the planner for a new path
+obstacle_horizon: 1.5      # m ahead along the path to look for what the lidar sees on it
+path_margin: 0.01          # m a path must keep between the footprint and what the lidar sees (else: a new path)
+replan_after: 0.5          # s between requests for a new path while the way stays blocked
 blocked_timeout: 10.0      # s blocked before giving up (NAV_BLOCKED)
 plan_timeout: 10.0         # s of simulation time for a plan request
 speed_for_timeout: 0.1     # m/s: a goal times out after its length / this + 20 s

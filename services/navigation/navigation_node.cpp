@@ -24,6 +24,8 @@ template <class V> void NavigationConfig::visit(V& v) {
   v("position_tolerance", position_tolerance, config::Range{0.005, 1});
   v("heading_tolerance", heading_tolerance, config::Range{0.001, 1});
   v("stop_margin", stop_margin, config::Range{0, 0.5});
+  v("obstacle_horizon", obstacle_horizon, config::Range{0, 5});
+  v("path_margin", path_margin, config::Range{0, 0.5});
   v("replan_after", replan_after, config::AtLeast{0});
   v("blocked_timeout", blocked_timeout, config::GreaterThan{0});
   v("plan_timeout", plan_timeout, config::GreaterThan{0});
@@ -49,11 +51,14 @@ struct NavigationNode::Active {
   std::string id;
   Phase phase{Phase::kFollowing};
   std::optional<PathFollower> follower;
+  Eigen::Vector2d target{0, 0};  ///< where the goal ends (for new paths)
   std::uint64_t plan_seq{0};
-  Nanos deadline{0}, last_tick{-1}, last_feedback{-1'000'000'000'000}, blocked_since{-1};
-  bool replanned{false};
+  Nanos deadline{0}, started{0}, last_tick{-1}, last_feedback{-1'000'000'000'000}, blocked_since{-1},
+      last_plan{-1'000'000'000'000};
   Pose2 start, last_pose;
   double driven{0};
+  double error_sum{0}, error_max{0};  ///< cross-track error while following, m
+  std::size_t error_samples{0};
   double tolerance{0.02}, heading_tolerance{0.035};
   WheelRamp ramp{5.0, 10.15};  ///< turning and driving straight
 };
@@ -79,12 +84,14 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
     p.x = m.point().x();
     p.y = m.point().y();
     pose_ = p;
+    gps_stamp_ = dds::from_msg(m.header().stamp());
   });
   compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", dds::Qos::sensor(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
     Pose2 p = pose_.value_or(Pose2{});
     p.yaw = m.yaw();
     pose_ = p;
+    compass_stamp_ = dds::from_msg(m.header().stamp());
   });
   scan_sub_ = node.subscribe<sensor_msgs::msg::LaserScan>("scan", dds::Qos::sensor(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
@@ -146,8 +153,12 @@ void NavigationNode::finish_locked(std::uint16_t code, const std::string& messag
   r.final_pose().y(p.y);
   r.final_pose().theta(p.yaw);
   r.distance_driven(active_->driven);
-  const auto line = fmt::format("navigation: {} ends: {} at ({:.2f}, {:.2f}, {:.3f})", active_->id, message, p.x,
-                                p.y, p.yaw);
+  auto line = fmt::format("navigation: {} ends: {} at ({:.3f}, {:.3f}, {:.3f}), {:.2f} m driven in {:.2f} s",
+                          active_->id, message, p.x, p.y, p.yaw, active_->driven,
+                          seconds(lockstep_->now() - active_->started));
+  if (active_->error_samples > 0)
+    line += fmt::format(", path error mean {:.3f} m, max {:.3f} m", active_->error_sum / active_->error_samples,
+                        active_->error_max);
   if (code == Code::OK)
     log::info("{}", line);
   else
@@ -155,6 +166,19 @@ void NavigationNode::finish_locked(std::uint16_t code, const std::string& messag
   server_->send_result(r);
   active_.reset();
   ++served_;
+}
+
+void NavigationNode::request_plan_locked(const Pose2& from, const std::string& why) {
+  auto& a = *active_;
+  tiago_msgs::msg::PlanGoal pg;
+  pg.start().x(from.x);
+  pg.start().y(from.y);
+  pg.goal().x(a.target.x());
+  pg.goal().y(a.target.y());
+  a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
+  a.phase = Active::Phase::kPlanning;
+  a.last_plan = lockstep_->now();
+  if (!why.empty()) log::info("navigation: {} asks for a new path: {}", a.id, why);
 }
 
 void NavigationNode::on_cancel(const tiago_msgs::msg::GoalId& id) {
@@ -176,6 +200,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
   a.tolerance = g.position_tolerance() > 0 ? g.position_tolerance() : config_.position_tolerance;
   a.heading_tolerance = g.heading_tolerance() > 0 ? g.heading_tolerance() : config_.heading_tolerance;
   const Nanos now = lockstep_->now();
+  a.started = now;
   if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on gps and compass");
   a.start = a.last_pose = *pose_;
   a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, last_sent_);
@@ -199,14 +224,11 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
       break;
     case Mode::FOLLOW_PATH:
       if (path.empty()) {
-        tiago_msgs::msg::PlanGoal pg;
-        pg.start().x(pose_->x);
-        pg.start().y(pose_->y);
-        pg.goal(g.goal());
-        a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
-        a.phase = Active::Phase::kPlanning;
+        a.target = {g.goal().x(), g.goal().y()};
+        request_plan_locked(*pose_, "");
         length = std::hypot(g.goal().x() - pose_->x, g.goal().y() - pose_->y) * 1.5;
       } else {
+        a.target = path.back();
         a.follower.emplace(follower(), path,
                            g.use_final_heading() ? std::optional<double>(g.goal().theta()) : std::nullopt,
                            a.tolerance, last_sent_);
@@ -234,6 +256,13 @@ void NavigationNode::on_tick(Nanos t) {
     start_locked(g);
     return true;
   });
+  // The sweep of this tick with the pose of this tick: the simulator sends
+  // the scan before the pose, and both before the clock.
+  if (scan_ && pose_) {
+    const Nanos ts = dds::from_msg(scan_->header().stamp());
+    if (ts == gps_stamp_ && ts == compass_stamp_) obstacles_ = scan_points(mapping::to_scan(*scan_), *pose_, lidar_in_base_);
+    if (ts <= gps_stamp_) scan_.reset();
+  }
   if (!active_ || !pose_) return;
   auto& a = *active_;
   const double dt = a.last_tick < Nanos{0} ? 0.01 : std::max(1e-3, seconds(t - a.last_tick));
@@ -248,25 +277,47 @@ void NavigationNode::on_tick(Nanos t) {
   switch (a.phase) {
     case Active::Phase::kPlanning: {
       const auto r = planner_->result(a.plan_seq);
-      if (!r || !dds::sent_before(r->goal_id(), t)) break;
-      planner_->forget(a.plan_seq);
-      if (r->error_code() != Code::OK) return finish_locked(r->error_code(), "planning failed: " + r->message());
-      a.follower.emplace(follower(), dds::from_path(r->path()),
-                         a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
-                         a.tolerance, last_sent_);
-      a.phase = Active::Phase::kFollowing;
+      if (r && dds::sent_before(r->goal_id(), t)) {
+        planner_->forget(a.plan_seq);
+        a.phase = Active::Phase::kFollowing;
+        if (r->error_code() == Code::OK) {
+          a.follower.emplace(follower(), dds::from_path(r->path()),
+                             a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
+                             a.tolerance, last_sent_);
+        } else if (!a.follower) {
+          return finish_locked(r->error_code(), "planning failed: " + r->message());
+        } else {
+          // The guard keeps the robot safe on the old path meanwhile.
+          log::warn("navigation: {} keeps its path, no new one: {}", a.id, r->message());
+        }
+      } else if (!a.follower) {
+        break;  // the first path is not here yet
+      }
       [[fallthrough]];
     }
     case Active::Phase::kFollowing: {
       w = a.follower->update(p, dt);
       if (a.follower->state() == FollowState::kDone) return finish_locked(Code::OK, "reached");
       remaining = a.follower->remaining();
+      a.error_sum += a.follower->cross_track();
+      a.error_max = std::max(a.error_max, a.follower->cross_track());
+      ++a.error_samples;
+      // Something on the path that the path did not allow for (a chair
+      // moved since the map was made, or a wrong path): a new one round it,
+      // while there is still room to steer.
+      if (obstacles_ && a.phase == Active::Phase::kFollowing && t - a.last_plan >= nanos(config_.replan_after)) {
+        const double horizon = std::min(config_.obstacle_horizon, remaining - a.tolerance);
+        if (const auto block = path_blocked_at(a.follower->path(), a.follower->progress(), horizon, *obstacles_,
+                                               footprint_radius_ + config_.path_margin))
+          request_plan_locked(p, fmt::format("something at ({:.2f}, {:.2f}) is on the path {:.2f} m ahead",
+                                             block->point.x(), block->point.y(), block->along));
+      }
       break;
     }
     case Active::Phase::kTurning: {
       const double e = wrap_angle(a.goal.goal().theta() - p.yaw);
       if (std::abs(e) <= a.heading_tolerance) return finish_locked(Code::OK, "turned");
-      w = a.ramp.apply(turn_towards(p, a.goal.goal().theta(), follower()), dt);
+      w = turn_on_the_spot(a.ramp, p, a.goal.goal().theta(), follower(), dt);
       break;
     }
     case Active::Phase::kStraight: {
@@ -284,14 +335,15 @@ void NavigationNode::on_tick(Nanos t) {
   }
   // The guard: forward motion no faster than the robot can brake from
   // before anything the lidar sees in its way.
-  if (scan_ && w.left + w.right > 0) {
+  if (obstacles_ && w.left + w.right > 0) {
     GuardConfig g;
     g.footprint_radius = footprint_radius_;
     g.stop_margin = config_.stop_margin;
     g.deceleration = 0.8 * config_.max_wheel_acceleration * wheel_radius_;
-    g.lidar_in_base = lidar_in_base_;
-    const auto scan = mapping::to_scan(*scan_);
-    const double safe = safe_speed(scan, remaining, g);
+    const auto ahead = in_base_frame(*obstacles_, p);
+    // The arc the command drives: curvature = turn rate / speed.
+    const double curvature = 2 * (w.right - w.left) / (wheel_separation_ * (w.right + w.left));
+    const double safe = safe_speed(ahead, remaining, g, curvature);
     const double speed = wheel_radius_ * (w.left + w.right) / 2;
     if (speed > safe) {
       const double k = safe / speed;
@@ -300,22 +352,14 @@ void NavigationNode::on_tick(Nanos t) {
     if (safe < 0.02) {
       if (a.blocked_since < Nanos{0}) {
         a.blocked_since = t;
-        log::warn("navigation: {} stops: something {:.2f} m ahead", a.id, clearance_ahead(scan, g));
+        log::warn("navigation: {} stops: something {:.2f} m ahead", a.id, clearance_ahead(ahead, g, curvature));
       }
       const double blocked = seconds(t - a.blocked_since);
       if (blocked > config_.blocked_timeout) return finish_locked(Code::NAV_BLOCKED, "the way stayed blocked");
-      if (blocked > config_.replan_after && !a.replanned && a.goal.mode() == Mode::FOLLOW_PATH &&
-          a.goal.path().poses().empty()) {
-        // The map has the obstacle by now: ask for a way round it.
-        a.replanned = true;
-        tiago_msgs::msg::PlanGoal pg;
-        pg.start().x(p.x);
-        pg.start().y(p.y);
-        pg.goal(a.goal.goal());
-        a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
-        a.phase = Active::Phase::kPlanning;
-        log::info("navigation: {} asks for a new path", a.id);
-      }
+      // The map has the obstacle by now: ask again for a way round it.
+      if (a.goal.mode() == Mode::FOLLOW_PATH && a.phase == Active::Phase::kFollowing &&
+          t - a.last_plan >= nanos(config_.replan_after))
+        request_plan_locked(p, fmt::format("blocked for {:.1f} s", blocked));
     } else if (a.blocked_since >= Nanos{0}) {
       a.blocked_since = Nanos{-1};
       log::info("navigation: {} moves on", a.id);

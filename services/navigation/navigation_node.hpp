@@ -30,7 +30,9 @@ struct NavigationConfig {
   double heading_tolerance{0.035};  ///< rad, when a request gives none
   double stop_margin{0.02};         ///< m kept between the footprint and what the lidar sees ahead
                                     ///< (under the cspace's margin, or planned paths would block)
-  double replan_after{1.5};         ///< s blocked before asking for a new path (goal requests only)
+  double obstacle_horizon{1.5};     ///< m ahead along the path to look for what the lidar sees on it
+  double path_margin{0.01};         ///< m a path must keep between the footprint and what the lidar sees
+  double replan_after{0.5};         ///< s between requests for a new path while the way is blocked
   double blocked_timeout{10.0};     ///< s blocked before giving up with NAV_BLOCKED
   double plan_timeout{10.0};        ///< s of simulation time for a plan request
   double speed_for_timeout{0.1};    ///< m/s: a goal times out after length / this + 20 s
@@ -58,6 +60,8 @@ class NavigationNode {
   void on_tick(Nanos t);
   /// Ends the active goal (caller holds mutex_), and stops the wheels.
   void finish_locked(std::uint16_t code, const std::string& message);
+  /// Asks the planner for a way from `from` to the goal (caller holds mutex_).
+  void request_plan_locked(const Pose2& from, const std::string& why);
   void send_wheels(const WheelSpeeds& w);
   FollowerConfig follower() const;
 
@@ -67,7 +71,11 @@ class NavigationNode {
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::optional<Pose2> pose_;
-  std::optional<sensor_msgs::msg::LaserScan> scan_;
+  Nanos gps_stamp_{-1}, compass_stamp_{-1};
+  std::optional<sensor_msgs::msg::LaserScan> scan_;  ///< arrived, not yet placed in the world
+  /// The latest sweep's returns in the world frame, placed with the pose
+  /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves on).
+  std::optional<std::vector<Eigen::Vector2d>> obstacles_;
   std::unique_ptr<Active> active_;
   std::vector<tiago_msgs::msg::NavigateGoal> goals_;  ///< arrived, to start on the tick after they were sent
   std::vector<tiago_msgs::msg::GoalId> cancels_;     ///< arrived, to apply on the next tick

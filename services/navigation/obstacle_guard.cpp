@@ -1,29 +1,98 @@
 #include "services/navigation/obstacle_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tiago::navigation {
 
-double clearance_ahead(const mapping::Scan& scan, const GuardConfig& c) {
-  double best = INFINITY;
+double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c, double curvature,
+                       double horizon) {
   const double r = c.footprint_radius + c.stop_margin;
+  if (std::abs(curvature) < 1e-6) {
+    // The disc moving along +x meets p once x reaches p.x - sqrt(r^2 - p.y^2).
+    double best = INFINITY;
+    for (const auto& p : points) {
+      if (std::abs(p.y()) >= r || p.x() < 0) continue;
+      best = std::min(best, std::max(0.0, p.x() - std::sqrt(r * r - p.y() * p.y())));
+    }
+    return best <= horizon ? best : INFINITY;
+  }
+  // On an arc: march the disc along it. Only points it can reach count.
+  std::vector<Eigen::Vector2d> near;
+  for (const auto& p : points)
+    if (p.norm() < horizon + r) near.push_back(p);
+  constexpr double kStep = 0.01;  // m
+  const double turn_limit = 2 * M_PI / std::abs(curvature);  // a full circle at most
+  for (double s = 0; s <= std::min(horizon, turn_limit); s += kStep) {
+    const Eigen::Vector2d at(std::sin(curvature * s) / curvature, (1 - std::cos(curvature * s)) / curvature);
+    for (const auto& p : near)
+      if ((p - at).squaredNorm() < r * r) return std::max(0.0, s - kStep);
+  }
+  return INFINITY;
+}
+
+double safe_speed(const std::vector<Eigen::Vector2d>& points, double remaining, const GuardConfig& c,
+                  double curvature) {
+  const double clear = clearance_ahead(points, c, curvature);
+  if (clear >= remaining) return INFINITY;
+  return std::sqrt(2 * c.deceleration * std::max(0.0, clear - 0.01));
+}
+
+std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& points, const Pose2& pose) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(points.size());
+  for (const auto& p : points) {
+    const Eigen::Vector2d d = p - Eigen::Vector2d(pose.x, pose.y);
+    out.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2& pose,
+                                         const Eigen::Vector2d& lidar_in_base) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const Eigen::Vector2d origin(pose.x + c * lidar_in_base.x() - s * lidar_in_base.y(),
+                               pose.y + s * lidar_in_base.x() + c * lidar_in_base.y());
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double d = scan.ranges[i];
     if (!std::isfinite(d) || d < scan.range_min || d >= scan.range_max) continue;
-    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    const Eigen::Vector2d p = c.lidar_in_base + d * Eigen::Vector2d(std::cos(a), std::sin(a));
-    // The disc of radius r moving along +x meets p once x reaches
-    // p.x - sqrt(r^2 - p.y^2), if |p.y| < r.
-    if (std::abs(p.y()) >= r || p.x() < 0) continue;
-    best = std::min(best, std::max(0.0, p.x() - std::sqrt(r * r - p.y() * p.y())));
+    const double a = pose.yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    points.push_back(origin + d * Eigen::Vector2d(std::cos(a), std::sin(a)));
   }
-  return best;
+  return points;
 }
 
-double safe_speed(const mapping::Scan& scan, double remaining, const GuardConfig& c) {
-  const double clear = clearance_ahead(scan, c);
-  if (clear >= remaining) return INFINITY;
-  return std::sqrt(2 * c.deceleration * std::max(0.0, clear - 0.01));
+std::optional<PathBlock> path_blocked_at(const std::vector<Eigen::Vector2d>& path, double from, double horizon,
+                                         const std::vector<Eigen::Vector2d>& points, double radius) {
+  double s0 = 0;  // path length at the segment's start
+  const double until = from + horizon;
+  for (std::size_t i = 0; i + 1 < path.size() && s0 < until; ++i) {
+    const Eigen::Vector2d ab = path[i + 1] - path[i];
+    const double len = ab.norm();
+    const double lo = std::max(from, s0), hi = std::min(until, s0 + len);
+    if (len > 0 && hi >= lo) {
+      // The stretch [lo, hi] of this segment: the first of its points (in
+      // order along it) that comes within `radius` of an obstacle.
+      const Eigen::Vector2d dir = ab / len;
+      const Eigen::Vector2d a = path[i] + (lo - s0) * dir;
+      std::optional<PathBlock> first;
+      for (const auto& p : points) {
+        const double u = std::clamp((p - a).dot(dir), 0.0, hi - lo);
+        const double off = (a + u * dir - p).norm();
+        if (off >= radius) continue;
+        // Back along the segment to where the disc first touches p.
+        const double perp = std::abs((p - a).x() * dir.y() - (p - a).y() * dir.x());
+        const double at = std::max(0.0, (p - a).dot(dir) - std::sqrt(std::max(0.0, radius * radius - perp * perp)));
+        if (!first || std::min(at, hi - lo) < first->along) first = PathBlock{std::min(at, hi - lo), p};
+      }
+      if (first) return PathBlock{lo - from + first->along, first->point};
+    }
+    s0 += len;
+  }
+  return std::nullopt;
 }
 
 }  // namespace tiago::navigation

@@ -1,13 +1,19 @@
 #pragma once
 /// @file
-/// The reactive layer's first duty: never drive into something. Looks at
-/// one lidar sweep for points in the strip the robot's footprint will sweep
-/// over while it brakes, ahead of it (or behind, where the lidar is blind:
-/// backing up is only allowed a short way). Knows nothing of DDS.
+/// The reactive layer, from one lidar sweep. Its first duty: never drive
+/// into something. It looks for points in the strip the robot's footprint
+/// will sweep over while it brakes, ahead of it (behind, where the lidar is
+/// blind, backing up is only allowed a short way). Its second: see that
+/// something lies on the path ahead, early enough to go round it.
+/// Knows nothing of DDS.
 
 #include "services/mapping/occupancy_mapper.hpp"
+#include "services/navigation/controller.hpp"
 
 #include <Eigen/Core>
+
+#include <optional>
+#include <vector>
 
 namespace tiago::navigation {
 
@@ -15,18 +21,43 @@ struct GuardConfig {
   double footprint_radius{0.265};      ///< m
   double stop_margin{0.02};            ///< m kept between the footprint and an obstacle
   double deceleration{0.39};           ///< m/s^2 the base can brake at (80 % of 5 rad/s^2 x 0.0985 m)
-  Eigen::Vector2d lidar_in_base{0.202, 0};  ///< m, the lidar's position in the base frame (facing forward)
 };
 
-/// Distance (m) the robot can still drive straight ahead before its
-/// footprint comes within `stop_margin` of a lidar point; infinity if none
-/// is in its way within range.
-double clearance_ahead(const mapping::Scan& scan, const GuardConfig& c);
+/// The sweep's returns as points in the world frame, for a base at `pose`
+/// (where it was when the sweep was taken) with its lidar at
+/// `lidar_in_base` (facing forward).
+std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2& pose,
+                                         const Eigen::Vector2d& lidar_in_base);
 
-/// The fastest forward speed (m/s) from which the robot can still stop
-/// with its margin kept, for a robot that means to drive `remaining` m
-/// more: infinite when nothing lies ahead within that distance (an
-/// obstacle beyond the goal is not in the way), 0 when it must not move on.
-double safe_speed(const mapping::Scan& scan, double remaining, const GuardConfig& c);
+/// World points in the frame of a base at `pose` (x forward).
+std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& points, const Pose2& pose);
+
+/// Distance (m) the robot can still drive forward on an arc of `curvature`
+/// (1/m, positive to the left; 0 is straight ahead) before its footprint
+/// comes within `stop_margin` of one of `points` (in the base frame);
+/// infinity if none is in its way within `horizon` m.
+double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c, double curvature = 0,
+                       double horizon = 3.0);
+
+/// The fastest forward speed (m/s) from which the robot can still stop on
+/// its arc with its margin kept, for a robot that means to drive
+/// `remaining` m more: infinite when nothing lies ahead within that
+/// distance (an obstacle beyond the goal is not in the way), 0 when it
+/// must not move on.
+double safe_speed(const std::vector<Eigen::Vector2d>& points, double remaining, const GuardConfig& c,
+                  double curvature = 0);
+
+/// Where a path is blocked: `along` is the distance along the path, from
+/// the point `from` m along it, to the first place at which the footprint
+/// (a disc of `radius` m) centred on the path would touch one of the
+/// points; `point` is that point.
+struct PathBlock {
+  double along{0};
+  Eigen::Vector2d point{0, 0};
+};
+
+/// The first block within `horizon` m ahead on `path`, if any.
+std::optional<PathBlock> path_blocked_at(const std::vector<Eigen::Vector2d>& path, double from, double horizon,
+                                         const std::vector<Eigen::Vector2d>& points, double radius);
 
 }  // namespace tiago::navigation

@@ -8,8 +8,8 @@ namespace tiago::navigation {
 namespace {
 
 /// A sweep from a lidar at the base's centre that sees one wall across its
-/// path, `d` m ahead of the lidar.
-mapping::Scan wall_ahead(double d) {
+/// path, `d` m ahead of the lidar, as points in the base frame.
+std::vector<Eigen::Vector2d> wall_ahead(double d) {
   mapping::Scan s;
   s.angle_min = -2.0;
   s.angle_increment = 4.0 / 400;
@@ -19,14 +19,10 @@ mapping::Scan wall_ahead(double d) {
     const double a = s.angle_min + i * s.angle_increment;
     s.ranges.push_back(std::cos(a) > 1e-6 ? static_cast<float>(d / std::cos(a)) : INFINITY);
   }
-  return s;
+  return scan_points(s, {}, {0, 0});
 }
 
-GuardConfig centred() {
-  GuardConfig c;
-  c.lidar_in_base = {0, 0};
-  return c;
-}
+GuardConfig centred() { return {}; }
 
 TEST(ObstacleGuard, ClearanceIsTheGapBetweenFootprintAndWallLessTheMargin) {
   const auto c = centred();
@@ -49,7 +45,61 @@ TEST(ObstacleGuard, IgnoresWhatIsBesideThePath) {
   s.range_min = 0.05;
   s.range_max = 5.6;
   s.ranges = {0.4f};
-  EXPECT_TRUE(std::isinf(clearance_ahead(s, centred())));
+  EXPECT_TRUE(std::isinf(clearance_ahead(scan_points(s, {}, {0, 0}), centred())));
+}
+
+TEST(ObstacleGuard, PutsTheSweepInTheWorldFrame) {
+  mapping::Scan s;
+  s.angle_min = 0;  // straight ahead of the lidar, 1 m away
+  s.angle_increment = 0;
+  s.range_min = 0.05;
+  s.range_max = 5.6;
+  s.ranges = {1.0f, INFINITY};
+  const auto points = scan_points(s, {1.0, 2.0, M_PI / 2}, {0.2, 0});
+  ASSERT_EQ(points.size(), 1u) << "a beam without a return is no point";
+  EXPECT_NEAR(points[0].x(), 1.0, 1e-9);
+  EXPECT_NEAR(points[0].y(), 2.0 + 0.2 + 1.0, 1e-9);
+}
+
+TEST(ObstacleGuard, FindsWhereSomethingBlocksThePathAhead) {
+  // An L: 2 m east, then 2 m north. A chair leg 0.1 m off the second leg.
+  const std::vector<Eigen::Vector2d> path{{0, 0}, {2, 0}, {2, 2}};
+  const std::vector<Eigen::Vector2d> leg{{2.1, 1.0}};
+  const auto at = path_blocked_at(path, 0.5, 5, leg, 0.3);
+  ASSERT_TRUE(at.has_value());
+  // The disc touches the leg 0.1 m across, sqrt(0.3^2 - 0.1^2) before it.
+  EXPECT_NEAR(at->along, 1.5 + 1.0 - std::sqrt(0.09 - 0.01), 1e-9);
+  EXPECT_EQ(at->point, leg[0]);
+  EXPECT_FALSE(path_blocked_at(path, 0.5, 2.0, leg, 0.3)) << "beyond the horizon";
+  EXPECT_FALSE(path_blocked_at(path, 0.5, 5, {{2.5, 1.0}}, 0.3)) << "beside the path";
+  EXPECT_FALSE(path_blocked_at(path, 3.5, 5, leg, 0.3)) << "behind the robot";
+  // Of two obstacles the first along the path counts, not the nearest.
+  const auto first = path_blocked_at(path, 0, 5, {{2.0, 1.5}, {1.0, 0.2}}, 0.3);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_NEAR(first->along, 1.0 - std::sqrt(0.09 - 0.04), 1e-9);
+}
+
+TEST(ObstacleGuard, LooksAlongTheArcTheRobotIsDriving) {
+  const auto c = centred();
+  // A post 0.6 m straight ahead: in the way of a straight run...
+  const std::vector<Eigen::Vector2d> post{{0.6, 0.0}};
+  EXPECT_NEAR(clearance_ahead(post, c), 0.6 - 0.285, 1e-9);
+  // ...not of a left turn of 0.35 m radius, which passes it 0.345 m off
+  // (the arc's centre is at (0, 0.35): sqrt(0.6^2 + 0.35^2) - 0.35)...
+  EXPECT_TRUE(std::isinf(clearance_ahead(post, c, 1 / 0.35)));
+  // ...and a post on an arc of 0.5 m radius blocks it where the chord to
+  // the post is the footprint's radius plus margin.
+  const Eigen::Vector2d on_arc(0.5 * std::sin(1.0), 0.5 * (1 - std::cos(1.0)));
+  const double d = clearance_ahead({on_arc}, c, 2.0);
+  EXPECT_NEAR(d, 0.5 * 1.0 - 2 * 0.5 * std::asin(0.285 / (2 * 0.5)), 0.011);
+}
+
+TEST(ObstacleGuard, SeesASweepFromWhereTheBaseIsNow) {
+  // A point 1 m ahead when the sweep was taken; the base has since driven
+  // 0.1 m on and turned left by 90 degrees.
+  const auto now = in_base_frame({{1.0, 0.0}}, {0.1, 0.0, M_PI / 2});
+  EXPECT_NEAR(now[0].x(), 0.0, 1e-9);
+  EXPECT_NEAR(now[0].y(), -0.9, 1e-9) << "on its right";
 }
 
 }  // namespace
