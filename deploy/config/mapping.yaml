@@ -3,7 +3,7 @@ resolution: 0.025          # m per cell
 min: [-2.5, -4.2]          # m, the rectangle mapped at first (the kitchen's bounds)
 max: [2.5, 1.95]
 grow: true                 # extend the grid when a beam ends outside it
-publish_period: 1.0        # s of simulation time between publications on map and cspace
+publish_period: 0.25       # s of simulation time between publications on map and cspace
 margin: 0.05               # m of clearance added to the footprint radius (robot file) in the cspace
 cost_radius: 0.6           # m from an obstacle where the cspace's cost gradient ends
 cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin))

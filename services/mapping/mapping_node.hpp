@@ -24,7 +24,7 @@ struct MappingConfig {
   std::vector<double> min{-2.5, -4.2};     ///< m, the rectangle mapped at first (the kitchen's)
   std::vector<double> max{2.5, 1.95};      ///< m
   bool grow{true};                         ///< extend the grid when a beam ends outside it
-  double publish_period{1.0};              ///< s of simulation time between map publications
+  double publish_period{0.25};             ///< s of simulation time between map publications
   double margin{0.05};                     ///< m of clearance beyond the footprint radius
   double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
   double cost_scaling{6.0};                ///< 1/m
