@@ -46,6 +46,16 @@ target_compile_definitions(planning_integration_tests PRIVATE TIAGO_PLANNING="$<
   TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(planning_integration_tests tiago_planning)
 
+# tiago_navigation driving the simulated robot, with mapping and planning,
+# each a process; the test is the client.
+tiago_add_gtest(navigation_integration_tests
+  SOURCES integration/navigation_sim_test.cpp
+  LIBS tiago::dds tiago::test_support tiago::eval tiago::mapping yaml-cpp
+  LABELS "integration;navigation" TIMEOUT 400)
+target_compile_definitions(navigation_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(navigation_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation)
+
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
   SOURCES e2e/exploration_test.cpp

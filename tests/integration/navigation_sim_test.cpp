@@ -1,0 +1,331 @@
+// tiago_navigation in the simulator: tiago_sim, tiago_mapping, tiago_planning
+// and tiago_navigation as processes, and this test as the client that sends
+// navigate requests, in lockstep. The test reads the simulator's ground
+// truth to judge the robot (the robot never does).
+#include "common/dds/action.hpp"
+#include "common/dds/conversions.hpp"
+#include "common/dds/lockstep.hpp"
+#include "services/mapping/map_io.hpp"
+#include "tests/eval/world_raster.hpp"
+#include "tests/support/process.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+
+#ifndef TIAGO_SOURCE_DIR
+#error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
+#endif
+
+namespace tiago {
+namespace {
+
+using namespace std::chrono_literals;
+namespace Code = tiago_msgs::msg::ErrorCode_Constants;
+namespace Mode = tiago_msgs::msg::NavigateGoal_Constants;
+namespace fs = std::filesystem;
+
+const std::string kKitchen = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
+
+/// The four services, each a process with its log in `run`. The
+/// simulator's time starts once they and the test's driver have joined.
+class Stack {
+ public:
+  Stack(int domain, const fs::path& run, const std::string& world, const std::vector<std::string>& mapping_args = {})
+      : run_(run) {
+    fs::create_directories(run);
+    const auto env = test::dds_env(domain, "info");
+    const std::string build = TIAGO_BUILD_DIR;
+    start("sim", {build + "/simulator/tiago_sim", "--world", world, "--wait-for", "4", "--no-camera"}, env);
+    std::vector<std::string> mapping{build + "/services/mapping/tiago_mapping"};
+    mapping.insert(mapping.end(), mapping_args.begin(), mapping_args.end());
+    start("mapping", mapping, env);
+    start("planning", {build + "/services/planning/tiago_planning"}, env);
+    start("navigation", {build + "/services/navigation/tiago_navigation"}, env);
+  }
+  ~Stack() {
+    for (auto it = processes_.rbegin(); it != processes_.rend(); ++it) {
+      it->second->signal(SIGINT);
+      EXPECT_EQ(it->second->wait(10s), std::optional<int>(0)) << it->first << " did not stop cleanly:\n" << log(it->first);
+    }
+  }
+  std::string log(const std::string& name) const { return test::read_file((run_ / (name + ".log")).string()); }
+  std::string logs() const {
+    std::string all;
+    for (const auto& [name, p] : processes_) all += "---- " + name + ".log\n" + log(name);
+    return all;
+  }
+
+ private:
+  void start(const std::string& name, const std::vector<std::string>& argv,
+             const std::map<std::string, std::string>& env) {
+    processes_.emplace_back(name, std::make_unique<test::ChildProcess>(argv, env, (run_ / (name + ".log")).string()));
+  }
+  fs::path run_;
+  std::vector<std::pair<std::string, std::unique_ptr<test::ChildProcess>>> processes_;
+};
+
+struct TruthSample {
+  double t, x, y, yaw;
+  std::uint32_t collisions;
+};
+struct WheelsSample {
+  Nanos stamp;
+  double left, right;
+};
+
+/// The test's lockstep participant: calls `step` on each tick, with the
+/// navigate client at hand, and records the ground truth and the wheel
+/// commands. `step` returns true once the test has what it needs; time
+/// stops there.
+class Driver {
+ public:
+  using Step = std::function<bool(Driver&, Nanos)>;
+  Driver(int domain, Step step)
+      : step_(std::move(step)), node_("navigation_test", dds::NodeOptions{"shm", domain}) {
+    truth_sub_ = node_.subscribe<tiago_msgs::msg::GroundTruth>(
+        "sim/ground_truth", dds::Qos::reliable(5), [this](const tiago_msgs::msg::GroundTruth& m) {
+          std::lock_guard lock(mutex_);
+          truth_.push_back({to_seconds(dds::from_msg(m.header().stamp())), m.robot().position().x(),
+                            m.robot().position().y(), dds::yaw_of(m.robot().orientation()), m.collisions()});
+        });
+    wheels_sub_ = node_.subscribe<tiago_msgs::msg::WheelSpeeds>(
+        "cmd/wheels", dds::Qos::reliable(), [this](const tiago_msgs::msg::WheelSpeeds& m) {
+          std::lock_guard lock(mutex_);
+          wheels_.push_back({dds::from_msg(m.header().stamp()), m.left(), m.right()});
+        });
+    lockstep_ = std::make_unique<dds::LockstepParticipant>(
+        node_, node_.name(), [this](Nanos t) { on_tick(t); }, true,
+        [this] { return ready_ && client_->servers() > 0 && truth_sub_->matched() > 0; });
+    client_ = std::make_unique<dds::NavigateClient>(node_, "navigate", *lockstep_);
+    ready_ = true;
+  }
+  ~Driver() {
+    ready_ = false;
+    lockstep_->stop();
+    client_.reset();
+    lockstep_.reset();
+  }
+  /// Until `step` said it is done (true), or `limit` of wall time.
+  bool wait(std::chrono::seconds limit) { return test::eventually([&] { return done_.load(); }, limit); }
+
+  dds::NavigateClient& client() { return *client_; }
+  dds::LockstepParticipant& lockstep() { return *lockstep_; }
+  std::vector<TruthSample> truth() const {
+    std::lock_guard lock(mutex_);
+    return truth_;
+  }
+  std::vector<WheelsSample> wheels() const {
+    std::lock_guard lock(mutex_);
+    return wheels_;
+  }
+
+ private:
+  void on_tick(Nanos t) {
+    if (!ready_ || done_) return;
+    if (step_(*this, t)) {
+      lockstep_->hold();  // time stands still from here
+      done_ = true;
+    }
+  }
+  Step step_;
+  std::atomic<bool> ready_{false}, done_{false};
+  dds::Node node_;
+  mutable std::mutex mutex_;
+  std::vector<TruthSample> truth_;
+  std::vector<WheelsSample> wheels_;
+  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GroundTruth>> truth_sub_;
+  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::WheelSpeeds>> wheels_sub_;
+  std::unique_ptr<dds::LockstepParticipant> lockstep_;
+  std::unique_ptr<dds::NavigateClient> client_;
+};
+
+/// Sends `goal` at 1.5 s (the first map is out at 1 s), and stops 0.5 s
+/// after its result, when the robot stands still.
+struct OneGoal {
+  explicit OneGoal(tiago_msgs::msg::NavigateGoal g) : goal(std::move(g)) {}
+  tiago_msgs::msg::NavigateGoal goal;
+  std::optional<std::uint64_t> seq;
+  std::optional<tiago_msgs::msg::NavigateResult> result;
+  double sent_at{0}, result_at{0};
+
+  bool operator()(Driver& d, Nanos now) {
+    const double t = to_seconds(now);
+    if (!seq && t >= 1.5) {
+      seq = d.client().send(goal, 120s, &d.lockstep(), dds::Hold::kUntilAccepted);
+      sent_at = t;
+    }
+    if (seq && !result) {
+      const auto r = d.client().result(*seq);
+      if (r && dds::sent_before(r->goal_id(), now)) {
+        result = r;
+        result_at = t;
+      }
+    }
+    return result && t >= result_at + 0.5;
+  }
+};
+
+tiago_msgs::msg::NavigateGoal follow(const std::vector<Eigen::Vector2d>& path, double final_heading) {
+  tiago_msgs::msg::NavigateGoal g;
+  g.mode(Mode::FOLLOW_PATH);
+  g.path(dds::to_path(path, Nanos{0}));
+  g.goal().x(path.back().x());
+  g.goal().y(path.back().y());
+  g.goal().theta(final_heading);
+  g.use_final_heading(true);
+  return g;
+}
+
+double distance_to_path(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d ab = path[i + 1] - path[i];
+    const double u = std::clamp((p - path[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (path[i] + u * ab - p).norm());
+  }
+  return best;
+}
+
+double path_length(const std::vector<Eigen::Vector2d>& path) {
+  double l = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) l += (path[i] - path[i - 1]).norm();
+  return l;
+}
+
+fs::path run_folder(const std::string& name) {
+  const auto run = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  return run;
+}
+
+// East along the counter, then south between the table's chairs and the
+// fridge into the south part of the kitchen: 3.3 m with a right-angle turn.
+const std::vector<Eigen::Vector2d> kLPath{{0, 0}, {0.7, 0}, {0.7, -2.6}};
+
+TEST(NavigationInSimulator, DrivesAnLShapedPathAndStopsWithin3cmFacingTheWayAsked) {
+  const auto run = run_folder("nav_l_path");
+  Stack stack(test::test_domain(50), run, kKitchen);
+  OneGoal step{follow(kLPath, 0.0)};
+  Driver driver(test::test_domain(50), std::ref(step));
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(step.result.has_value());
+  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message();
+
+  const auto truth = driver.truth();
+  ASSERT_FALSE(truth.empty());
+  const auto& end = truth.back();
+  EXPECT_LT(std::hypot(end.x - 0.7, end.y + 2.6), 0.03) << "ended at (" << end.x << ", " << end.y << ")";
+  EXPECT_LT(std::abs(end.yaw), 2.0 * M_PI / 180) << "final heading " << end.yaw;
+  EXPECT_EQ(end.collisions, 0u);
+  // How closely the base followed the path, while it drove it.
+  double sum = 0, max = 0;
+  int n = 0;
+  for (const auto& s : truth) {
+    if (s.t < step.sent_at || s.t > step.result_at) continue;
+    const double e = distance_to_path(kLPath, {s.x, s.y});
+    sum += e;
+    max = std::max(max, e);
+    ++n;
+  }
+  ASSERT_GT(n, 10);
+  const double time = step.result_at - step.sent_at, at_limit = path_length(kLPath) / 1.0;
+  std::cout << "FIGURE nav_path_error_mean_m " << sum / n << "\nFIGURE nav_path_error_max_m " << max
+            << "\nFIGURE nav_time_to_goal_s " << time << " (incl. the final turn)\nFIGURE nav_time_at_1mps_s "
+            << at_limit << "\nFIGURE nav_time_ratio " << time / at_limit << "\n";
+  EXPECT_LT(max, 0.10) << "strayed from the path";
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+TEST(NavigationInSimulator, AChairMovedOntoThePathIsNotHitAndTheRobotGoesRoundIt) {
+  const auto run = run_folder("nav_chair");
+  fs::create_directories(run);
+  // The map was made before the chair moved: a perfect one of the kitchen.
+  const auto kitchen = sim::load_world(kKitchen);
+  const auto info = grid::covering(kitchen.min, kitchen.max, 0.025);
+  mapping::save_map(eval::rasterise(kitchen, info, eval::kLidarHeight), run / "prior.yaml");
+  // Then a seventh chair stands on the path's second leg.
+  YAML::Node world = YAML::LoadFile(kKitchen);
+  YAML::Node chair;
+  chair["name"] = "chair_moved";
+  chair["x"] = 0.45;
+  chair["y"] = -1.3;
+  chair["yaw"] = 0.0;
+  world["chairs"]["places"].push_back(chair);
+  std::ofstream(run / "world.yaml") << world;
+
+  Stack stack(test::test_domain(51), run, (run / "world.yaml").string(), {"--load", (run / "prior.yaml").string()});
+  OneGoal step{follow(kLPath, 0.0)};
+  Driver driver(test::test_domain(51), std::ref(step));
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(step.result.has_value());
+  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
+  const auto truth = driver.truth();
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(truth.back().collisions, 0u) << "touched the chair or something else";
+  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
+  // It went round the chair's east side: there is room.
+  double east = -INFINITY;
+  for (const auto& s : truth)
+    if (std::abs(s.y + 1.3) < 0.1) east = std::max(east, s.x);
+  EXPECT_GT(east, 0.64 + 0.265) << "passed the chair (legs to x = 0.64) no further east than " << east;
+  const auto nav = stack.log("navigation");
+  EXPECT_NE(nav.find("is on the path"), std::string::npos) << "saw the chair on its path: " << nav;
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+TEST(NavigationInSimulator, ACancelStopsTheWheelsOnTheNextControlTick) {
+  const auto run = run_folder("nav_cancel");
+  Stack stack(test::test_domain(52), run, kKitchen);
+  std::optional<std::uint64_t> seq;
+  std::optional<tiago_msgs::msg::NavigateResult> result;
+  Nanos cancelled_at{-1}, result_at{-1};
+  Driver driver(test::test_domain(52), [&](Driver& d, Nanos t) {
+    if (!seq && t >= 1500ms) {
+      tiago_msgs::msg::NavigateGoal g;
+      g.mode(Mode::DRIVE_STRAIGHT);
+      g.distance(1.0);
+      seq = d.client().send(g, 60s, &d.lockstep(), dds::Hold::kUntilAccepted);
+    }
+    if (seq && cancelled_at < Nanos{0} && t >= 2500ms) {
+      d.client().cancel(*seq, &d.lockstep());
+      cancelled_at = t;
+    }
+    if (cancelled_at >= Nanos{0} && !result) {
+      const auto r = d.client().result(*seq);
+      if (r && dds::sent_before(r->goal_id(), t)) {
+        result = r;
+        result_at = t;
+      }
+    }
+    return result && t >= result_at + 500ms;
+  });
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  EXPECT_EQ(result->error_code(), Code::CANCELLED) << result->message();
+  const auto wheels = driver.wheels();
+  const Nanos period = 10ms;  // deploy/config/sim.yaml's control_period
+  std::optional<WheelsSample> before, next;
+  for (const auto& w : wheels) {
+    if (w.stamp == cancelled_at) before = w;
+    if (w.stamp == cancelled_at + period) next = w;
+    if (w.stamp > cancelled_at) {
+      EXPECT_TRUE(w.left == 0 && w.right == 0) << "a wheel turns at " << w.stamp.count();
+    }
+  }
+  ASSERT_TRUE(before.has_value()) << "no command in the tick of the cancel";
+  EXPECT_GT(before->left, 1.0) << "the robot was not driving when cancelled";
+  ASSERT_TRUE(next.has_value()) << "no command in the tick after the cancel";
+  EXPECT_EQ(next->left, 0.0);
+  EXPECT_EQ(next->right, 0.0);
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+}  // namespace
+}  // namespace tiago
