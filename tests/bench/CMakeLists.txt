@@ -23,3 +23,7 @@ add_executable(bench_mapping bench_mapping.cpp)
 target_link_libraries(bench_mapping PRIVATE tiago::mapping tiago::planning tiago::eval tiago::sim_world benchmark::benchmark)
 target_compile_definitions(bench_mapping PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(bench_mapping)
+
+add_executable(bench_ik bench_ik.cpp)
+target_link_libraries(bench_ik PRIVATE tiago::manipulation tiago::common)
+tiago_warnings(bench_ik)
