@@ -56,6 +56,15 @@ target_compile_definitions(navigation_integration_tests PRIVATE TIAGO_SOURCE_DIR
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(navigation_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation)
 
+# tiago_perception on the simulator's camera, both processes.
+tiago_add_gtest(perception_integration_tests
+  SOURCES integration/perception_sim_test.cpp
+  LIBS tiago::dds tiago::test_support tiago::robot tiago::sim_world yaml-cpp
+  LABELS "integration;perception" TIMEOUT 120)
+target_compile_definitions(perception_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_PERCEPTION="$<TARGET_FILE:tiago_perception>")
+add_dependencies(perception_integration_tests tiago_sim tiago_perception)
+
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
   SOURCES e2e/exploration_test.cpp

@@ -1,0 +1,17 @@
+# tiago_perception settings: what each object looks like to the head
+# camera. HSV as OpenCV has it: hue 0..179 (half degrees; a range whose
+# lower hue is above its upper wraps through 0, as red does), saturation
+# and value 0..255. The colours are the world file's; shading only scales
+# them, so hue and saturation hold, and value drops to 45 % on faces turned
+# from the light. Saturation floors keep out the wooden table (S 119), the
+# chairs (142) and the cabinets (162, hue 13).
+track_gate: 0.08           # m: a sighting this close to a track of its label is the same object
+classes:
+  - {object_class: jar, label: honey, hsv_min: [16, 190, 40], hsv_max: [22, 255, 255], radius: 0.045}
+  - {object_class: jar, label: jam_red, hsv_min: [174, 190, 30], hsv_max: [4, 255, 255], radius: 0.045}
+  - {object_class: jar, label: jam_purple, hsv_min: [145, 150, 40], hsv_max: [155, 255, 255], radius: 0.045}
+  - {object_class: cereal_box, label: cereal_yellow, hsv_min: [23, 190, 40], hsv_max: [28, 255, 255], radius: 0.04, cylinder: false}
+  - {object_class: cereal_box, label: cereal_blue, hsv_min: [102, 150, 40], hsv_max: [112, 255, 255], radius: 0.04, cylinder: false}
+  - {object_class: cereal_box, label: cereal_orange, hsv_min: [5, 190, 40], hsv_max: [10, 255, 255], radius: 0.04, cylinder: false}
+robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
+lockstep: true             # take part in the simulator's lockstep

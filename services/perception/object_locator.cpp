@@ -1,0 +1,98 @@
+#include "services/perception/object_locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tiago::perception {
+
+Eigen::Vector3d CameraModel::point(double u, double v, double depth) const {
+  // Image right is the camera's -y, image down its -z.
+  return camera_in_world * Eigen::Vector3d(depth, -(u - cx) * depth / fx, -(v - cy) * depth / fy);
+}
+
+CameraModel pinhole(int width, int height, double hfov) {
+  CameraModel c;
+  c.width = width;
+  c.height = height;
+  c.fx = c.fy = (width / 2.0) / std::tan(hfov / 2);
+  // Pixel centres: column u covers [u, u + 1), its centre is u + 0.5.
+  c.cx = width / 2.0 - 0.5;
+  c.cy = height / 2.0 - 0.5;
+  return c;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+/// The centre of the circle of radius r that best fits the points (least
+/// squares on the distance to it), from `start`: Gauss-Newton.
+Eigen::Vector2d fit_circle(const std::vector<Eigen::Vector2d>& pts, double r, Eigen::Vector2d c) {
+  for (int it = 0; it < 20; ++it) {
+    Eigen::Matrix2d JtJ = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d Jtr = Eigen::Vector2d::Zero();
+    for (const auto& p : pts) {
+      const Eigen::Vector2d d = c - p;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const Eigen::Vector2d j = d / n;  // d(|c - p| - r)/dc
+      JtJ += j * j.transpose();
+      Jtr += j * (n - r);
+    }
+    const Eigen::Vector2d step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite()) break;
+    c += step;
+    if (step.norm() < 1e-6) break;
+  }
+  return c;
+}
+
+}  // namespace
+
+std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, const float* depth,
+                                  const CameraModel& camera) {
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(blob.pixels.size());
+  for (int i : blob.pixels) {
+    const double d = depth[i];
+    if (!std::isfinite(d) || d < camera.depth_min || d > camera.depth_max) continue;
+    pts.push_back(camera.point(i % camera.width, i / camera.width, d));
+  }
+  if (pts.size() < 10) return std::nullopt;
+  std::vector<double> xs, ys, zs;
+  for (const auto& p : pts) {
+    xs.push_back(p.x());
+    ys.push_back(p.y());
+    zs.push_back(p.z());
+  }
+  // The visible surface's middle, pushed back from the camera by the
+  // radius: the axis, roughly; a cylinder's fit then refines it.
+  const Eigen::Vector2d cam = camera.camera_in_world.translation().head<2>();
+  const Eigen::Vector2d surface(median(xs), median(ys));
+  const Eigen::Vector2d away = (surface - cam).normalized();
+  Eigen::Vector2d axis = surface + cls.radius * away;
+  std::vector<Eigen::Vector2d> flat;
+  for (const auto& p : pts) flat.push_back(p.head<2>());
+  if (cls.cylinder) axis = fit_circle(flat, cls.radius, axis);
+  double ss = 0;
+  for (const auto& p : flat) {
+    const double e = cls.cylinder ? (p - axis).norm() - cls.radius : (p - surface).dot(away);
+    ss += e * e;
+  }
+  const double rms = std::sqrt(ss / static_cast<double>(flat.size()));
+  Observation o;
+  o.class_index = blob.class_index;
+  o.position = {axis.x(), axis.y(), median(zs)};
+  // The fit's spread over its samples, and depth's own ~0.2 % of range.
+  const double range = (surface - cam).norm();
+  o.sigma = std::hypot(rms / std::sqrt(static_cast<double>(flat.size())) + 0.002, 0.002 * range);
+  o.box = blob.box;
+  o.pixels = static_cast<int>(pts.size());
+  return o;
+}
+
+}  // namespace tiago::perception

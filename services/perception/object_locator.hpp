@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// From a blob and the depth image to an object's position in the world:
+/// each pixel back-projected with the camera's intrinsics and pose, and for
+/// a cylinder (a jar) the vertical axis fitted to the visible surface.
+/// Knows nothing of DDS.
+
+#include "services/perception/colour_segmentation.hpp"
+
+#include <Eigen/Geometry>
+
+#include <optional>
+
+namespace tiago::perception {
+
+/// A pinhole camera with square pixels; the camera frame is x forward,
+/// y left, z up (the head_camera_link convention), and depth is along x.
+struct CameraModel {
+  int width{320}, height{240};
+  double fx{0}, fy{0}, cx{0}, cy{0};
+  double depth_min{0.3}, depth_max{8.0};  ///< m
+  Eigen::Isometry3d camera_in_world{Eigen::Isometry3d::Identity()};
+
+  /// The point seen at pixel (u, v) at `depth` m, in the world frame.
+  Eigen::Vector3d point(double u, double v, double depth) const;
+};
+
+/// The intrinsics of a camera `width` x `height` px with a horizontal field of view `hfov` (rad).
+CameraModel pinhole(int width, int height, double hfov);
+
+/// One sighting of an object.
+struct Observation {
+  std::size_t class_index{0};
+  Eigen::Vector3d position{0, 0, 0};  ///< world, m: on the axis, at the middle height of what is visible
+  double sigma{0};                    ///< m, 1-sigma
+  PixelBox box;
+  int pixels{0};                      ///< with a valid depth
+};
+
+/// Places `blob` in the world from `depth` (m, one float a pixel, NaN where
+/// nothing is in range). Nothing if too few of its pixels have a depth.
+std::optional<Observation> locate(const Blob& blob, const ColourClass& c, const float* depth, const CameraModel& camera);
+
+}  // namespace tiago::perception

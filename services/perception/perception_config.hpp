@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// tiago_perception's settings (deploy/config/perception.yaml).
+
+#include "services/perception/colour_segmentation.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tiago::perception {
+
+struct PerceptionConfig {
+  std::vector<ColourClass> classes;
+  double track_gate{0.08};  ///< m
+  std::string robot;        ///< robot description; empty: deploy/robots/tiago.yaml
+  bool lockstep{true};
+
+  template <class V> void visit(V& v) {
+    v("classes", classes);
+    v("track_gate", track_gate, config::Range{0.001, 1});
+    v("robot", robot);
+    v("lockstep", lockstep);
+  }
+};
+
+/// deploy/config/perception.yaml of this source tree.
+std::filesystem::path default_perception_file();
+
+/// @throws tiago::config::ConfigError naming the file and key, also when
+/// there is no class to look for or a label repeats.
+PerceptionConfig load_perception_config(const std::filesystem::path& path = default_perception_file());
+
+}  // namespace tiago::perception

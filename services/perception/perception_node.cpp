@@ -1,0 +1,135 @@
+#include "services/perception/perception_node.hpp"
+
+#include "common/dds/conversions.hpp"
+#include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+#include "common/robot/robot_description.hpp"
+
+#include <cstring>
+
+namespace tiago::perception {
+
+using dds::Qos;
+
+PerceptionNode::PerceptionNode(dds::Node& node, const PerceptionConfig& config)
+    : config_(config),
+      kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
+                                                         : std::filesystem::path(config.robot))),
+      tracker_(config.track_gate) {
+  detections_pub_ = node.publisher<tiago_msgs::msg::Detections>("detections", Qos::latched());
+  auto keep = [this](auto& slot) {
+    return [this, &slot](const auto& m) {
+      std::lock_guard lock(mutex_);
+      slot = m;
+    };
+  };
+  rgb_sub_ = node.subscribe<sensor_msgs::msg::Image>("head_camera/rgb", Qos::sensor(1), keep(rgb_));
+  depth_sub_ = node.subscribe<sensor_msgs::msg::Image>("head_camera/depth", Qos::sensor(1), keep(depth_));
+  info_sub_ = node.subscribe<sensor_msgs::msg::CameraInfo>("head_camera/info", Qos::sensor(1), keep(info_));
+  joints_sub_ = node.subscribe<sensor_msgs::msg::JointState>("joint_states", Qos::sensor(), keep(joints_));
+  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
+  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(
+      node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
+        return ready_ && rgb_sub_->matched() > 0 && depth_sub_->matched() > 0 && joints_sub_->matched() > 0 &&
+               gps_sub_->matched() > 0 && compass_sub_->matched() > 0;
+      });
+  ready_ = true;
+}
+
+PerceptionNode::~PerceptionNode() {
+  ready_ = false;
+  lockstep_.reset();
+}
+
+std::uint64_t PerceptionNode::frames() const {
+  std::lock_guard lock(mutex_);
+  return frames_;
+}
+
+std::optional<Eigen::Isometry3d> PerceptionNode::camera_pose_locked(Nanos t) const {
+  if (!joints_ || !gps_ || !compass_) return std::nullopt;
+  // The pose and the joints of the frame's own tick (the simulator sends
+  // them before the clock): a head moving between ticks would misplace it.
+  if (dds::from_msg(joints_->header().stamp()) != t || dds::from_msg(gps_->header().stamp()) != t ||
+      dds::from_msg(compass_->header().stamp()) != t)
+    return std::nullopt;
+  Eigen::VectorXd q = kinematics_.neutral();
+  for (std::size_t i = 0; i < joints_->name().size() && i < joints_->position().size(); ++i)
+    if (const int k = kinematics_.joint_index(joints_->name()[i]); k >= 0) q[k] = joints_->position()[i];
+  const auto& d = kinematics_.description();
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translate(Eigen::Vector3d(gps_->point().x(), gps_->point().y(), d.base.base_link_height));
+  base.rotate(Eigen::AngleAxisd(compass_->yaw(), Eigen::Vector3d::UnitZ()));
+  return base * kinematics_.pose(d.camera.frame, q);
+}
+
+void PerceptionNode::on_tick(Nanos t) {
+  if (!ready_) return;
+  std::lock_guard lock(mutex_);
+  if (!rgb_ || !depth_ || !info_ || dds::from_msg(rgb_->header().stamp()) != t ||
+      dds::from_msg(depth_->header().stamp()) != t)
+    return;
+  const auto& rgb = *rgb_;
+  const auto& depth = *depth_;
+  const int w = static_cast<int>(rgb.width()), h = static_cast<int>(rgb.height());
+  if (rgb.encoding() != "rgb8" || depth.encoding() != "32FC1" || static_cast<int>(depth.width()) != w ||
+      static_cast<int>(depth.height()) != h || rgb.data().size() < static_cast<std::size_t>(3 * w * h) ||
+      depth.data().size() < static_cast<std::size_t>(4 * w * h)) {
+    log::warn("perception: ignored a frame: expected rgb8 and 32FC1 of one size");
+    rgb_.reset();
+    return;
+  }
+  const auto pose = camera_pose_locked(t);
+  if (!pose) {
+    log::warn("perception: no pose or joints of the frame's tick {} ms: frame left out", t.count() / 1'000'000);
+    rgb_.reset();
+    return;
+  }
+  CameraModel camera;
+  camera.width = w;
+  camera.height = h;
+  camera.fx = info_->k()[0];
+  camera.cx = info_->k()[2];
+  camera.fy = info_->k()[4];
+  camera.cy = info_->k()[5];
+  camera.depth_min = kinematics_.description().camera.depth_min;
+  camera.depth_max = kinematics_.description().camera.depth_max;
+  camera.camera_in_world = *pose;
+  std::vector<float> z(static_cast<std::size_t>(w * h));
+  std::memcpy(z.data(), depth.data().data(), z.size() * sizeof(float));
+  std::vector<Observation> seen;
+  for (const auto& b : segment({w, h, rgb.data().data()}, config_.classes))
+    if (auto o = locate(b, config_.classes[b.class_index], z.data(), camera)) seen.push_back(*o);
+  const std::size_t before = tracker_.tracks().size();
+  tracker_.update(seen, to_seconds(t));
+  ++frames_;
+  rgb_.reset();
+
+  tiago_msgs::msg::Detections out;
+  out.header(dds::header(t, "world"));
+  for (std::size_t i = 0; i < tracker_.tracks().size(); ++i) {
+    const auto& tr = tracker_.tracks()[i];
+    const auto& c = config_.classes[tr.class_index];
+    tiago_msgs::msg::Detection d;
+    d.object_class(c.object_class);
+    d.label(c.label);
+    d.position().x(tr.position.x());
+    d.position().y(tr.position.y());
+    d.position().z(tr.position.z());
+    d.position_sigma(tr.sigma);
+    d.box().x_offset(static_cast<std::uint32_t>(tr.box.x));
+    d.box().y_offset(static_cast<std::uint32_t>(tr.box.y));
+    d.box().width(static_cast<std::uint32_t>(tr.box.width));
+    d.box().height(static_cast<std::uint32_t>(tr.box.height));
+    d.sightings(tr.sightings);
+    d.track_id(tr.id);
+    out.detections().push_back(d);
+    if (i >= before)
+      log::info("perception: new {} '{}' at ({:.3f}, {:.3f}, {:.3f}) +- {:.3f} m", c.object_class, c.label,
+                tr.position.x(), tr.position.y(), tr.position.z(), tr.sigma);
+  }
+  detections_pub_->publish(out);
+}
+
+}  // namespace tiago::perception

@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// tiago_perception's DDS adapter: on each tick that brought a head camera
+/// frame, places the camera from the robot's own pose (gps, compass) and
+/// joints (joint_states) through the robot description, segments the image,
+/// locates the blobs with the depth image, folds them into the tracks and
+/// publishes every track on `detections`.
+
+#include "common/dds/lockstep.hpp"
+#include "common/dds/node.hpp"
+#include "common/robot/kinematics.hpp"
+#include "services/perception/perception_config.hpp"
+#include "services/perception/tracker.hpp"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+namespace tiago::perception {
+
+class PerceptionNode {
+ public:
+  PerceptionNode(dds::Node& node, const PerceptionConfig& config);
+  ~PerceptionNode();
+
+  /// Camera frames looked at so far.
+  std::uint64_t frames() const;
+
+ private:
+  void on_tick(Nanos t);
+  std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t) const;
+
+  PerceptionConfig config_;
+  robot::Kinematics kinematics_;
+  std::atomic<bool> ready_{false};
+  mutable std::mutex mutex_;
+  Tracker tracker_;
+  std::uint64_t frames_{0};
+  std::optional<sensor_msgs::msg::Image> rgb_, depth_;
+  std::optional<sensor_msgs::msg::CameraInfo> info_;
+  std::optional<sensor_msgs::msg::JointState> joints_;
+  std::optional<geometry_msgs::msg::PointStamped> gps_;
+  std::optional<tiago_msgs::msg::Compass> compass_;
+  std::unique_ptr<dds::Publisher<tiago_msgs::msg::Detections>> detections_pub_;
+  std::unique_ptr<dds::Subscriber<sensor_msgs::msg::Image>> rgb_sub_, depth_sub_;
+  std::unique_ptr<dds::Subscriber<sensor_msgs::msg::CameraInfo>> info_sub_;
+  std::unique_ptr<dds::Subscriber<sensor_msgs::msg::JointState>> joints_sub_;
+  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
+  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::LockstepParticipant> lockstep_;
+};
+
+}  // namespace tiago::perception

@@ -1,0 +1,151 @@
+// Perception on images from the simulator's own camera (tiago::sim_core in
+// this process): the test places the robot and knows where the jars are;
+// the code under test gets only the image, the depth, the camera's
+// intrinsics and the pose that gps, compass and joint_states would give.
+#include "services/perception/perception_config.hpp"
+#include "services/perception/tracker.hpp"
+#include "simulator/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace tiago::perception {
+namespace {
+
+const std::string kWorld = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
+
+struct View {
+  sim::RgbdImage image;
+  CameraModel camera;
+};
+
+/// What the head camera sees with the base at (x, y, yaw), the arm tucked
+/// and the head tilted down by `tilt` rad. (In the drive pose the arm
+/// hides the left third of the picture.)
+View look(double x, double y, double yaw, double tilt = 0.45) {
+  auto world = sim::load_world(kWorld);
+  world.robot_start = {x, y, yaw};
+  sim::Simulation s(world, robot::load_robot(robot::default_robot_file()));
+  const auto& k = s.kinematics();
+  Eigen::VectorXd q = k.with_pose("tucked", k.neutral());
+  q[k.joint_index("head_2_joint")] = -tilt;
+  std::vector<double> target(q.data(), q.data() + q.size());
+  EXPECT_FALSE(s.command_joints(k.joint_names(), target, {}).has_value());
+  for (int i = 0; i < 600 && (s.joints().positions() - q).norm() > 1e-4; ++i) s.step(0.01);
+  EXPECT_LT((s.joints().positions() - q).norm(), 1e-3) << "the joints did not reach the pose";
+  View v{s.camera_image(), {}};
+  const auto& spec = s.description().camera;
+  v.camera = pinhole(spec.width, spec.height, spec.horizontal_fov);
+  // The camera's pose from what the robot knows: base pose and joints.
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translate(Eigen::Vector3d(s.base_pose().x, s.base_pose().y, s.description().base.base_link_height));
+  base.rotate(Eigen::AngleAxisd(s.base_pose().yaw, Eigen::Vector3d::UnitZ()));
+  v.camera.camera_in_world = base * k.pose(spec.frame, s.joints().positions());
+  return v;
+}
+
+std::vector<Observation> observe(const View& v, const std::vector<ColourClass>& classes) {
+  std::vector<Observation> out;
+  for (const auto& b : segment({v.image.width, v.image.height, v.image.rgb.data()}, classes))
+    if (auto o = locate(b, classes[b.class_index], v.image.depth.data(), v.camera)) out.push_back(*o);
+  return out;
+}
+
+/// Where each jar's axis is, and its base height and top, by label.
+struct JarTruth {
+  Eigen::Vector2d axis;
+  double bottom, top;
+};
+std::map<std::string, JarTruth> jar_truth() {
+  std::map<std::string, JarTruth> t;
+  for (const auto& j : sim::load_world(kWorld).jars)
+    t[j.label] = {j.base.head<2>(), j.base.z(), j.base.z() + j.height};
+  return t;
+}
+
+TEST(Perception, EachJarSeenFrom1mIsFoundWithin15mm) {
+  const auto config = load_perception_config();
+  for (const auto& [label, truth] : jar_truth()) {
+    SCOPED_TRACE(label);
+    // The camera about 1 m from the jar, facing it.
+    const View probe = look(0, 0, 0);
+    const double camera_ahead = probe.camera.camera_in_world.translation().x();
+    const View v = look(truth.axis.x() - 1.0 - camera_ahead, truth.axis.y(), 0);
+    std::optional<Observation> best;
+    for (const auto& o : observe(v, config.classes))
+      if (config.classes[o.class_index].label == label) best = o;
+    ASSERT_TRUE(best.has_value()) << "not found";
+    const double error = (best->position.head<2>() - truth.axis).norm();
+    std::cout << label << ": horizontal error " << 1e3 * error << " mm, sigma " << 1e3 * best->sigma << " mm, "
+              << best->pixels << " px\n";
+    EXPECT_LT(error, 0.015);
+    EXPECT_GT(best->position.z(), truth.bottom);
+    EXPECT_LT(best->position.z(), truth.top);
+    EXPECT_GT(best->sigma, 0);
+  }
+}
+
+TEST(Perception, EveryJarInViewIsFoundOnceAndNothingElseIsCalledAJar) {
+  const auto config = load_perception_config();
+  const auto truth = jar_truth();
+  // In the middle of the kitchen, facing the counter: all three jars (two
+  // at the picture's edges) and two of the cereal boxes are in the picture.
+  const auto seen = observe(look(0.6, 0.2, 0.0, 0.35), config.classes);
+  std::multiset<std::string> labels;
+  for (const auto& o : seen) {
+    const auto& c = config.classes[o.class_index];
+    labels.insert(c.label);
+    if (c.object_class != "jar") continue;
+    ASSERT_TRUE(truth.count(c.label));
+    EXPECT_LT((o.position.head<2>() - truth.at(c.label).axis).norm(), 0.02) << c.label;
+  }
+  for (const auto& [label, t] : truth) EXPECT_EQ(labels.count(label), 1u) << label;
+  for (const char* box : {"cereal_yellow", "cereal_blue"}) EXPECT_EQ(labels.count(box), 1u) << box;
+  EXPECT_EQ(labels.count("cereal_orange"), 0u) << "out of the picture";
+}
+
+TEST(Perception, AViewWithNoJarHasNoDetection) {
+  const auto config = load_perception_config();
+  // From the start, facing the west wall and the door.
+  EXPECT_TRUE(observe(look(0, 0, M_PI), config.classes).empty());
+  // And the floor just ahead.
+  EXPECT_TRUE(observe(look(0, 0, M_PI / 2, 0.9), config.classes).empty());
+}
+
+TEST(Tracker, ASightingNearATrackOfItsLabelJoinsItAndNarrowsIt) {
+  Tracker t(0.08);
+  Observation a;
+  a.class_index = 0;
+  a.position = {1.0, 0.0, 0.9};
+  a.sigma = 0.01;
+  t.update({a}, 0.0);
+  Observation b = a;
+  b.position = {1.02, 0.0, 0.9};
+  t.update({b}, 0.2);
+  ASSERT_EQ(t.tracks().size(), 1u) << "one jar seen twice is one jar";
+  EXPECT_NEAR(t.tracks()[0].position.x(), 1.01, 1e-9) << "equal weights: the mean";
+  EXPECT_NEAR(t.tracks()[0].sigma, 0.01 / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(t.tracks()[0].sightings, 2u);
+  Observation other_label = a;
+  other_label.class_index = 1;
+  Observation far = a;
+  far.position = {1.5, 0.0, 0.9};
+  t.update({other_label, far}, 0.4);
+  EXPECT_EQ(t.tracks().size(), 3u) << "another label, or beyond the gate, is another object";
+}
+
+TEST(PerceptionConfig, RejectsAFileWithoutClassesOrWithARepeatedLabel) {
+  const auto dir = std::filesystem::temp_directory_path();
+  std::ofstream(dir / "perception_empty.yaml") << "track_gate: 0.1\n";
+  EXPECT_THROW(load_perception_config(dir / "perception_empty.yaml"), config::ConfigError);
+  std::ofstream(dir / "perception_twice.yaml") << "classes:\n  - {label: honey}\n  - {label: honey}\n";
+  EXPECT_THROW(load_perception_config(dir / "perception_twice.yaml"), config::ConfigError);
+  std::ofstream(dir / "perception_hue.yaml") << "classes:\n  - {label: honey, hsv_min: [300, 0, 0]}\n";
+  EXPECT_THROW(load_perception_config(dir / "perception_hue.yaml"), config::ConfigError);
+}
+
+}  // namespace
+}  // namespace tiago::perception

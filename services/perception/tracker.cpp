@@ -1,0 +1,38 @@
+#include "services/perception/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tiago::perception {
+
+void Tracker::update(const std::vector<Observation>& seen, double t) {
+  std::vector<bool> taken(tracks_.size(), false);  // one sighting per track per image
+  for (const auto& o : seen) {
+    std::size_t best = tracks_.size();
+    double best_d = gate_;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      if (taken[i] || tracks_[i].class_index != o.class_index) continue;
+      const double d = (tracks_[i].position - o.position).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = i;
+      }
+    }
+    if (best == tracks_.size()) {
+      tracks_.push_back({next_id_++, o.class_index, o.position, o.sigma, o.box, 1, t});
+      taken.push_back(true);
+      continue;
+    }
+    auto& tr = tracks_[best];
+    const double wa = 1 / (tr.sigma * tr.sigma), wb = 1 / (o.sigma * o.sigma);
+    tr.position = (wa * tr.position + wb * o.position) / (wa + wb);
+    // Never certain beyond the depth camera's own 2 mm: a nudged jar still moves its track.
+    tr.sigma = std::max(0.002, 1 / std::sqrt(wa + wb));
+    tr.box = o.box;
+    ++tr.sightings;
+    tr.last_seen = t;
+    taken[best] = true;
+  }
+}
+
+}  // namespace tiago::perception
