@@ -1,7 +1,8 @@
-# tiago::manipulation — inverse kinematics of the torso and arm, and grasp
-# targets, on the robot description. No DDS.
+# tiago::manipulation — inverse kinematics of the torso and arm, grasp
+# targets, and the steps of each request, on the robot description. No DDS.
 add_library(tiago_manipulation_lib STATIC
-  ik.cpp)
+  ik.cpp
+  task.cpp)
 add_library(tiago::manipulation ALIAS tiago_manipulation_lib)
 target_link_libraries(tiago_manipulation_lib PUBLIC tiago::robot tiago::common Eigen3::Eigen)
 target_compile_features(tiago_manipulation_lib PUBLIC cxx_std_20)
@@ -12,4 +13,10 @@ if(TIAGO_BUILD_TESTS)
     SOURCES test/ik_test.cpp
     LIBS tiago::manipulation
     LABELS "unit;manipulation" TIMEOUT 60)
+  # The tasks against the simulator's own robot and jars, in-process.
+  tiago_add_gtest(manipulation_sim_tests
+    SOURCES test/task_test.cpp
+    LIBS tiago::manipulation tiago::sim_core
+    LABELS "unit;manipulation" TIMEOUT 120)
+  target_compile_definitions(manipulation_sim_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

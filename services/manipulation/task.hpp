@@ -1,0 +1,107 @@
+#pragma once
+/// @file
+/// A manipulation request as a sequence of steps run tick by tick: joint
+/// moves (every joint timed to arrive together, within its speed limit),
+/// gripper moves with a force limit, and checks on the fingers' forces.
+/// The builders turn a request (a named pose, a reach, a grasp, a place, a
+/// release) into such a sequence with the IK. Knows nothing of DDS.
+
+#include "services/manipulation/ik.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tiago::manipulation {
+
+/// What the robot reports each tick.
+struct ArmState {
+  Eigen::VectorXd q;              ///< every moving joint (Kinematics order)
+  double left_finger{0}, right_finger{0};  ///< m open
+  double left_force{0}, right_force{0};    ///< N squeezing
+};
+
+/// What to send this tick (nothing new when empty).
+struct ArmCommand {
+  std::optional<Eigen::VectorXd> joints;        ///< targets, every moving joint
+  std::optional<Eigen::VectorXd> velocities;    ///< per joint, rad/s or m/s
+  std::optional<double> gripper_position;       ///< m per finger
+  double gripper_force{0};                      ///< N per finger
+};
+
+enum class TaskError { kOk, kUnreachable, kGraspFailed, kDropped, kTimeout, kUnknownPose, kInvalid };
+const char* to_string(TaskError e);
+
+struct TaskConfig {
+  double joint_tolerance{0.01};      ///< rad (m for the torso): a move is done within this of its targets
+  double speed_scale{0.5};           ///< of each joint's speed limit, for the slowest joint of a move
+  double slow_scale{0.2};            ///< for the last few centimetres onto a jar or a table
+  double move_timeout{15.0};         ///< s per move
+  double grasp_force{14.0};          ///< N per finger when closing (the simulator's drive gives up to 16)
+  double force_threshold{10.0};      ///< N per finger for a grasp to count (the robot file's)
+  double closed_below{0.002};        ///< m: fingers this far closed hold nothing
+  double close_time{1.0};            ///< s to close the fingers
+  double open_position{0.045};       ///< m per finger
+  double pre_grasp_distance{0.12};   ///< m back from the jar along the approach
+  double lift{0.10};                 ///< m to lift a grasped jar
+  double place_above{0.03};          ///< m: a held jar's base is released this far above the surface
+};
+
+/// One step of a task.
+struct Step {
+  enum class Kind { kMove, kGripper, kCheckGrasp, kCheckHeld };
+  Kind kind{Kind::kMove};
+  std::string name;                  ///< for feedback and logs: "pre-grasp", "close", ...
+  Eigen::VectorXd target;            ///< kMove
+  double scale{0.5};                 ///< kMove: of each joint's speed limit
+  double gripper_position{0};        ///< kGripper
+  double duration{1.0};              ///< kGripper: s to wait
+};
+
+/// A running task.
+class Task {
+ public:
+  Task(std::vector<Step> steps, const robot::Kinematics& kinematics, TaskConfig config);
+  /// The command for this tick at time `t` (s) from the robot's state.
+  ArmCommand update(const ArmState& state, double t);
+  bool done() const { return index_ >= steps_.size() || error_ != TaskError::kOk; }
+  TaskError error() const { return error_; }
+  const std::string& message() const { return message_; }
+  /// The step under way ("" when done), and the fraction of steps done.
+  std::string phase() const;
+  double progress() const;
+
+ private:
+  void fail(TaskError e, std::string message);
+  std::vector<Step> steps_;
+  Eigen::VectorXd speed_limits_;
+  TaskConfig config_;
+  std::size_t index_{0};
+  bool started_{false};
+  double step_start_{0};
+  TaskError error_{TaskError::kOk};
+  std::string message_;
+};
+
+/// The steps of each request, or why there are none. `start` is the
+/// robot's joints now; targets are in base_link.
+struct Plan {
+  std::vector<Step> steps;
+  TaskError error{TaskError::kOk};
+  std::string message;
+};
+Plan plan_named_pose(const robot::Kinematics& k, const std::string& pose, const Eigen::VectorXd& start,
+                     const TaskConfig& c);
+Plan plan_reach(const IkSolver& ik, const Eigen::Vector3d& target, const Eigen::VectorXd& start, const TaskConfig& c);
+/// Open, to the pre-grasp pose, in slowly, close with the force limit,
+/// check the forces, lift, check it is still held.
+Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start,
+                const TaskConfig& c);
+/// Above the spot, down until the held jar's base is just above
+/// `surface_point` (the jar's base centre when placed), open, back off.
+/// `held_jar_centre_height`: the jar's centre above its base, m.
+Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double held_jar_centre_height,
+                const Eigen::VectorXd& start, const TaskConfig& c);
+Plan plan_release(const TaskConfig& c);
+
+}  // namespace tiago::manipulation

@@ -1,0 +1,136 @@
+// Manipulation tasks on the simulator's own robot and jars (tiago::sim_core
+// in this process, no DDS): the task sees the joints and the fingers as
+// joint_states and gripper/state report them; the test judges by the
+// simulator's jar poses.
+#include "services/manipulation/task.hpp"
+#include "simulator/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::manipulation {
+namespace {
+
+const std::string kWorld = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
+
+/// The robot parked in front of the counter, facing the honey jar.
+struct Bench {
+  Bench() : sim(world(), robot::load_robot(robot::default_robot_file())), ik(sim.kinematics()) {}
+  static sim::World world() {
+    auto w = sim::load_world(kWorld);
+    const auto& honey = w.jars[0];
+    w.robot_start = {honey.base.x() - 0.62, honey.base.y(), 0.0};
+    return w;
+  }
+  ArmState state() const {
+    ArmState s;
+    s.q = sim.joints().positions();
+    const auto& k = sim.kinematics();
+    const auto& f = sim.description().gripper.finger_joints;
+    s.left_finger = s.q[k.joint_index(f[0])];
+    s.right_finger = s.q[k.joint_index(f[1])];
+    std::tie(s.left_force, s.right_force) = sim.finger_forces();
+    return s;
+  }
+  /// Runs `task` to its end (at most `limit` s), sending its commands.
+  void run(Task& task, double limit = 40) {
+    const auto& k = sim.kinematics();
+    const double end = sim.time() + limit;
+    while (!task.done() && sim.time() < end) {
+      const auto cmd = task.update(state(), sim.time());
+      if (cmd.joints) {
+        std::vector<std::string> names;
+        std::vector<double> pos, vel;
+        for (std::size_t i = 0; i < k.joint_names().size(); ++i) {
+          if ((*cmd.velocities)[static_cast<Eigen::Index>(i)] <= 0) continue;  // the fingers
+          names.push_back(k.joint_names()[i]);
+          pos.push_back((*cmd.joints)[static_cast<Eigen::Index>(i)]);
+          vel.push_back((*cmd.velocities)[static_cast<Eigen::Index>(i)]);
+        }
+        ASSERT_FALSE(sim.command_joints(names, pos, vel).has_value());
+      }
+      if (cmd.gripper_position) {
+        ASSERT_FALSE(sim.command_gripper(*cmd.gripper_position, cmd.gripper_force).has_value());
+      }
+      sim.step(0.01);
+    }
+  }
+  /// A jar's centre in base_link, as perception would give it.
+  Eigen::Vector3d in_base(const Eigen::Vector3d& world_point) const {
+    Eigen::Isometry3d base = sim.base_footprint();
+    base.translate(Eigen::Vector3d(0, 0, sim.description().base.base_link_height));
+    return base.inverse() * world_point;
+  }
+  Eigen::Isometry3d jar(std::size_t i) { return sim.objects()[i].pose; }
+
+  sim::Simulation sim;
+  IkSolver ik;
+  TaskConfig config;
+};
+
+double tilt(const Eigen::Isometry3d& T) { return std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0)); }
+
+TEST(ManipulationTask, GraspsTheJarInFrontLiftsItAndPutsItBackUpright) {
+  Bench b;
+  const auto start = b.jar(0);
+  const double h = b.sim.world().jars[0].height;
+  const Eigen::Vector3d centre = start.translation() + Eigen::Vector3d(0, 0, h / 2);
+  auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp);
+  ASSERT_TRUE(grasp.done());
+  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
+  const auto lifted = b.jar(0);
+  EXPECT_GT(lifted.translation().z(), start.translation().z() + 0.08) << "lifted";
+  std::cout << "forces " << b.state().left_force << " N, " << b.state().right_force << " N\n";
+
+  plan = plan_place(b.ik, b.in_base(start.translation()), h / 2, b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task place(plan.steps, b.sim.kinematics(), b.config);
+  b.run(place);
+  ASSERT_EQ(place.error(), TaskError::kOk) << place.message() << " in " << place.phase();
+  for (int i = 0; i < 100; ++i) b.sim.step(0.01);  // let it settle
+  const auto end = b.jar(0);
+  std::cout << "put back " << 1e3 * (end.translation() - start.translation()).norm() << " mm from where it was, tilted "
+            << tilt(end) * 180 / M_PI << " degrees\n";
+  EXPECT_LT(tilt(end), 5 * M_PI / 180) << "upright";
+  EXPECT_LT((end.translation() - start.translation()).head<2>().norm(), 0.02);
+  EXPECT_NEAR(end.translation().z(), start.translation().z(), 0.005) << "standing on the counter";
+}
+
+TEST(ManipulationTask, AGraspOnEmptyAirFailsWithTheForces) {
+  Bench b;
+  // 20 cm to the jar's left: nothing there.
+  const Eigen::Vector3d air = b.jar(0).translation() + Eigen::Vector3d(0, 0.2, 0.06);
+  auto plan = plan_grasp(b.ik, b.in_base(air), b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp);
+  ASSERT_TRUE(grasp.done());
+  EXPECT_EQ(grasp.error(), TaskError::kGraspFailed) << grasp.message();
+  EXPECT_NE(grasp.message().find("0.0 N"), std::string::npos) << grasp.message();
+}
+
+TEST(ManipulationTask, ATargetOutOfReachAndAnUnknownPoseAreSaidSo) {
+  Bench b;
+  const auto far = plan_grasp(b.ik, {3.0, 0, 0.8}, b.state().q, b.config);
+  EXPECT_EQ(far.error, TaskError::kUnreachable);
+  EXPECT_NE(far.message.find("pre-grasp"), std::string::npos) << far.message;
+  EXPECT_EQ(plan_named_pose(b.sim.kinematics(), "dance", b.state().q, b.config).error, TaskError::kUnknownPose);
+}
+
+TEST(ManipulationTask, ANamedPoseIsReachedWithinTheJointTolerance) {
+  Bench b;
+  auto plan = plan_named_pose(b.sim.kinematics(), "tucked", b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk);
+  Task t(plan.steps, b.sim.kinematics(), b.config);
+  b.run(t);
+  EXPECT_EQ(t.error(), TaskError::kOk) << t.message();
+  const auto& k = b.sim.kinematics();
+  const auto target = k.with_pose("tucked", k.neutral());
+  for (const char* j : {"torso_lift_joint", "arm_1_joint", "arm_4_joint"})
+    EXPECT_NEAR(b.state().q[k.joint_index(j)], target[k.joint_index(j)], b.config.joint_tolerance) << j;
+}
+
+}  // namespace
+}  // namespace tiago::manipulation
