@@ -65,6 +65,15 @@ target_compile_definitions(perception_integration_tests PRIVATE TIAGO_SOURCE_DIR
   TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_PERCEPTION="$<TARGET_FILE:tiago_perception>")
 add_dependencies(perception_integration_tests tiago_sim tiago_perception)
 
+# tiago_manipulation with tiago_perception and tiago_sim, all processes.
+tiago_add_gtest(manipulation_integration_tests
+  SOURCES integration/manipulation_sim_test.cpp
+  LIBS tiago::dds tiago::test_support tiago::sim_world yaml-cpp
+  LABELS "integration;manipulation;perception" TIMEOUT 180)
+target_compile_definitions(manipulation_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(manipulation_integration_tests tiago_sim tiago_perception tiago_manipulation)
+
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
   SOURCES e2e/exploration_test.cpp

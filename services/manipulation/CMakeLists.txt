@@ -20,3 +20,13 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;manipulation" TIMEOUT 120)
   target_compile_definitions(manipulation_sim_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# tiago::manipulation_node — the DDS adapter, and the tiago_manipulation executable.
+add_library(tiago_manipulation_node STATIC manipulation_node.cpp)
+add_library(tiago::manipulation_node ALIAS tiago_manipulation_node)
+target_link_libraries(tiago_manipulation_node PUBLIC tiago::manipulation tiago::dds)
+tiago_warnings(tiago_manipulation_node)
+
+add_executable(tiago_manipulation main.cpp)
+target_link_libraries(tiago_manipulation PRIVATE tiago::manipulation_node)
+tiago_warnings(tiago_manipulation)

@@ -1,0 +1,236 @@
+#include "services/manipulation/manipulation_node.hpp"
+
+#include "common/config.hpp"
+#include "common/dds/conversions.hpp"
+#include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+#include "common/robot/robot_description.hpp"
+
+namespace tiago::manipulation {
+
+namespace Code = tiago_msgs::msg::ErrorCode_Constants;
+namespace Action = tiago_msgs::msg::ManipulateGoal_Constants;
+using dds::Qos;
+
+template <class V> void ManipulationConfig::visit(V& v) {
+  v("joint_tolerance", task.joint_tolerance, config::Range{1e-4, 0.2});
+  v("speed_scale", task.speed_scale, config::Range{0.01, 1});
+  v("slow_scale", task.slow_scale, config::Range{0.01, 1});
+  v("move_timeout", task.move_timeout, config::GreaterThan{0});
+  v("grasp_force", task.grasp_force, config::Range{0, 16});
+  v("force_threshold", task.force_threshold, config::Range{0, 16});
+  v("closed_below", task.closed_below, config::Range{0, 0.045});
+  v("close_time", task.close_time, config::GreaterThan{0});
+  v("pre_grasp_distance", task.pre_grasp_distance, config::Range{0, 0.5});
+  v("lift", task.lift, config::Range{0, 0.5});
+  v("place_above", task.place_above, config::Range{0, 0.1});
+  v("jar_height", jar_height, config::GreaterThan{0});
+  v("robot", robot);
+  v("lockstep", lockstep);
+}
+
+ManipulationConfig load_manipulation_config(const std::string& path) { return config::load<ManipulationConfig>(path); }
+
+/// The request being served.
+struct ManipulationNode::Active {
+  tiago_msgs::msg::ManipulateGoal goal;
+  std::string id;
+  std::optional<Task> task;
+  std::string last_phase;
+};
+
+namespace {
+
+std::uint16_t code_of(TaskError e) {
+  switch (e) {
+    case TaskError::kOk: return Code::OK;
+    case TaskError::kUnreachable: return Code::MANIP_UNREACHABLE;
+    case TaskError::kGraspFailed: return Code::MANIP_GRASP_FAILED;
+    case TaskError::kDropped: return Code::MANIP_DROPPED;
+    case TaskError::kTimeout: return Code::TIMEOUT;
+    case TaskError::kUnknownPose: return Code::MANIP_UNKNOWN_POSE;
+    case TaskError::kInvalid: return Code::INVALID_GOAL;
+  }
+  return Code::INTERNAL;
+}
+
+}  // namespace
+
+ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& config)
+    : config_(config),
+      kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
+                                                         : std::filesystem::path(config.robot))),
+      ik_(kinematics_) {
+  joints_pub_ = node.publisher<tiago_msgs::msg::JointCommand>("cmd/joints", Qos::reliable());
+  gripper_pub_ = node.publisher<tiago_msgs::msg::GripperCommand>("cmd/gripper", Qos::reliable());
+  auto keep = [this](auto& slot) {
+    return [this, &slot](const auto& m) {
+      std::lock_guard lock(mutex_);
+      slot = m;
+    };
+  };
+  joints_sub_ = node.subscribe<sensor_msgs::msg::JointState>("joint_states", Qos::sensor(), keep(joints_));
+  gripper_sub_ = node.subscribe<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5), keep(gripper_));
+  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
+  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
+  lockstep_ = std::make_unique<dds::LockstepParticipant>(
+      node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
+        return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
+               gps_sub_->matched() > 0;
+      });
+  server_ = std::make_unique<dds::ManipulateServer>(
+      node, "manipulate",
+      [this](dds::ManipulateServer&, const auto& g) {
+        std::lock_guard lock(mutex_);
+        goals_.push_back(g);
+      },
+      [this](dds::ManipulateServer&, const auto& id) {
+        std::lock_guard lock(mutex_);
+        cancels_.push_back(id);
+      });
+  server_->hold_results_in(lockstep_.get());
+  ready_ = true;
+}
+
+ManipulationNode::~ManipulationNode() {
+  ready_ = false;
+  lockstep_->stop();
+  {
+    std::lock_guard lock(mutex_);
+    if (active_) finish_locked(Code::CANCELLED, "manipulation is stopping");
+  }
+  server_.reset();
+  lockstep_.reset();
+}
+
+std::uint64_t ManipulationNode::goals_served() const {
+  std::lock_guard lock(mutex_);
+  return served_;
+}
+
+std::optional<ArmState> ManipulationNode::state_locked() const {
+  if (!joints_ || !gripper_) return std::nullopt;
+  ArmState s;
+  s.q = kinematics_.neutral();
+  for (std::size_t i = 0; i < joints_->name().size() && i < joints_->position().size(); ++i)
+    if (const int k = kinematics_.joint_index(joints_->name()[i]); k >= 0) s.q[k] = joints_->position()[i];
+  s.left_finger = gripper_->left_position();
+  s.right_finger = gripper_->right_position();
+  s.left_force = gripper_->left_force();
+  s.right_force = gripper_->right_force();
+  return s;
+}
+
+void ManipulationNode::finish_locked(std::uint16_t code, const std::string& message) {
+  tiago_msgs::msg::ManipulateResult r;
+  r.goal_id(active_->goal.goal_id());
+  r.error_code(code);
+  r.message(message);
+  if (gripper_) {
+    r.left_force(gripper_->left_force());
+    r.right_force(gripper_->right_force());
+  }
+  if (code == Code::OK)
+    log::info("manipulation: {} done: {}", active_->id, message);
+  else
+    log::warn("manipulation: {} ends: {}", active_->id, message);
+  server_->send_result(r);
+  active_.reset();
+  ++served_;
+}
+
+void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
+  if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
+  active_ = std::make_unique<Active>();
+  active_->goal = g;
+  active_->id = dds::to_string(g.goal_id());
+  const auto state = state_locked();
+  if (!state || !gps_ || !compass_)
+    return finish_locked(Code::INTERNAL, "no joint states, gripper state or pose yet");
+  // The target in base_link, from the robot's own pose.
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translate(Eigen::Vector3d(gps_->point().x(), gps_->point().y(), kinematics_.description().base.base_link_height));
+  base.rotate(Eigen::AngleAxisd(compass_->yaw(), Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d world(g.target().x(), g.target().y(), g.target().z());
+  if (!world.allFinite()) return finish_locked(Code::INVALID_GOAL, "the target is not finite");
+  const Eigen::Vector3d target = base.inverse() * world;
+  TaskConfig c = config_.task;
+  if (g.max_force() > 0) c.grasp_force = std::min(16.0, g.max_force());
+  Plan plan;
+  switch (g.action()) {
+    case Action::NAMED_POSE: plan = plan_named_pose(kinematics_, g.pose_name(), state->q, c); break;
+    case Action::REACH: plan = plan_reach(ik_, target, state->q, c); break;
+    case Action::GRASP: plan = plan_grasp(ik_, target, state->q, c); break;
+    case Action::PLACE: plan = plan_place(ik_, target, config_.jar_height / 2, state->q, c); break;
+    case Action::RELEASE: plan = plan_release(c); break;
+    default: return finish_locked(Code::INVALID_GOAL, fmt::format("unknown action {}", g.action()));
+  }
+  if (plan.error != TaskError::kOk) return finish_locked(code_of(plan.error), plan.message);
+  active_->task.emplace(std::move(plan.steps), kinematics_, c);
+  log::info("manipulation: {} accepted (action {}{})", active_->id, g.action(),
+            g.pose_name().empty() ? "" : ", pose " + g.pose_name());
+}
+
+void ManipulationNode::on_tick(Nanos t) {
+  if (!ready_) return;
+  std::lock_guard lock(mutex_);
+  std::erase_if(cancels_, [&](const tiago_msgs::msg::GoalId& id) {
+    if (!dds::sent_before(id, t)) return false;
+    if (active_ && active_->id == dds::to_string(id)) {
+      // Stop where the arm is: its targets become its positions.
+      if (const auto s = state_locked()) {
+        tiago_msgs::msg::JointCommand stop;
+        stop.header(dds::header(t, "base_link"));
+        for (std::size_t i = 0; i < kinematics_.joint_names().size(); ++i) {
+          stop.name().push_back(kinematics_.joint_names()[i]);
+          stop.position().push_back(s->q[static_cast<Eigen::Index>(i)]);
+        }
+        joints_pub_->publish(stop);
+      }
+      finish_locked(Code::CANCELLED, "cancelled");
+    }
+    return true;
+  });
+  std::erase_if(goals_, [&](const tiago_msgs::msg::ManipulateGoal& g) {
+    if (!dds::sent_before(g.goal_id(), t)) return false;
+    start_locked(g);
+    return true;
+  });
+  if (!active_ || !active_->task) return;
+  const auto state = state_locked();
+  if (!state) return;
+  auto& task = *active_->task;
+  const auto cmd = task.update(*state, to_seconds(t));
+  if (cmd.joints) {
+    tiago_msgs::msg::JointCommand j;
+    j.header(dds::header(t, "base_link"));
+    for (std::size_t i = 0; i < kinematics_.joint_names().size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      if ((*cmd.velocities)[k] <= 0) continue;  // not moved by this step (the fingers)
+      j.name().push_back(kinematics_.joint_names()[i]);
+      j.position().push_back((*cmd.joints)[k]);
+      j.max_velocity().push_back((*cmd.velocities)[k]);
+    }
+    joints_pub_->publish(j);
+  }
+  if (cmd.gripper_position) {
+    tiago_msgs::msg::GripperCommand gc;
+    gc.header(dds::header(t, "gripper_link"));
+    gc.position(*cmd.gripper_position);
+    gc.max_force(cmd.gripper_force);
+    gripper_pub_->publish(gc);
+  }
+  if (task.phase() != active_->last_phase && !task.done()) {
+    active_->last_phase = task.phase();
+    tiago_msgs::msg::ManipulateFeedback f;
+    f.goal_id(active_->goal.goal_id());
+    f.phase(task.phase());
+    f.progress(task.progress());
+    server_->publish_feedback(f);
+    log::debug("manipulation: {} {}", active_->id, task.phase());
+  }
+  if (task.done())
+    finish_locked(code_of(task.error()), task.error() == TaskError::kOk ? "done" : task.message());
+}
+
+}  // namespace tiago::manipulation

@@ -1,0 +1,154 @@
+// tiago_manipulation with tiago_perception and tiago_sim, each a process,
+// and this test as the client, in lockstep: with the robot parked in front
+// of the counter, one request per step finds the honey jar, grasps it,
+// lifts it and puts it back; a grasp on empty air fails. The client uses
+// only the detections; the test judges by the ground truth.
+#include "common/dds/action.hpp"
+#include "common/dds/lockstep.hpp"
+#include "simulator/world.hpp"
+#include "tests/support/process.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#ifndef TIAGO_SOURCE_DIR
+#error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
+#endif
+
+namespace tiago {
+namespace {
+
+using namespace std::chrono_literals;
+namespace Code = tiago_msgs::msg::ErrorCode_Constants;
+namespace Action = tiago_msgs::msg::ManipulateGoal_Constants;
+
+tiago_msgs::msg::ManipulateGoal request(std::uint8_t action, const std::string& pose = "",
+                                        const Eigen::Vector3d& at = Eigen::Vector3d::Zero()) {
+  tiago_msgs::msg::ManipulateGoal g;
+  g.action(action);
+  g.pose_name(pose);
+  g.target().x(at.x());
+  g.target().y(at.y());
+  g.target().z(at.z());
+  return g;
+}
+
+TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOnAirFails) {
+  const int domain = test::test_domain(54);
+  const auto dir = std::filesystem::temp_directory_path() / ("manipulation_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto kitchen = sim::load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
+  const auto& honey = kitchen.jars[0];
+  // Parked in front of the counter, facing the honey jar 0.62 m away.
+  YAML::Node world = YAML::LoadFile(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
+  world["robot_start"]["x"] = honey.base.x() - 0.62;
+  world["robot_start"]["y"] = honey.base.y();
+  std::ofstream(dir / "world.yaml") << world;
+  const auto env = test::dds_env(domain, "info");
+  const std::string build = TIAGO_BUILD_DIR;
+  test::ChildProcess sim({build + "/simulator/tiago_sim", "--world", (dir / "world.yaml").string(), "--wait-for", "3",
+                          "--duration", "120"},
+                         env, (dir / "sim.log").string());
+  test::ChildProcess perception({build + "/services/perception/tiago_perception"}, env,
+                                (dir / "perception.log").string());
+  test::ChildProcess manipulation({build + "/services/manipulation/tiago_manipulation"}, env,
+                                  (dir / "manipulation.log").string());
+  auto logs = [&] {
+    std::string all;
+    for (const char* f : {"sim.log", "perception.log", "manipulation.log"})
+      all += std::string("---- ") + f + "\n" + test::read_file((dir / f).string());
+    return all;
+  };
+
+  dds::Node node("manipulation_test", dds::NodeOptions{"shm", domain});
+  auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
+  auto truth = node.latest<tiago_msgs::msg::GroundTruth>("sim/ground_truth", dds::Qos::reliable(5));
+  std::atomic<bool> ready{false}, done{false};
+  std::unique_ptr<dds::ManipulateClient> client;
+  std::vector<std::pair<std::string, tiago_msgs::msg::ManipulateResult>> results;
+  std::optional<Eigen::Vector3d> jar;  // from the detections
+  std::optional<std::uint64_t> seq;
+  int step = 0;
+  double wait_until = 0;
+  const double counter_top = honey.base.z();  // the surface the jar goes back on (the client's knowledge)
+  std::unique_ptr<dds::LockstepParticipant> lockstep;
+  lockstep = std::make_unique<dds::LockstepParticipant>(
+      node, node.name(),
+      [&](Nanos now) {
+        if (!ready || done) return;
+        const double t = to_seconds(now);
+        if (seq) {
+          const auto r = client->result(*seq);
+          if (!r || !dds::sent_before(r->goal_id(), now)) return;
+          client->forget(*seq);
+          seq.reset();
+          results.emplace_back(std::to_string(step), *r);
+          ++step;
+          wait_until = t + 1.0;  // a second for the camera to look, and the jar to settle
+        }
+        if (t < wait_until) return;
+        auto send = [&](const tiago_msgs::msg::ManipulateGoal& g) {
+          seq = client->send(g, 60s, lockstep.get(), dds::Hold::kUntilAccepted);
+        };
+        switch (step) {
+          case 0: send(request(Action::NAMED_POSE, "tucked")); break;  // the arm out of the camera's view
+          case 1: send(request(Action::NAMED_POSE, "look_at_counter")); break;
+          case 2:
+            if (const auto d = detections->get())
+              for (const auto& det : d->detections())
+                if (det.label() == "honey") jar = Eigen::Vector3d(det.position().x(), det.position().y(), det.position().z());
+            if (!jar) {
+              done = true;
+              return;
+            }
+            send(request(Action::GRASP, "", *jar));
+            break;
+          case 3: send(request(Action::PLACE, "", {jar->x(), jar->y(), counter_top})); break;
+          case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.2, 0))); break;  // nothing there
+          default:
+            lockstep->hold();
+            done = true;
+        }
+      },
+      true, [&] { return ready && client->servers() > 0; });
+  client = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
+  ready = true;
+  ASSERT_TRUE(test::eventually([&] { return done.load(); }, 120s)) << logs();
+  ASSERT_TRUE(jar.has_value()) << "no honey jar in the detections\n" << logs();
+  ASSERT_EQ(results.size(), 5u) << logs();
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i].second.error_code(), Code::OK) << i << ": " << results[i].second.message();
+  EXPECT_EQ(results[4].second.error_code(), Code::MANIP_GRASP_FAILED) << results[4].second.message();
+  std::cout << "grasp forces " << results[2].second.left_force() << " N, " << results[2].second.right_force()
+            << " N; on air: " << results[4].second.message() << "\n";
+  const auto latest = *truth->get();
+  for (const auto& o : latest.objects()) {
+    if (o.name() != honey.name) continue;
+    const auto& p = o.pose();
+    const Eigen::Quaterniond q(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z());
+    const double tilt = std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+    const double moved = std::hypot(p.position().x() - honey.base.x(), p.position().y() - honey.base.y());
+    std::cout << "the honey jar ends " << 1e3 * moved << " mm from where it stood, tilted " << tilt * 180 / M_PI
+              << " degrees\n";
+    EXPECT_LT(tilt, 5 * M_PI / 180) << "upright";
+    EXPECT_LT(moved, 0.02);
+    EXPECT_NEAR(p.position().z(), honey.base.z(), 0.005) << "on the counter";
+  }
+  lockstep->stop();
+  client.reset();
+  lockstep.reset();
+  sim.signal(SIGTERM);
+  for (auto* p : {&manipulation, &perception}) p->signal(SIGTERM);
+  EXPECT_EQ(manipulation.wait(10s), std::optional<int>(0)) << logs();
+  EXPECT_EQ(perception.wait(10s), std::optional<int>(0)) << logs();
+  EXPECT_EQ(sim.wait(10s), std::optional<int>(0)) << logs();
+  if (!HasFailure()) std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tiago
