@@ -22,6 +22,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   # Small helpers.
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev
+  # The mission's result file (tiago_evaluate).
+  nlohmann-json3-dev
 )
 
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then

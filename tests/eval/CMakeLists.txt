@@ -1,6 +1,6 @@
 # tiago::eval — evaluation against the world file (ground truth). Never
 # linked into a robot service.
-add_library(tiago_eval STATIC world_raster.cpp)
+add_library(tiago_eval STATIC world_raster.cpp mission_eval.cpp)
 add_library(tiago::eval ALIAS tiago_eval)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 target_link_libraries(tiago_eval PUBLIC tiago::sim_world tiago::mapping PRIVATE ${OpenCV_LIBS})
@@ -11,8 +11,14 @@ add_executable(tiago_map_iou map_iou_main.cpp)
 target_link_libraries(tiago_map_iou PRIVATE tiago::eval tiago::mapping)
 tiago_warnings(tiago_map_iou)
 
+# The mission's judge, a process of its own beside the stack.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(tiago_evaluate evaluate_main.cpp)
+target_link_libraries(tiago_evaluate PRIVATE tiago::eval tiago::dds nlohmann_json::nlohmann_json)
+tiago_warnings(tiago_evaluate)
+
 tiago_add_gtest(eval_unit_tests
-  SOURCES world_raster_test.cpp
+  SOURCES world_raster_test.cpp mission_eval_test.cpp
   LIBS tiago::eval
   LABELS "unit;mapping" TIMEOUT 30)
 target_compile_definitions(eval_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,88 @@
+// tiago_evaluate: the mission's judge, outside the robot. Listens to the
+// simulator's ground truth for the whole run (path length, collisions),
+// and when stopped writes result.json: each jar on the table, upright and
+// apart, and the times.
+#include "common/dds/conversions.hpp"
+#include "common/dds/node.hpp"
+#include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
+#include "common/main.hpp"
+#include "common/shutdown.hpp"
+#include "tests/eval/mission_eval.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <mutex>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tiago_evaluate: judges a mission from rt/sim/ground_truth (never read by the robot): when stopped (SIGINT,\n"
+      "SIGTERM) it writes a JSON file with each jar's place and whether it is on the table, upright (under 10\n"
+      "degrees) and apart from the others, the simulation and wall time, the path driven and the collisions.\n"
+      "Exit code 0 if every jar is placed, 1 if not, 2 on bad arguments."};
+  std::string out = "result.json", world_file;
+  app.add_option("--out", out, "where to write the result")->capture_default_str();
+  app.add_option("--world", world_file, "world file (default deploy/worlds/kitchen.yaml)")->check(CLI::ExistingFile);
+  tiago::parse_cli(app, argc, argv);
+  return tiago::run_main("tiago_evaluate", [&] {
+    const auto world = tiago::sim::load_world(world_file.empty() ? tiago::sim::default_world_file()
+                                                                 : std::filesystem::path(world_file));
+    std::mutex mutex;
+    std::optional<tiago_msgs::msg::GroundTruth> first, last;
+    double path = 0;
+    std::optional<std::chrono::steady_clock::time_point> wall_first, wall_last;
+    tiago::dds::Node node("tiago_evaluate");
+    auto sub = node.subscribe<tiago_msgs::msg::GroundTruth>(
+        "sim/ground_truth", tiago::dds::Qos::reliable(5), [&](const tiago_msgs::msg::GroundTruth& m) {
+          std::lock_guard lock(mutex);
+          if (last) path += std::hypot(m.robot().position().x() - last->robot().position().x(),
+                                       m.robot().position().y() - last->robot().position().y());
+          if (!first) {
+            first = m;
+            wall_first = std::chrono::steady_clock::now();
+          }
+          last = m;
+          wall_last = std::chrono::steady_clock::now();
+        });
+    tiago::log::info("tiago_evaluate: listening to rt/sim/ground_truth; writes {} when stopped", out);
+    while (!tiago::shutdown::wait_for(std::chrono::seconds(30))) {
+    }
+    std::lock_guard lock(mutex);
+    nlohmann::json j;
+    if (!last) {
+      j["success"] = false;
+      j["error"] = "no ground truth was received: did the simulator run?";
+    } else {
+      std::vector<tiago::eval::ObjectPose> objects;
+      for (const auto& o : last->objects()) {
+        const auto& p = o.pose();
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.translate(Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z()));
+        T.rotate(Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z()));
+        objects.push_back({o.name(), T});
+      }
+      const auto v = tiago::eval::judge(world, objects);
+      j["success"] = v.success;
+      j["jars_placed"] = v.placed;
+      j["jars_total"] = v.jars.size();
+      for (const auto& jar : v.jars)
+        j["jars"].push_back({{"name", jar.name},
+                             {"position", {jar.position.x(), jar.position.y(), jar.position.z()}},
+                             {"tilt_deg", jar.tilt_deg},
+                             {"on_table", jar.on_surface},
+                             {"upright", jar.upright},
+                             {"apart", jar.apart},
+                             {"placed", jar.placed()}});
+      j["sim_time_s"] = tiago::to_seconds(tiago::dds::from_msg(last->header().stamp()));
+      j["wall_time_s"] = std::chrono::duration<double>(*wall_last - *wall_first).count();
+      j["path_length_m"] = path;
+      j["collisions"] = last->collisions();
+    }
+    std::ofstream f(out);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error("could not write " + out);
+    tiago::log::info("tiago_evaluate: {}: {}", out, j.value("success", false) ? "success" : "not every jar placed");
+    return j.value("success", false) ? 0 : 1;
+  });
+}
