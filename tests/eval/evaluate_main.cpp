@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
                              {"placed", jar.placed()}});
       j["sim_time_s"] = tiago::to_seconds(tiago::dds::from_msg(last->header().stamp()));
       j["wall_time_s"] = std::chrono::duration<double>(*wall_last - *wall_first).count();
-      j["path_length_m"] = path;
+      j["distance_driven_m"] = path;
       j["collisions"] = last->collisions();
     }
     std::ofstream f(out);
