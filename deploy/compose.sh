@@ -5,18 +5,29 @@
 # Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"]
 #                          [--timeout S] [--sim-args "ARGS"] -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
+#        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"]
+#        deploy/compose.sh down [--run DIR]
+# `up` starts the services (default: all six, the simulator in real time)
+# and returns, for working by hand; `down` stops them (the last `up`'s by default).
 set -euo pipefail
-usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
 services="sim mapping planning navigation"
 timeout=600
 sim_args=""
+command=run
+run_given=
+case "${1:-}" in up|down) command=$1; shift ;; esac
+if [[ $command == up ]]; then
+  services="sim mapping planning navigation perception manipulation"
+  sim_args="--mode realtime"
+fi
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
-    --run) run=$2; shift 2 ;;
+    --run) run=$2; run_given=1; shift 2 ;;
     --services) services=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --sim-args) sim_args=$2; shift 2 ;;
@@ -24,8 +35,26 @@ while [[ $# -gt 0 ]]; do
     *) echo "compose: unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
 done
-[[ $# -gt 0 ]] || { echo "compose: no driver command after --" >&2; usage >&2; exit 2; }
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-42}
+current=$top/runs/compose-current  # the last `up`'s run folder
+
+if [[ $command == down ]]; then
+  [[ -n "$run_given" ]] || run=$(readlink -f "$current" 2>/dev/null || true)
+  [[ -n "$run" && -f "$run/pids" ]] || { echo "compose: nothing to stop (no $current/pids; give --run DIR)" >&2; exit 1; }
+  # The reverse order of starting: the simulator last.
+  tac "$run/pids" | while read -r name p; do
+    if kill -0 "$p" 2>/dev/null; then
+      kill -INT "$p" 2>/dev/null || true
+      for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+      kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in 5 s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
+      echo "compose: stopped $name (pid $p)"
+    fi
+  done
+  rm -f "$run/pids"
+  [[ "$(readlink -f "$current" 2>/dev/null)" == "$run" ]] && rm -f "$current"
+  exit 0
+fi
+[[ $command == up || $# -gt 0 ]] || { echo "compose: no driver command after --" >&2; usage >&2; exit 2; }
 mkdir -p "$run"
 
 exe() {
@@ -34,14 +63,34 @@ exe() {
     mapping) echo "$build/services/mapping/tiago_mapping" ;;
     planning) echo "$build/services/planning/tiago_planning" ;;
     navigation) echo "$build/services/navigation/tiago_navigation" ;;
+    perception) echo "$build/services/perception/tiago_perception" ;;
+    manipulation) echo "$build/services/manipulation/tiago_manipulation" ;;
   esac
 }
 participants=1  # the driver
 for s in $services; do
-  case "$s" in sim|mapping|planning|navigation) ;; *) echo "compose: unknown service '$s' (sim, mapping, planning, navigation)" >&2; exit 2 ;; esac
+  case "$s" in sim|mapping|planning|navigation|perception|manipulation) ;;
+    *) echo "compose: unknown service '$s' (sim, mapping, planning, navigation, perception, manipulation)" >&2; exit 2 ;; esac
   [[ -x "$(exe "$s")" ]] || { echo "compose: $(exe "$s") is missing: run deploy/build.sh first" >&2; exit 1; }
   [[ "$s" == sim ]] || participants=$((participants + 1))
 done
+
+if [[ $command == up ]]; then
+  [[ -f "$current/pids" ]] && { echo "compose: services of $(readlink -f "$current") are up: deploy/compose.sh down first" >&2; exit 1; }
+  : > "$run/pids"
+  for s in $services; do
+    args=()
+    # shellcheck disable=SC2206
+    [[ "$s" == sim && -n "$sim_args" ]] && args=($sim_args)
+    [[ "$s" == mapping ]] && args=(--save "$run/map.yaml")
+    setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
+    echo "$s $!" >> "$run/pids"
+    echo "compose: started $s (pid $!, log $run/$s.log)"
+  done
+  ln -sfn "$run" "$current"
+  echo "compose: up on domain $TIAGO_DOMAIN_ID; inspect with build/common/topic/tiago_topic list; stop with deploy/compose.sh down"
+  exit 0
+fi
 
 declare -A pid=()
 order=()
