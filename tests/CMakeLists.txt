@@ -74,6 +74,16 @@ target_compile_definitions(manipulation_integration_tests PRIVATE TIAGO_SOURCE_D
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(manipulation_integration_tests tiago_sim tiago_perception tiago_manipulation)
 
+# deploy/compose.sh up and down.
+tiago_add_gtest(compose_integration_tests
+  SOURCES integration/compose_test.cpp
+  LIBS tiago::dds tiago::test_support
+  LABELS "integration;common" TIMEOUT 120)
+target_compile_definitions(compose_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(compose_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
+  tiago_manipulation)
+
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
   SOURCES e2e/exploration_test.cpp
