@@ -21,7 +21,7 @@ packages=(
   # Tests and benchmarks.
   libgtest-dev libbenchmark-dev
   # Small helpers.
-  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libtinyxml2-dev
   # The mission's result file (tiago_evaluate).
   nlohmann-json3-dev
 )

@@ -1,0 +1,30 @@
+# tiago::bt — the behaviour-tree engine: tick-based nodes, a typed
+# blackboard, trees loaded from BehaviorTree.CPP v4 XML. No DDS.
+find_package(tinyxml2 REQUIRED)
+add_library(tiago_bt_lib STATIC
+  blackboard.cpp
+  control_nodes.cpp
+  decorator_nodes.cpp
+  factory.cpp
+  node.cpp
+  ports.cpp
+  tree.cpp)
+add_library(tiago::bt ALIAS tiago_bt_lib)
+target_include_directories(tiago_bt_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_compile_features(tiago_bt_lib PUBLIC cxx_std_20)
+target_link_libraries(tiago_bt_lib PRIVATE tinyxml2::tinyxml2)
+tiago_warnings(tiago_bt_lib)
+
+if(TIAGO_BUILD_TESTS)
+  tiago_add_gtest(bt_unit_tests
+    SOURCES
+      test/blackboard_test.cpp
+      test/control_nodes_test.cpp
+      test/decorator_nodes_test.cpp
+      test/factory_test.cpp
+      test/node_test.cpp
+      test/ports_test.cpp
+      test/tree_test.cpp
+    LIBS tiago::bt
+    LABELS "unit;bt" TIMEOUT 60)
+endif()
