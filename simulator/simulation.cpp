@@ -1,5 +1,7 @@
 #include "simulator/simulation.hpp"
 
+#include "common/logging.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -87,10 +89,14 @@ void Simulation::step(double dt) {
   if (!(dt > 0)) throw std::invalid_argument("Simulation::step: dt must be positive");
   const Pose2 before = base_.pose();
   base_.step(dt);
-  if (base_collides(base_.pose())) {
+  if (const Fixture* f = base_collides(base_.pose())) {
     base_.set_pose(before);
     base_.halt();
-    if (!in_contact_) ++collisions_;
+    if (!in_contact_) {
+      ++collisions_;
+      log::warn("sim: t = {:.2f} s: the robot touches {} at ({:.3f}, {:.3f}, {:.3f})", time(), f->name, before.x,
+                before.y, before.yaw);
+    }
     in_contact_ = true;
   } else {
     in_contact_ = false;
@@ -101,7 +107,7 @@ void Simulation::step(double dt) {
   time_ += Nanos{std::llround(dt * 1e9)};
 }
 
-bool Simulation::base_collides(const Pose2& p) const {
+const Fixture* Simulation::base_collides(const Pose2& p) const {
   const auto& b = description().base;
   const BodyCylinder body[] = {{0.0, b.footprint_radius, 0.0, b.height}, {-0.062, 0.2, b.height, 1.6}};
   for (const auto& c : body) {
@@ -109,10 +115,10 @@ bool Simulation::base_collides(const Pose2& p) const {
     for (const auto& f : world_.fixtures) {
       const double z = f.pose.translation().z(), h = f.size.z() / 2;
       if (z + h < c.z_lo || z - h > c.z_hi) continue;
-      if (circle_hits_box(cx, cy, c.radius, f)) return true;
+      if (circle_hits_box(cx, cy, c.radius, f)) return &f;
     }
   }
-  return false;
+  return nullptr;
 }
 
 void Simulation::update_gripper() {

@@ -88,7 +88,8 @@ class Simulation {
   unsigned collisions() const { return collisions_; }
 
  private:
-  bool base_collides(const Pose2& p) const;
+  /// The fixture the robot's body overlaps at `p`, if any.
+  const Fixture* base_collides(const Pose2& p) const;
   void update_scene();
   void update_gripper();
 
