@@ -5,12 +5,15 @@
 # Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"]
 #                          [--timeout S] [--sim-args "ARGS"] -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
+#        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--timeout S]
 #        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"]
 #        deploy/compose.sh down [--run DIR]
+# `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
+# DIR/result.json says how it went; exit 0 only if every jar was placed.
 # `up` starts the services (default: all six, the simulator in real time)
 # and returns, for working by hand; `down` stops them (the last `up`'s by default).
 set -euo pipefail
-usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
@@ -19,7 +22,15 @@ timeout=600
 sim_args=""
 command=run
 run_given=
-case "${1:-}" in up|down) command=$1; shift ;; esac
+case "${1:-}" in up|down|mission) command=$1; shift ;; esac
+world=""
+if [[ $command == mission ]]; then
+  [[ $# -gt 0 && "$1" != -* ]] || { echo "compose: mission needs a tree file (services/bt/trees/three_jars.xml)" >&2; exit 2; }
+  tree=$(readlink -f "$1"); shift
+  [[ -f "$tree" ]] || { echo "compose: no tree file $tree" >&2; exit 2; }
+  services="sim mapping planning navigation perception manipulation"
+  run=$top/runs/mission-$(date +%Y%m%d-%H%M%S)
+fi
 if [[ $command == up ]]; then
   services="sim mapping planning navigation perception manipulation"
   sim_args="--mode realtime"
@@ -27,7 +38,8 @@ fi
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
-    --run) run=$2; run_given=1; shift 2 ;;
+    --run|--out) run=$2; run_given=1; shift 2 ;;
+    --world) world=$(readlink -f "$2"); sim_args="$sim_args --world $world"; shift 2 ;;
     --services) services=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --sim-args) sim_args=$2; shift 2 ;;
@@ -53,6 +65,10 @@ if [[ $command == down ]]; then
   rm -f "$run/pids"
   [[ "$(readlink -f "$current" 2>/dev/null)" == "$run" ]] && rm -f "$current"
   exit 0
+fi
+if [[ $command == mission ]]; then
+  set -- "$build/services/bt/tiago_bt" "$tree"
+  [[ -x "$1" ]] || { echo "compose: $1 is missing: run deploy/build.sh first" >&2; exit 1; }
 fi
 [[ $command == up || $# -gt 0 ]] || { echo "compose: no driver command after --" >&2; usage >&2; exit 2; }
 mkdir -p "$run"
@@ -108,10 +124,24 @@ stop_all() {
     wait "${pid[$s]}" 2>/dev/null || true
   done
   order=()
+  # The judge last: it writes the result once the simulator has stopped.
+  if [[ -n "${judge_pid:-}" ]]; then
+    kill -INT "$judge_pid" 2>/dev/null || true
+    set +e; wait "$judge_pid"; judge_rc=$?; set -e
+    judge_pid=
+  fi
 }
 trap 'stop_all; exit 130' INT TERM
 trap 'stop_all' EXIT
 
+judge_rc=
+if [[ $command == mission ]]; then
+  judge=$build/tests/eval/tiago_evaluate
+  [[ -x "$judge" ]] || { echo "compose: $judge is missing: run deploy/build.sh first" >&2; exit 1; }
+  "$judge" --out "$run/result.json" ${world:+--world "$world"} > "$run/evaluate.log" 2>&1 &
+  judge_pid=$!
+  echo "compose: started the judge tiago_evaluate (pid $judge_pid, log $run/evaluate.log)"
+fi
 for s in $services; do
   args=()
   case "$s" in
@@ -168,4 +198,12 @@ while true; do
 done
 stop_all
 echo "compose: driver exited with code $rc after $((SECONDS - start)) s; logs in $run"
+if [[ $command == mission ]]; then
+  echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
+  grep -E '"(success|jars_placed|sim_time_s|wall_time_s|distance_driven_m|collisions)"' "$run/result.json" | sed 's/^ */  /' || true
+  echo "compose: pictures: $run/top_down_{start,end}.png, $run/head_camera_{start,end}.png; map: $run/map.yaml"
+  [[ "$rc" -eq 0 && "${judge_rc:-1}" -eq 0 ]] && exit 0
+  echo "compose: the mission did not succeed (tree exit $rc, judge exit ${judge_rc:-none})" >&2
+  exit 1
+fi
 exit "$rc"

@@ -92,3 +92,15 @@ tiago_add_gtest(exploration_e2e_tests
 target_compile_definitions(exploration_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}" TIAGO_ROUTE="$<TARGET_FILE:tiago_route>")
 add_dependencies(exploration_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_route)
+
+# End to end: the whole mission through deploy/compose.sh mission, judged
+# from ground truth by tiago_evaluate.
+find_package(nlohmann_json 3 REQUIRED)
+tiago_add_gtest(mission_e2e_tests
+  SOURCES e2e/mission_test.cpp
+  LIBS tiago::test_support nlohmann_json::nlohmann_json
+  LABELS "e2e;mission" TIMEOUT 600)
+target_compile_definitions(mission_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(mission_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
+  tiago_manipulation tiago_bt tiago_evaluate)

@@ -28,3 +28,21 @@ if(TIAGO_BUILD_TESTS)
     LIBS tiago::bt
     LABELS "unit;bt" TIMEOUT 60)
 endif()
+
+# tiago::bt_mission — the mission's action nodes over DDS, and tiago_bt.
+add_library(tiago_bt_mission STATIC mission_nodes.cpp)
+add_library(tiago::bt_mission ALIAS tiago_bt_mission)
+target_link_libraries(tiago_bt_mission PUBLIC tiago::bt tiago::dds)
+tiago_warnings(tiago_bt_mission)
+
+add_executable(tiago_bt main.cpp)
+target_link_libraries(tiago_bt PRIVATE tiago::bt_mission)
+tiago_warnings(tiago_bt)
+
+if(TIAGO_BUILD_TESTS)
+  tiago_add_gtest(bt_mission_tests
+    SOURCES test/mission_trees_test.cpp
+    LIBS tiago::bt_mission
+    LABELS "unit;bt" TIMEOUT 30)
+  target_compile_definitions(bt_mission_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

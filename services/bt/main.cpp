@@ -1,0 +1,92 @@
+// tiago_bt: runs a mission tree (BehaviorTree.CPP v4 XML) against the
+// services, ticking it once per simulation tick, in lockstep.
+#include "common/dds/node.hpp"
+#include "common/logging.hpp"
+#include "common/main.hpp"
+#include "common/shutdown.hpp"
+#include "services/bt/mission_nodes.hpp"
+
+#include <atomic>
+#include <condition_variable>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tiago_bt: runs a behaviour tree (BehaviorTree.CPP v4 XML, e.g. services/bt/trees/three_jars.xml) whose\n"
+      "nodes call rt/navigate and rt/manipulate and read rt/detections, one tick per simulation tick.\n"
+      "Exit code 0 if the tree succeeds, 1 if it fails, 2 on a bad tree or arguments.\n"
+      "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
+  std::string tree_file;
+  double limit = 1200;
+  bool free_running = false;
+  app.add_option("tree", tree_file, "the tree's XML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--limit", limit, "s of simulation time before the tree is halted and fails")->capture_default_str();
+  app.add_flag("--no-lockstep", free_running, "do not take part in the simulator's lockstep");
+  tiago::parse_cli(app, argc, argv);
+  return tiago::run_main("tiago_bt", [&] {
+    namespace dds = tiago::dds;
+    namespace bt = tiago::bt;
+    namespace log = tiago::log;
+    using tiago::Nanos;
+    using tiago::to_seconds;
+    namespace shutdown = tiago::shutdown;
+    dds::Node node("tiago_bt");
+    std::atomic<bool> ready{false};
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::optional<bt::Status> outcome;
+    std::unique_ptr<bt::Tree> tree;
+    bt::MissionContext context;
+    auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
+    auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
+    std::unique_ptr<dds::NavigateClient> navigate;
+    std::unique_ptr<dds::ManipulateClient> manipulate;
+    std::unique_ptr<dds::LockstepParticipant> lockstep;
+    lockstep = std::make_unique<dds::LockstepParticipant>(
+        node, node.name(),
+        [&](Nanos t) {
+          if (!ready) return;
+          std::lock_guard lock(mutex);
+          if (outcome) return;
+          context.now = t;
+          bt::Status s;
+          try {
+            s = to_seconds(t) > limit ? bt::Status::kFailure : tree->tick_once();
+            if (to_seconds(t) > limit) log::error("tiago_bt: the tree ran past {} s of simulation time", limit);
+          } catch (const std::exception& e) {
+            log::error("tiago_bt: {}", e.what());
+            s = bt::Status::kFailure;
+          }
+          if (s == bt::Status::kRunning) return;
+          tree->halt();
+          outcome = s;
+          lockstep->hold();  // time stops here until this participant leaves
+          cv.notify_all();
+        },
+        !free_running, [&] { return ready && navigate->servers() > 0 && manipulate->servers() > 0; });
+    navigate = std::make_unique<dds::NavigateClient>(node, "navigate", *lockstep);
+    manipulate = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
+    context = {lockstep.get(), navigate.get(), manipulate.get(), detections.get(), gps.get(), Nanos{0}};
+    bt::Factory factory;
+    bt::register_mission_nodes(factory, context);
+    bt::TreeOptions options;
+    options.clock = [&] { return to_seconds(context.now); };
+    try {
+      tree = std::make_unique<bt::Tree>(factory.load_file(tree_file, options));
+    } catch (const bt::LoadError& e) {
+      log::error("tiago_bt: {}", e.what());
+      return 2;
+    }
+    log::info("tiago_bt: running {}", tree_file);
+    ready = true;
+    std::unique_lock lock(mutex);
+    while (!outcome && !shutdown::requested()) cv.wait_for(lock, std::chrono::milliseconds(100));
+    if (!outcome) {
+      tree->halt();
+      log::warn("tiago_bt: stopped by a signal");
+      return 1;
+    }
+    log::info("tiago_bt: the tree ends with {} at t = {:.1f} s", bt::to_string(*outcome), to_seconds(context.now));
+    lockstep->stop();
+    return *outcome == bt::Status::kSuccess ? 0 : 1;
+  });
+}

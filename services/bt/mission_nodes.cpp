@@ -1,0 +1,248 @@
+#include "services/bt/mission_nodes.hpp"
+
+#include "common/logging.hpp"
+
+#include <cmath>
+
+namespace tiago::bt {
+
+namespace {
+
+namespace Code = tiago_msgs::msg::ErrorCode_Constants;
+namespace Mode = tiago_msgs::msg::NavigateGoal_Constants;
+namespace Action = tiago_msgs::msg::ManipulateGoal_Constants;
+using namespace std::chrono_literals;
+using Vec = std::vector<double>;
+
+/// "t = 12.3 s" of the context's tick.
+std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
+
+std::vector<double> sized(const Node& n, const std::string& port, const Vec& v, std::size_t lo, std::size_t hi) {
+  if (v.size() < lo || v.size() > hi)
+    throw std::runtime_error(fmt::format("{}: port '{}' needs {} to {} numbers, got {}", n.describe(), port, lo, hi,
+                                         v.size()));
+  return v;
+}
+
+/// A node that runs one request of `Client` and succeeds if it ends OK.
+template <class Client, class Goal>
+class RequestNode : public StatefulAction {
+ public:
+  RequestNode(NodeConfig config, MissionContext& context, Client* MissionContext::*client)
+      : StatefulAction(std::move(config)), context_(context), client_(context.*client) {}
+
+ protected:
+  virtual Goal goal() = 0;
+
+  Status on_start() override {
+    seq_ = client_->send(goal(), std::chrono::seconds(300), context_.lockstep, dds::Hold::kUntilAccepted);
+    return Status::kRunning;
+  }
+  Status on_running() override {
+    const auto r = client_->result(*seq_);
+    if (!r || !dds::sent_before(r->goal_id(), context_.now)) return Status::kRunning;
+    client_->forget(*seq_);
+    seq_.reset();
+    if (r->error_code() == Code::OK) {
+      log::info("bt: {}: {} done", stamp(context_), name());
+      return Status::kSuccess;
+    }
+    log::warn("bt: {}: {} failed: {}", stamp(context_), name(), r->message());
+    return Status::kFailure;
+  }
+  void on_halted() override {
+    if (!seq_) return;
+    client_->cancel(*seq_, context_.lockstep);
+    client_->forget(*seq_);
+    seq_.reset();
+    log::info("bt: {}: {} halted", stamp(context_), name());
+  }
+
+  MissionContext& context_;
+
+ private:
+  Client* client_;
+  std::optional<std::uint64_t> seq_;
+};
+
+using NavigateNode = RequestNode<dds::NavigateClient, tiago_msgs::msg::NavigateGoal>;
+using ManipulateNode = RequestNode<dds::ManipulateClient, tiago_msgs::msg::ManipulateGoal>;
+
+class Navigate final : public NavigateNode {
+ public:
+  Navigate(NodeConfig c, MissionContext& m) : NavigateNode(std::move(c), m, &MissionContext::navigate) {}
+  static PortList provided_ports() { return {input_port<Vec>("goal", "x;y or x;y;yaw, world frame")}; }
+
+ private:
+  tiago_msgs::msg::NavigateGoal goal() override {
+    const auto v = sized(*this, "goal", get_input<Vec>("goal"), 2, 3);
+    tiago_msgs::msg::NavigateGoal g;
+    g.mode(Mode::FOLLOW_PATH);
+    g.goal().x(v[0]);
+    g.goal().y(v[1]);
+    g.use_final_heading(v.size() == 3);
+    if (v.size() == 3) g.goal().theta(v[2]);
+    return g;
+  }
+};
+
+class TurnTo final : public NavigateNode {
+ public:
+  TurnTo(NodeConfig c, MissionContext& m) : NavigateNode(std::move(c), m, &MissionContext::navigate) {}
+  static PortList provided_ports() { return {input_port<double>("yaw", "heading, rad")}; }
+
+ private:
+  tiago_msgs::msg::NavigateGoal goal() override {
+    tiago_msgs::msg::NavigateGoal g;
+    g.mode(Mode::TURN_TO);
+    g.goal().theta(get_input<double>("yaw"));
+    return g;
+  }
+};
+
+class DriveStraight final : public NavigateNode {
+ public:
+  DriveStraight(NodeConfig c, MissionContext& m) : NavigateNode(std::move(c), m, &MissionContext::navigate) {}
+  static PortList provided_ports() { return {input_port<double>("distance", "m, negative backs up")}; }
+
+ private:
+  tiago_msgs::msg::NavigateGoal goal() override {
+    tiago_msgs::msg::NavigateGoal g;
+    g.mode(Mode::DRIVE_STRAIGHT);
+    g.distance(get_input<double>("distance"));
+    return g;
+  }
+};
+
+tiago_msgs::msg::ManipulateGoal manipulate(std::uint8_t action, const Vec& at = {0, 0, 0}, const std::string& pose = "") {
+  tiago_msgs::msg::ManipulateGoal g;
+  g.action(action);
+  g.pose_name(pose);
+  g.target().x(at[0]);
+  g.target().y(at[1]);
+  g.target().z(at[2]);
+  return g;
+}
+
+class ArmPose final : public ManipulateNode {
+ public:
+  ArmPose(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
+  static PortList provided_ports() { return {input_port<std::string>("pose", "a named pose of the robot file")}; }
+
+ private:
+  tiago_msgs::msg::ManipulateGoal goal() override {
+    return manipulate(Action::NAMED_POSE, {0, 0, 0}, get_input<std::string>("pose"));
+  }
+};
+
+class Grasp final : public ManipulateNode {
+ public:
+  Grasp(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
+  static PortList provided_ports() { return {input_port<Vec>("target", "x;y;z of the jar, world frame")}; }
+
+ private:
+  tiago_msgs::msg::ManipulateGoal goal() override {
+    return manipulate(Action::GRASP, sized(*this, "target", get_input<Vec>("target"), 3, 3));
+  }
+};
+
+class Place final : public ManipulateNode {
+ public:
+  Place(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
+  static PortList provided_ports() {
+    return {input_port<Vec>("target", "x;y;z where the jar's base goes, world frame")};
+  }
+
+ private:
+  tiago_msgs::msg::ManipulateGoal goal() override {
+    return manipulate(Action::PLACE, sized(*this, "target", get_input<Vec>("target"), 3, 3));
+  }
+};
+
+class FindJar final : public StatefulAction {
+ public:
+  FindJar(NodeConfig c, MissionContext& m) : StatefulAction(std::move(c)), context_(m) {}
+  static PortList provided_ports() {
+    return {input_port<std::string>("label", "the jar's colour label"),
+            input_port<int>("min_sightings", 3, "fused sightings before the position is trusted"),
+            input_port<double>("timeout", 5.0, "s of simulation time"), output_port<Vec>("jar", "x;y;z, world")};
+  }
+
+ private:
+  Status on_start() override {
+    start_ = now();
+    return on_running();
+  }
+  Status on_running() override {
+    const auto label = get_input<std::string>("label");
+    if (const auto d = context_.detections->get()) {
+      const auto latest = *d;
+      for (const auto& det : latest.detections()) {
+        if (det.label() != label || det.sightings() < static_cast<std::uint32_t>(get_input<int>("min_sightings")))
+          continue;
+        set_output("jar", Vec{det.position().x(), det.position().y(), det.position().z()});
+        log::info("bt: {}: found {} at ({:.3f}, {:.3f}, {:.3f})", stamp(context_), label, det.position().x(),
+                  det.position().y(), det.position().z());
+        return Status::kSuccess;
+      }
+    }
+    if (now() - start_ > get_input<double>("timeout")) {
+      log::warn("bt: {}: no {} in sight", stamp(context_), label);
+      return Status::kFailure;
+    }
+    return Status::kRunning;
+  }
+  void on_halted() override {}
+  MissionContext& context_;
+  double start_{0};
+};
+
+class Wait final : public StatefulAction {
+ public:
+  using StatefulAction::StatefulAction;
+  static PortList provided_ports() { return {input_port<double>("seconds", "s of simulation time")}; }
+
+ private:
+  Status on_start() override {
+    until_ = now() + get_input<double>("seconds");
+    return Status::kRunning;
+  }
+  Status on_running() override { return now() >= until_ ? Status::kSuccess : Status::kRunning; }
+  void on_halted() override {}
+  double until_{0};
+};
+
+}  // namespace
+
+void register_mission_nodes(Factory& f, MissionContext& m) {
+  f.register_node<Navigate>("Navigate", std::ref(m));
+  f.register_node<TurnTo>("TurnTo", std::ref(m));
+  f.register_node<DriveStraight>("DriveStraight", std::ref(m));
+  f.register_node<ArmPose>("ArmPose", std::ref(m));
+  f.register_node<Grasp>("Grasp", std::ref(m));
+  f.register_node<Place>("Place", std::ref(m));
+  f.register_node<FindJar>("FindJar", std::ref(m));
+  f.register_simple_action(
+      "ApproachPose",
+      [&m](Node& n) {
+        const auto jar = sized(n, "jar", n.get_input<Vec>("jar"), 2, 3);
+        const auto gps = m.gps->get();
+        if (!gps) throw std::runtime_error(n.describe() + ": no pose on gps yet");
+        const double dx = jar[0] - gps->point().x(), dy = jar[1] - gps->point().y();
+        const double yaw = std::atan2(dy, dx), d = n.get_input<double>("distance");
+        n.set_output("pose", Vec{jar[0] - d * std::cos(yaw), jar[1] - d * std::sin(yaw), yaw});
+        return Status::kSuccess;
+      },
+      {input_port<Vec>("jar", "x;y[;z], world"), input_port<double>("distance", 0.6, "m short of the jar"),
+       output_port<Vec>("pose", "x;y;yaw")});
+  f.register_simple_action(
+      "Say",
+      [&m](Node& n) {
+        log::info("bt: {}: {}", stamp(m), n.get_input<std::string>("message"));
+        return Status::kSuccess;
+      },
+      {input_port<std::string>("message", "the progress line")});
+  f.register_node<Wait>("Wait");
+}
+
+}  // namespace tiago::bt

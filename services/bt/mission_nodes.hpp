@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The mission's action nodes: each calls a service through its request
+/// (navigate, manipulate) or reads a topic (detections, the pose), and a
+/// running request is cancelled when the tree halts its node. The DDS
+/// adapter of the behaviour tree; the engine itself knows nothing of DDS.
+///
+/// Nodes (ports in brackets; positions are "x;y" or "x;y;z", world frame):
+/// - Navigate [goal: x;y or x;y;yaw] plans to the goal and drives there.
+/// - TurnTo [yaw], DriveStraight [distance: m, negative backs up].
+/// - ArmPose [pose: a named pose of the robot description].
+/// - Grasp [target: x;y;z of the jar], Place [target: x;y;z of the spot on the surface].
+/// - FindJar [label, min_sightings=3, timeout=5 s; out jar: x;y;z]: waits for a
+///   detection of that label seen often enough.
+/// - ApproachPose [jar, distance; out pose: x;y;yaw]: `distance` short of the
+///   jar on the line from the robot, facing it.
+/// - Wait [seconds] (simulation time), Say [message]: a progress line.
+
+#include "common/dds/action.hpp"
+#include "common/dds/lockstep.hpp"
+#include "services/bt/factory.hpp"
+
+namespace tiago::bt {
+
+/// What the mission's nodes reach the robot through.
+struct MissionContext {
+  dds::LockstepParticipant* lockstep{nullptr};
+  dds::NavigateClient* navigate{nullptr};
+  dds::ManipulateClient* manipulate{nullptr};
+  dds::Latest<tiago_msgs::msg::Detections>* detections{nullptr};
+  dds::Latest<geometry_msgs::msg::PointStamped>* gps{nullptr};
+  Nanos now{0};  ///< the tick being served
+};
+
+/// Registers every mission node on `factory`; `context` must outlive the trees.
+void register_mission_nodes(Factory& factory, MissionContext& context);
+
+}  // namespace tiago::bt

@@ -1,0 +1,44 @@
+// The mission trees shipped in services/bt/trees load with the mission's
+// nodes: every node type known, every port given, every SubTree found.
+#include "services/bt/mission_nodes.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::bt {
+namespace {
+
+TEST(MissionTrees, TheShippedTreesLoadWithTheMissionNodes) {
+  MissionContext context;  // nothing is ticked: no service is needed
+  Factory factory;
+  register_mission_nodes(factory, context);
+  TreeOptions options;
+  options.clock = [] { return 0.0; };
+  for (const char* file : {"one_jar.xml", "three_jars.xml"}) {
+    SCOPED_TRACE(file);
+    const auto tree = factory.load_file(std::string(TIAGO_SOURCE_DIR "/services/bt/trees/") + file, options);
+    int grasps = 0;
+    tree.visit([&](const Node& n, int) { grasps += n.type() == "Grasp"; });
+    EXPECT_EQ(grasps, std::string(file) == "one_jar.xml" ? 1 : 3) << "one grasp per jar";
+  }
+}
+
+TEST(MissionTrees, ATreeWithAWrongPortIsRejectedWithItsLine) {
+  MissionContext context;
+  Factory factory;
+  register_mission_nodes(factory, context);
+  const std::string xml = R"(<root BTCPP_format="4">
+  <BehaviorTree ID="T">
+    <Navigate gaol="1;2"/>
+  </BehaviorTree>
+</root>)";
+  try {
+    factory.load_text(xml, {}, "bad.xml");
+    FAIL() << "loaded";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.line(), 3) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gaol"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tiago::bt

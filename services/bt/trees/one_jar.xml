@@ -1,0 +1,58 @@
+<?xml version="1.0"?>
+<!-- The seed's base tier: map the kitchen, then carry the honey jar from
+     the counter to the kitchen table and place it upright. Positions are world coordinates (m, rad); the
+     jars' come from the camera. -->
+<root BTCPP_format="4" main_tree_to_execute="OneJar">
+  <BehaviorTree ID="OneJar">
+    <Sequence name="mission">
+      <SubTree ID="MapKitchen"/>
+      <ArmPose name="tuck the arm" pose="tucked"/>
+      <Navigate name="to the counter" goal="0.9;0.2;0.0"/>
+      <ArmPose name="look at the counter" pose="look_at_counter"/>
+      <Wait seconds="1.0"/>
+      <SubTree ID="CarryJar" label="honey" spot="-0.35;-1.30;0.74"/>
+      <Say message="finished: the honey jar is on the table"/>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- The seed's mapping phase: look round, then drive the exploration route. -->
+  <BehaviorTree ID="MapKitchen">
+    <Sequence name="map the kitchen">
+      <Wait seconds="1.5"/>
+      <TurnTo yaw="3.1416"/>
+      <TurnTo yaw="-1.5708"/>
+      <RetryUntilSuccessful num_attempts="3"><Navigate goal="0.65;-1.2"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><Navigate goal="0.45;-2.9"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><Navigate goal="-1.5;-3.3"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><Navigate goal="-1.77;-1.45"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><Navigate goal="-1.55;0.45"/></RetryUntilSuccessful>
+      <Say message="map made"/>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- One jar from the counter to `spot` on the table. -->
+  <BehaviorTree ID="CarryJar">
+    <Sequence name="carry {label}">
+      <FindJar label="{label}" jar="{jar}" timeout="5"/>
+      <ApproachPose jar="{jar}" distance="0.6" pose="{park}"/>
+      <Navigate name="to the jar" goal="{park}"/>
+      <RetryUntilSuccessful num_attempts="2">
+        <Sequence name="pick up">
+          <Say message="pick up attempted"/>
+          <FindJar label="{label}" jar="{jar}" timeout="3"/>
+          <Grasp target="{jar}"/>
+          <Say message="gripped"/>
+        </Sequence>
+      </RetryUntilSuccessful>
+      <DriveStraight name="back up" distance="-0.3"/>
+      <ArmPose name="carry" pose="tucked"/>
+      <Navigate name="to the table" goal="0.42;-1.46;3.1416"/>
+      <Place target="{spot}"/>
+      <Say message="released"/>
+      <ArmPose name="tuck" pose="tucked"/>
+      <DriveStraight name="back off" distance="-0.2"/>
+      <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
+      <ArmPose name="look" pose="look_at_counter"/>
+    </Sequence>
+  </BehaviorTree>
+</root>
