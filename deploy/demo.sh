@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# What runs today, until the whole mission exists: the mapping phase. The
-# simulator, mapping, planning and navigation run as separate processes on
-# shared-memory DDS (deploy/compose.sh) while tiago_route drives the robot
-# along the exploration route; then the map is scored against the world
-# file, and a short real-time run shows the topics with tiago_topic.
+# The whole mission: the simulator and the six services run as separate
+# processes on shared-memory DDS (deploy/compose.sh mission) while tiago_bt
+# runs services/bt/trees/three_jars.xml: map the kitchen, then carry the
+# three jars from the counter to the table. tiago_evaluate judges the end
+# from ground truth (result.json); the map is scored against the world
+# file; a short real-time run shows the topics with tiago_topic.
 # Everything lands in runs/demo-<time>/. Usage: deploy/demo.sh
 set -euo pipefail
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
@@ -16,21 +17,25 @@ export TIAGO_BUILD_DIR=$build
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-42}
 sim=$build/simulator/tiago_sim
 topic=$build/common/topic/tiago_topic
-route=$build/services/navigation/tiago_route
+bt=$build/services/bt/tiago_bt
 iou=$build/tests/eval/tiago_map_iou
-for p in "$sim" "$topic" "$route" "$iou"; do
+for p in "$sim" "$topic" "$bt" "$iou"; do
   [[ -x "$p" ]] || { echo "demo: $p is missing: run deploy/build.sh first" >&2; exit 1; }
 done
 run=$top/runs/demo-$(date +%Y%m%d-%H%M%S)
 shm_before=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
 mkdir -p "$run"
 
-echo "== mapping phase: tiago_route drives deploy/config/exploration.yaml (lockstep, logs in $run)"
-"$top/deploy/compose.sh" --run "$run" -- "$route" "$top/deploy/config/exploration.yaml"
-# The route's progress and the collision count, without the log prefixes.
-grep -h "route: step\|collision" "$run/driver.log" "$run/sim.log" | sed -E 's/^(\[[^]]*\] ){3}//'
+echo "== the mission: tiago_bt runs services/bt/trees/three_jars.xml (lockstep, logs in $run)"
+set +e
+"$top/deploy/compose.sh" mission "$top/services/bt/trees/three_jars.xml" --out "$run"
+mission_rc=$?
+set -e
+# The tree's progress and the collision count, without the log prefixes.
+grep -h "bt: t = .*: \(map made\|found\|pick up\|gripped\|released\|finished\)\|collision\|touches" \
+  "$run/driver.log" "$run/sim.log" | sed -E 's/^(\[[^]]*\] ){3}//'
 echo "== the map against the world file (green found, blue missed, red wrong: $run/map_vs_world.png)"
-"$iou" --map "$run/map.yaml" --picture "$run/map_vs_world.png" --min-iou 0.9 | tee "$run/map_iou.txt"
+"$iou" --map "$run/map.yaml" --picture "$run/map_vs_world.png" --min-iou 0.9 | tee "$run/map_iou.txt" || echo "demo: the map is below the IoU target of 0.9"
 
 echo "== tiago_sim in real time, inspected with tiago_topic"
 "$sim" --mode realtime --duration 30 > "$run/tiago_sim_realtime.log" 2>&1 &
@@ -48,8 +53,11 @@ kill -TERM "$sim_pid"; wait "$sim_pid" 2>/dev/null || true
 trap - EXIT INT TERM
 shm_after=$(ls /dev/shm 2>/dev/null | grep -c '^fastrtps_' || true)
 echo "== demo finished. In $run:"
+echo "   result.json: the mission judged from ground truth (success, jars_placed, times, distance, collisions)"
 echo "   map.yaml/.pgm (map_server format) and map_cspace.*: the map the lidar built and its configuration space"
 echo "   map_vs_world.png, map_iou.txt: the map scored against the world file"
 echo "   top_down_{start,end}.png, head_camera_{start,end}.png: the room from above and the robot's camera"
-echo "   sim.log, mapping.log, planning.log, navigation.log, driver.log: one log per process"
+echo "   sim.log, mapping.log, planning.log, navigation.log, perception.log, manipulation.log, driver.log"
+echo "   (tiago_bt), evaluate.log: one log per process"
 echo "   Fast DDS files in /dev/shm before the demo: $shm_before, after: $shm_after"
+exit "$mission_rc"
