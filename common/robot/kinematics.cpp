@@ -83,4 +83,18 @@ Eigen::VectorXd Kinematics::with_pose(const std::string& pose, Eigen::VectorXd q
   return q;
 }
 
+Eigen::VectorXd Kinematics::with_positions(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                           Eigen::VectorXd q) const {
+  for (std::size_t i = 0; i < names.size() && i < positions.size(); ++i)
+    if (const int k = joint_index(names[i]); k >= 0) q[k] = positions[i];
+  return q;
+}
+
+Eigen::Isometry3d Kinematics::base_link_in_world(double x, double y, double yaw) const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(Eigen::Vector3d(x, y, description_.base.base_link_height));
+  T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return T;
+}
+
 }  // namespace tiago::robot

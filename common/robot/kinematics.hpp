@@ -41,6 +41,13 @@ class Kinematics {
   /// `start` with the joints of a named pose set.
   /// @throws std::out_of_range for an unknown pose.
   Eigen::VectorXd with_pose(const std::string& pose, Eigen::VectorXd start) const;
+  /// `start` with the named joints set (a joint_states message, say);
+  /// unknown names are skipped.
+  Eigen::VectorXd with_positions(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                 Eigen::VectorXd start) const;
+
+  /// base_link in the world for a base at (x, y) heading `yaw` on the floor.
+  Eigen::Isometry3d base_link_in_world(double x, double y, double yaw) const;
 
   const RobotDescription& description() const { return description_; }
 

@@ -111,9 +111,7 @@ std::uint64_t ManipulationNode::goals_served() const {
 std::optional<ArmState> ManipulationNode::state_locked() const {
   if (!joints_ || !gripper_) return std::nullopt;
   ArmState s;
-  s.q = kinematics_.neutral();
-  for (std::size_t i = 0; i < joints_->name().size() && i < joints_->position().size(); ++i)
-    if (const int k = kinematics_.joint_index(joints_->name()[i]); k >= 0) s.q[k] = joints_->position()[i];
+  s.q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
   s.left_finger = gripper_->left_position();
   s.right_finger = gripper_->right_position();
   s.left_force = gripper_->left_force();
@@ -148,9 +146,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
   if (!state || !gps_ || !compass_)
     return finish_locked(Code::INTERNAL, "no joint states, gripper state or pose yet");
   // The target in base_link, from the robot's own pose.
-  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-  base.translate(Eigen::Vector3d(gps_->point().x(), gps_->point().y(), kinematics_.description().base.base_link_height));
-  base.rotate(Eigen::AngleAxisd(compass_->yaw(), Eigen::Vector3d::UnitZ()));
+  const auto base = kinematics_.base_link_in_world(gps_->point().x(), gps_->point().y(), compass_->yaw());
   const Eigen::Vector3d world(g.target().x(), g.target().y(), g.target().z());
   if (!world.allFinite()) return finish_locked(Code::INVALID_GOAL, "the target is not finite");
   const Eigen::Vector3d target = base.inverse() * world;

@@ -54,14 +54,9 @@ std::optional<Eigen::Isometry3d> PerceptionNode::camera_pose_locked(Nanos t) con
   if (dds::from_msg(joints_->header().stamp()) != t || dds::from_msg(gps_->header().stamp()) != t ||
       dds::from_msg(compass_->header().stamp()) != t)
     return std::nullopt;
-  Eigen::VectorXd q = kinematics_.neutral();
-  for (std::size_t i = 0; i < joints_->name().size() && i < joints_->position().size(); ++i)
-    if (const int k = kinematics_.joint_index(joints_->name()[i]); k >= 0) q[k] = joints_->position()[i];
-  const auto& d = kinematics_.description();
-  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-  base.translate(Eigen::Vector3d(gps_->point().x(), gps_->point().y(), d.base.base_link_height));
-  base.rotate(Eigen::AngleAxisd(compass_->yaw(), Eigen::Vector3d::UnitZ()));
-  return base * kinematics_.pose(d.camera.frame, q);
+  const auto q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
+  return kinematics_.base_link_in_world(gps_->point().x(), gps_->point().y(), compass_->yaw()) *
+         kinematics_.pose(kinematics_.description().camera.frame, q);
 }
 
 void PerceptionNode::on_tick(Nanos t) {

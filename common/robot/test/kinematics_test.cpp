@@ -21,6 +21,16 @@ TEST_F(TiagoKinematics, ReadsTheShippedDescription) {
   EXPECT_NEAR(d.joint("arm_4_joint").upper, 2.29, 1e-12);
 }
 
+TEST_F(TiagoKinematics, TakesJointStatesByNameAndPlacesBaseLinkInTheWorld) {
+  const auto q = k.with_positions({"head_2_joint", "no_such_joint", "torso_lift_joint"}, {-0.5, 9.0, 0.2}, k.neutral());
+  EXPECT_EQ(q[k.joint_index("head_2_joint")], -0.5);
+  EXPECT_EQ(q[k.joint_index("torso_lift_joint")], 0.2);
+  EXPECT_EQ(q[k.joint_index("arm_1_joint")], k.neutral()[k.joint_index("arm_1_joint")]) << "others untouched";
+  const auto base = k.base_link_in_world(1.0, 2.0, M_PI / 2);
+  EXPECT_TRUE(base.translation().isApprox(Eigen::Vector3d(1.0, 2.0, d.base.base_link_height)));
+  EXPECT_TRUE((base.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12)) << "facing +y";
+}
+
 TEST_F(TiagoKinematics, TorsoLiftMovesTheHeadCameraStraightUp) {
   auto q = k.neutral();
   // base_link 0.0985 above the floor is not part of the tree: heights here

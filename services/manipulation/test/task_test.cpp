@@ -56,9 +56,8 @@ struct Bench {
   }
   /// A jar's centre in base_link, as perception would give it.
   Eigen::Vector3d in_base(const Eigen::Vector3d& world_point) const {
-    Eigen::Isometry3d base = sim.base_footprint();
-    base.translate(Eigen::Vector3d(0, 0, sim.description().base.base_link_height));
-    return base.inverse() * world_point;
+    const auto& p = sim.base_pose();
+    return sim.kinematics().base_link_in_world(p.x, p.y, p.yaw).inverse() * world_point;
   }
   Eigen::Isometry3d jar(std::size_t i) { return sim.objects()[i].pose; }
 

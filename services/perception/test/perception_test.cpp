@@ -40,10 +40,8 @@ View look(double x, double y, double yaw, double tilt = 0.45) {
   const auto& spec = s.description().camera;
   v.camera = pinhole(spec.width, spec.height, spec.horizontal_fov);
   // The camera's pose from what the robot knows: base pose and joints.
-  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-  base.translate(Eigen::Vector3d(s.base_pose().x, s.base_pose().y, s.description().base.base_link_height));
-  base.rotate(Eigen::AngleAxisd(s.base_pose().yaw, Eigen::Vector3d::UnitZ()));
-  v.camera.camera_in_world = base * k.pose(spec.frame, s.joints().positions());
+  v.camera.camera_in_world =
+      k.base_link_in_world(s.base_pose().x, s.base_pose().y, s.base_pose().yaw) * k.pose(spec.frame, s.joints().positions());
   return v;
 }
 
