@@ -238,10 +238,12 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_simple_action(
       "Say",
       [&m](Node& n) {
-        log::info("bt: {}: {}", stamp(m), n.get_input<std::string>("message"));
+        const auto what = n.get_input<std::string>("what");
+        log::info("bt: {}: {}{}{}", stamp(m), n.get_input<std::string>("message"), what.empty() ? "" : " ", what);
         return Status::kSuccess;
       },
-      {input_port<std::string>("message", "the progress line")});
+      {input_port<std::string>("message", "the progress line"),
+       input_port<std::string>("what", std::string(), "appended to it: a {key}, say")});
   f.register_node<Wait>("Wait");
 }
 

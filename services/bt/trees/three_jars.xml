@@ -11,10 +11,19 @@
       <Navigate name="to the counter" goal="0.9;0.2;0.0"/>
       <ArmPose name="look at the counter" pose="look_at_counter"/>
       <Wait seconds="1.0"/>
-      <SubTree ID="CarryJar" label="honey" spot="-0.35;-1.30;0.74"/>
-      <SubTree ID="CarryJar" label="jam_purple" spot="-0.35;-1.46;0.74"/>
-      <SubTree ID="CarryJar" label="jam_red" spot="-0.35;-1.62;0.74"/>
-      <Say message="finished: three jars on the table"/>
+      <Fallback name="carry honey or give up">
+        <SubTree ID="CarryJar" label="honey" spot="-0.35;-1.30;0.74"/>
+        <SubTree ID="GiveUp" label="honey"/>
+      </Fallback>
+      <Fallback name="carry jam_purple or give up">
+        <SubTree ID="CarryJar" label="jam_purple" spot="-0.35;-1.46;0.74"/>
+        <SubTree ID="GiveUp" label="jam_purple"/>
+      </Fallback>
+      <Fallback name="carry jam_red or give up">
+        <SubTree ID="CarryJar" label="jam_red" spot="-0.35;-1.62;0.74"/>
+        <SubTree ID="GiveUp" label="jam_red"/>
+      </Fallback>
+      <Say message="finished"/>
     </Sequence>
   </BehaviorTree>
 
@@ -33,25 +42,35 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- One jar from the counter to `spot` on the table. -->
+  <!-- After a jar failed for good: say so, and get ready for the next one. -->
+  <BehaviorTree ID="GiveUp">
+    <Sequence name="give up">
+      <Say message="gave up on" what="{label}"/>
+      <ArmPose name="tuck" pose="tucked"/>
+      <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
+      <ArmPose name="look" pose="look_at_counter"/>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- One jar from the counter to `spot` on the table (fails if it cannot). -->
   <BehaviorTree ID="CarryJar">
-    <Sequence name="carry {label}">
+    <Sequence name="carry a jar">
       <FindJar label="{label}" jar="{jar}" timeout="5"/>
       <ApproachPose jar="{jar}" distance="0.6" pose="{park}"/>
       <Navigate name="to the jar" goal="{park}"/>
       <RetryUntilSuccessful num_attempts="2">
         <Sequence name="pick up">
-          <Say message="pick up attempted"/>
+          <Say message="pick up attempted:" what="{label}"/>
           <FindJar label="{label}" jar="{jar}" timeout="3"/>
           <Grasp target="{jar}"/>
-          <Say message="gripped"/>
+          <Say message="gripped" what="{label}"/>
         </Sequence>
       </RetryUntilSuccessful>
       <DriveStraight name="back up" distance="-0.3"/>
       <ArmPose name="carry" pose="tucked"/>
       <Navigate name="to the table" goal="0.42;-1.46;3.1416"/>
       <Place target="{spot}"/>
-      <Say message="released"/>
+      <Say message="released" what="{label}"/>
       <ArmPose name="tuck" pose="tucked"/>
       <DriveStraight name="back off" distance="-0.2"/>
       <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
