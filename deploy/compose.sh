@@ -94,6 +94,8 @@ done
 if [[ $command == up ]]; then
   [[ -f "$current/pids" ]] && { echo "compose: services of $(readlink -f "$current") are up: deploy/compose.sh down first" >&2; exit 1; }
   : > "$run/pids"
+  mkdir -p "$(dirname "$current")"
+  ln -sfn "$run" "$current"
   for s in $services; do
     args=()
     # shellcheck disable=SC2206
@@ -103,7 +105,6 @@ if [[ $command == up ]]; then
     echo "$s $!" >> "$run/pids"
     echo "compose: started $s (pid $!, log $run/$s.log)"
   done
-  ln -sfn "$run" "$current"
   echo "compose: up on domain $TIAGO_DOMAIN_ID; inspect with build/common/topic/tiago_topic list; stop with deploy/compose.sh down"
   exit 0
 fi

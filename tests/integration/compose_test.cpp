@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #ifndef TIAGO_SOURCE_DIR
@@ -29,6 +30,17 @@ TEST(Compose, UpStartsEveryServiceAndDownStopsThemAll) {
   env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
   const std::string compose = TIAGO_SOURCE_DIR "/deploy/compose.sh";
   const auto log = test::temp_log("compose_up");
+  auto down = [&] {
+    test::ChildProcess p({"/bin/bash", compose, "down", "--run", run.string()}, env, log + ".down");
+    return p.wait(60s);
+  };
+  // Whatever happens below, nothing is left running.
+  struct Guard {
+    std::function<void()> f;
+    ~Guard() { f(); }
+  } guard{[&] {
+    if (std::filesystem::exists(run / "pids")) down();
+  }};
   test::ChildProcess up({"/bin/bash", compose, "up", "--run", run.string()}, env, log);
   ASSERT_EQ(up.wait(30s), std::optional<int>(0)) << test::read_file(log);
   std::vector<std::pair<std::string, pid_t>> pids;
@@ -46,11 +58,10 @@ TEST(Compose, UpStartsEveryServiceAndDownStopsThemAll) {
   EXPECT_TRUE(test::eventually([&] { return detections->get().has_value(); }, 20s))
       << test::read_file((run / "perception.log").string());
 
-  test::ChildProcess down({"/bin/bash", compose, "down", "--run", run.string()}, env, log);
-  ASSERT_EQ(down.wait(60s), std::optional<int>(0)) << test::read_file(log);
+  ASSERT_EQ(down(), std::optional<int>(0)) << test::read_file(log + ".down");
   for (const auto& [name, pid] : pids)
     EXPECT_TRUE(test::eventually([&, pid = pid] { return ::kill(pid, 0) != 0; }, 5s)) << name << " still runs";
-  const auto text = test::read_file(log);
+  const auto text = test::read_file(log + ".down");
   EXPECT_EQ(text.find("killed"), std::string::npos) << "a service had to be killed:\n" << text;
   EXPECT_TRUE(std::filesystem::exists(run / "map.yaml")) << "mapping saved its map on the way out";
   std::filesystem::remove_all(run);
