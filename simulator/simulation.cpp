@@ -105,6 +105,11 @@ void Simulation::step(double dt) {
   update_gripper();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
+  const Eigen::Vector2d at(base_.pose().x, base_.pose().y);
+  if (trail_.empty() || (at - trail_.back()).norm() >= 0.05 || time_ - trail_time_ >= Nanos{500'000'000}) {
+    trail_.push_back(at);
+    trail_time_ = time_;
+  }
 }
 
 const Fixture* Simulation::base_collides(const Pose2& p) const {
@@ -235,7 +240,22 @@ RgbdImage Simulation::camera_image() {
 
 RgbdImage Simulation::top_down_image() {
   update_scene();
-  return render_top_down(scene_, world_.min, world_.max, 0.01);
+  constexpr double kMetresPerPixel = 0.01;
+  auto img = render_top_down(scene_, world_.min, world_.max, kMetresPerPixel);
+  // The path the base drove, in green, 3 px wide.
+  for (const auto& p : trail_) {
+    const int u = static_cast<int>((p.x() - world_.min.x()) / kMetresPerPixel);
+    const int v = static_cast<int>((world_.max.y() - p.y()) / kMetresPerPixel);
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        if (u + du < 0 || u + du >= img.width || v + dv < 0 || v + dv >= img.height) continue;
+        const auto i = static_cast<std::size_t>(3 * ((v + dv) * img.width + u + du));
+        img.rgb[i] = 30;
+        img.rgb[i + 1] = 170;
+        img.rgb[i + 2] = 60;
+      }
+  }
+  return img;
 }
 
 std::vector<ObjectState> Simulation::objects() const {

@@ -71,8 +71,11 @@ class Simulation {
 
   std::vector<float> lidar_scan();
   RgbdImage camera_image();
-  /// The whole room from above, 1 cm a pixel: robot, furniture and jars.
+  /// The whole room from above, 1 cm a pixel: robot, furniture, jars, and
+  /// the path the base drove so far (green).
   RgbdImage top_down_image();
+  /// Where the base has been, every 5 cm or 0.5 s (world x, y, m).
+  const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
   /// Force each finger's drive exerts (N, positive squeezing): its force
   /// limit while it is stalled against an object, else 0.
   std::pair<double, double> finger_forces() const { return {force_left_, force_right_}; }
@@ -108,6 +111,8 @@ class Simulation {
   Nanos time_{0};
   unsigned collisions_{0};
   bool in_contact_{false};
+  std::vector<Eigen::Vector2d> trail_;
+  Nanos trail_time_{-1};
   double gripper_force_limit_{16.0};
   double gripper_force_command_{0.0};
   double force_left_{0}, force_right_{0};

@@ -159,6 +159,14 @@ class Place final : public ManipulateNode {
   }
 };
 
+class Release final : public ManipulateNode {
+ public:
+  Release(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
+
+ private:
+  tiago_msgs::msg::ManipulateGoal goal() override { return manipulate(Action::RELEASE); }
+};
+
 class FindJar final : public StatefulAction {
  public:
   FindJar(NodeConfig c, MissionContext& m) : StatefulAction(std::move(c)), context_(m) {}
@@ -221,6 +229,7 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<ArmPose>("ArmPose", std::ref(m));
   f.register_node<Grasp>("Grasp", std::ref(m));
   f.register_node<Place>("Place", std::ref(m));
+  f.register_node<Release>("Release", std::ref(m));
   f.register_node<FindJar>("FindJar", std::ref(m));
   f.register_simple_action(
       "ApproachPose",

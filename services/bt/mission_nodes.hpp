@@ -9,7 +9,8 @@
 /// - Navigate [goal: x;y or x;y;yaw] plans to the goal and drives there.
 /// - TurnTo [yaw], DriveStraight [distance: m, negative backs up].
 /// - ArmPose [pose: a named pose of the robot description].
-/// - Grasp [target: x;y;z of the jar], Place [target: x;y;z of the spot on the surface].
+/// - Grasp [target: x;y;z of the jar], Place [target: x;y;z of the spot on the surface],
+///   Release (open the gripper where it is).
 /// - FindJar [label, min_sightings=3, timeout=5 s; out jar: x;y;z]: waits for a
 ///   detection of that label seen often enough.
 /// - ApproachPose [jar, distance; out pose: x;y;yaw]: `distance` short of the

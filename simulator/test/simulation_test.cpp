@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 namespace tiago::sim {
@@ -39,6 +40,24 @@ TEST(Simulation, BaseDrivesOneMetreStraight) {
   EXPECT_NEAR(sim.base_pose().yaw, 0.0, 1e-9);
   EXPECT_NEAR(sim.base().distance_travelled(), sim.base_pose().x, 1e-9);
   EXPECT_EQ(sim.collisions(), 0u);
+}
+
+TEST(Simulation, TheTopDownPictureShowsThePathDriven) {
+  auto sim = kitchen_sim();
+  const double r = sim.description().base.wheel_radius;
+  drive(sim, 1, 1, 5.0, [&] { return 1.0 - sim.base_pose().x; }, r);
+  ASSERT_GE(sim.trail().size(), 20u) << "a point every 5 cm";
+  EXPECT_NEAR(sim.trail().back().x(), sim.base_pose().x, 0.06);
+  const auto img = sim.top_down_image();
+  const auto& w = sim.world();
+  // Halfway, under the robot's body no more: 0.5 m along x from the start.
+  auto pixel = [&](double x, double y) {
+    const int u = static_cast<int>((x - w.min.x()) / 0.01), v = static_cast<int>((w.max.y() - y) / 0.01);
+    const auto i = static_cast<std::size_t>(3 * (v * img.width + u));
+    return std::array<int, 3>{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
+  };
+  EXPECT_EQ(pixel(0.1, 0.0), (std::array<int, 3>{30, 170, 60})) << "the trail is drawn";
+  EXPECT_NE(pixel(0.1, 0.3), (std::array<int, 3>{30, 170, 60})) << "and nowhere else";
 }
 
 TEST(Simulation, BaseTurnsNinetyDegreesOnTheSpot) {

@@ -37,6 +37,7 @@
   <BehaviorTree ID="GiveUp">
     <Sequence name="give up">
       <Say message="gave up on" what="{label}"/>
+      <Release name="let go of anything held"/>
       <ArmPose name="tuck" pose="tucked"/>
       <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
       <ArmPose name="look" pose="look_at_counter"/>
