@@ -10,6 +10,7 @@
 #include "common/robot/robot_description.hpp"
 #include "common/shutdown.hpp"
 #include "services/manipulation/ik.hpp"
+#include "tests/bench/stats.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -25,15 +26,7 @@ namespace {
 using namespace tiago;
 using Clock = std::chrono::steady_clock;
 
-/// The q-quantile (0..1), interpolating between order statistics; NaN for none.
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using stats::percentile;
 
 int bench(int n_targets, std::uint32_t seed, const std::string& seed_pose, bool position_only,
           const manipulation::IkConfig& ik_config) {

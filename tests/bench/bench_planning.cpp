@@ -14,6 +14,7 @@
 #include "services/mapping/cspace.hpp"
 #include "services/planning/ompl_planner.hpp"
 #include "services/planning/planner.hpp"
+#include "tests/bench/stats.hpp"
 #include "tests/eval/world_raster.hpp"
 
 #include <fmt/format.h>
@@ -38,15 +39,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// The q-quantile (0..1), interpolating between order statistics; NaN for none.
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using stats::percentile;
 
 double median(std::vector<double> v) { return percentile(std::move(v), 0.5); }
 
