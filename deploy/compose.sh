@@ -5,15 +5,16 @@
 # Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"]
 #                          [--timeout S] [--sim-args "ARGS"] -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
-#        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--timeout S]
+#        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--map MAP.yaml] [--timeout S]
 #        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"]
 #        deploy/compose.sh down [--run DIR]
 # `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
 # DIR/result.json says how it went; exit 0 only if every jar was placed.
+# --map starts the mapping service from a saved map (a run's map.yaml): the trees then skip mapping.
 # `up` starts the services (default: all six, the simulator in real time)
 # and returns, for working by hand; `down` stops them (the last `up`'s by default).
 set -euo pipefail
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
@@ -24,6 +25,7 @@ command=run
 run_given=
 case "${1:-}" in up|down|mission) command=$1; shift ;; esac
 world=""
+map=""
 if [[ $command == mission ]]; then
   [[ $# -gt 0 && "$1" != -* ]] || { echo "compose: mission needs a tree file (services/bt/trees/three_jars.xml)" >&2; exit 2; }
   tree=$(readlink -f "$1"); shift
@@ -40,6 +42,7 @@ while [[ $# -gt 0 ]]; do
     -h|--help) usage; exit 0 ;;
     --run|--out) run=$2; run_given=1; shift 2 ;;
     --world) world=$(readlink -f "$2"); sim_args="$sim_args --world $world"; shift 2 ;;
+    --map) map=$(readlink -f "$2"); [[ -f "$map" ]] || { echo "compose: no map file $2" >&2; exit 2; }; shift 2 ;;
     --services) services=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --sim-args) sim_args=$2; shift 2 ;;
@@ -100,7 +103,7 @@ if [[ $command == up ]]; then
     args=()
     # shellcheck disable=SC2206
     [[ "$s" == sim && -n "$sim_args" ]] && args=($sim_args)
-    [[ "$s" == mapping ]] && args=(--save "$run/map.yaml")
+    [[ "$s" == mapping ]] && args=(--save "$run/map.yaml" ${map:+--load "$map"})
     setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
     echo "$s $!" >> "$run/pids"
     echo "compose: started $s (pid $!, log $run/$s.log)"
@@ -111,19 +114,24 @@ fi
 
 declare -A pid=()
 order=()
+# One SIGINT, 5 s to stop, then SIGKILL; says so unless it stopped cleanly.
+stop_one() {
+  local name=$1 p=$2 code=0
+  if kill -0 "$p" 2>/dev/null; then
+    kill -INT "$p" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in 5 s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
+  fi
+  wait "$p" 2>/dev/null || code=$?
+  # The driver may fail when stopped early; a service must stop cleanly.
+  [[ $code -eq 0 || $name == driver ]] || echo "compose: $name ended with code $code while stopping (log $run/$name.log)" >&2
+}
 stop_all() {
   # The driver first, then the services in the reverse order of starting:
   # the simulator last, so that the others still see the clock as they go.
-  if [[ -n "${driver_pid:-}" ]] && kill -0 "$driver_pid" 2>/dev/null; then kill -INT "$driver_pid" 2>/dev/null || true; wait "$driver_pid" 2>/dev/null || true; fi
-  for ((i = ${#order[@]} - 1; i >= 0; i--)); do
-    local s=${order[$i]}
-    if kill -0 "${pid[$s]}" 2>/dev/null; then
-      kill -INT "${pid[$s]}" 2>/dev/null || true
-      for _ in $(seq 50); do kill -0 "${pid[$s]}" 2>/dev/null || break; sleep 0.1; done
-      kill -0 "${pid[$s]}" 2>/dev/null && { echo "compose: $s did not stop in 5 s: killed" >&2; kill -KILL "${pid[$s]}" 2>/dev/null || true; }
-    fi
-    wait "${pid[$s]}" 2>/dev/null || true
-  done
+  [[ -n "${driver_pid:-}" ]] && stop_one driver "$driver_pid"
+  driver_pid=
+  for ((i = ${#order[@]} - 1; i >= 0; i--)); do stop_one "${order[$i]}" "${pid[${order[$i]}]}"; done
   order=()
   # The judge last: it writes the result once the simulator has stopped.
   if [[ -n "${judge_pid:-}" ]]; then
@@ -132,14 +140,18 @@ stop_all() {
     judge_pid=
   fi
 }
-trap 'stop_all; exit 130' INT TERM
+# Every process below runs in a session of its own (setsid), so that a
+# Ctrl-C in the terminal reaches this script alone, which stops them in
+# order: each gets one SIGINT (a second one makes a service quit at once).
+interrupted=
+trap 'interrupted=1' INT TERM
 trap 'stop_all' EXIT
 
 judge_rc=
 if [[ $command == mission ]]; then
   judge=$build/tests/eval/tiago_evaluate
   [[ -x "$judge" ]] || { echo "compose: $judge is missing: run deploy/build.sh first" >&2; exit 1; }
-  "$judge" --out "$run/result.json" ${world:+--world "$world"} > "$run/evaluate.log" 2>&1 &
+  setsid "$judge" --out "$run/result.json" ${world:+--world "$world"} > "$run/evaluate.log" 2>&1 < /dev/null &
   judge_pid=$!
   echo "compose: started the judge tiago_evaluate (pid $judge_pid, log $run/evaluate.log)"
 fi
@@ -149,20 +161,26 @@ for s in $services; do
     sim) args=(--wait-for "$participants" --stop-on-leave --snapshots "$run")
          # shellcheck disable=SC2206
          [[ -n "$sim_args" ]] && args+=($sim_args) ;;
-    mapping) args=(--save "$run/map.yaml") ;;
+    mapping) args=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
   esac
-  "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 &
+  setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
   pid[$s]=$!
   order+=("$s")
   echo "compose: started $s (pid ${pid[$s]}, log $run/$s.log)"
 done
 
-"$@" > "$run/driver.log" 2>&1 &
+setsid "$@" > "$run/driver.log" 2>&1 < /dev/null &
 driver_pid=$!
 echo "compose: driver '$*' (pid $driver_pid, log $run/driver.log); $participants lockstep participants, domain $TIAGO_DOMAIN_ID"
 start=$SECONDS
 rc=
 while true; do
+  if [[ -n "$interrupted" ]]; then
+    echo "compose: interrupted: stopping everything" >&2
+    stop_all
+    echo "compose: stopped; logs in $run" >&2
+    exit 130
+  fi
   if ! kill -0 "$driver_pid" 2>/dev/null; then
     set +e; wait "$driver_pid"; rc=$?; set -e
     driver_pid=
@@ -186,6 +204,8 @@ while true; do
       fi
       echo "compose: $s exited early with code $src; the end of its log:" >&2
       tail -n 15 "$run/$s.log" >&2
+      rest=(); for o in "${order[@]}"; do [[ "$o" == "$s" ]] || rest+=("$o"); done
+      order=("${rest[@]}")
       stop_all
       exit 1
     fi

@@ -82,7 +82,7 @@ tiago_add_gtest(compose_integration_tests
 target_compile_definitions(compose_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(compose_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
-  tiago_manipulation)
+  tiago_manipulation tiago_bt tiago_evaluate)
 
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
@@ -98,7 +98,7 @@ add_dependencies(exploration_e2e_tests tiago_sim tiago_mapping tiago_planning ti
 find_package(nlohmann_json 3 REQUIRED)
 tiago_add_gtest(mission_e2e_tests
   SOURCES e2e/mission_test.cpp
-  LIBS tiago::test_support nlohmann_json::nlohmann_json
+  LIBS tiago::test_support tiago::eval tiago::mapping yaml-cpp nlohmann_json::nlohmann_json
   LABELS "e2e;mission" TIMEOUT 600)
 target_compile_definitions(mission_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")

@@ -1,5 +1,5 @@
 // deploy/compose.sh up and down: every service started, running, and all
-// of them stopped again.
+// of them stopped again; Ctrl-C during a mission stops everything.
 #include "common/dds/node.hpp"
 #include "common/dds/types.hpp"
 #include "tests/support/process.hpp"
@@ -65,6 +65,41 @@ TEST(Compose, UpStartsEveryServiceAndDownStopsThemAll) {
   EXPECT_EQ(text.find("killed"), std::string::npos) << "a service had to be killed:\n" << text;
   EXPECT_TRUE(std::filesystem::exists(run / "map.yaml")) << "mapping saved its map on the way out";
   std::filesystem::remove_all(run);
+}
+
+// Ctrl-C in a terminal sends SIGINT to the foreground process group: here
+// compose.sh leads a group of its own, as a command typed in a shell does.
+TEST(Compose, CtrlCDuringAMissionStopsEveryProcessAndLeavesNoSharedMemory) {
+  const int domain = test::test_domain(56);
+  const auto run = std::filesystem::temp_directory_path() / ("compose_ctrl_c_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(run);
+  auto env = test::dds_env(domain, "info");
+  env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
+  const auto log = test::temp_log("compose_ctrl_c");
+  const auto before = test::shm_files();
+  test::ChildProcess compose({"/usr/bin/setsid", "/bin/bash", TIAGO_SOURCE_DIR "/deploy/compose.sh", "mission",
+                              TIAGO_SOURCE_DIR "/services/bt/trees/three_jars.xml", "--out", run.string()},
+                             env, log);
+  // The tree runs once every service is up and in lockstep.
+  const auto driver_log = (run / "driver.log").string();
+  ASSERT_TRUE(test::eventually([&] { return test::read_file(driver_log).find("of the map is known") != std::string::npos; },
+                               60s))
+      << test::read_file(log) << test::read_file(driver_log);
+  const auto processes = test::descendants(compose.pid(), "tiago_");
+  ASSERT_EQ(processes.size(), 8u) << "six services, the tree and the judge\n" << test::read_file(log);
+  std::set<std::string> made;
+  for (pid_t p : processes) made.merge(test::shm_files_made_by(p, before));
+  ASSERT_FALSE(made.empty()) << "the services talk over shared memory";
+
+  ::kill(-compose.pid(), SIGINT);
+  EXPECT_EQ(compose.wait(60s), std::optional<int>(130)) << test::read_file(log);
+  for (pid_t p : processes)
+    EXPECT_TRUE(test::eventually([p] { return ::kill(p, 0) != 0; }, 5s)) << "process " << p << " still runs";
+  const auto text = test::read_file(log);
+  EXPECT_EQ(text.find("killed"), std::string::npos) << "a process had to be killed:\n" << text;
+  EXPECT_EQ(text.find("while stopping"), std::string::npos) << "a service did not stop cleanly:\n" << text;
+  for (const auto& f : made) EXPECT_FALSE(std::filesystem::exists(f)) << f << " was left behind";
+  if (!HasFailure()) std::filesystem::remove_all(run);
 }
 
 }  // namespace

@@ -115,6 +115,37 @@ int udp_socket_count(pid_t pid) {
   return n;
 }
 
+std::vector<pid_t> descendants(pid_t pid, const std::string& prefix) {
+  // Parent and command name of every process: /proc/<pid>/stat is
+  // "pid (comm) state ppid ...", and comm may hold spaces and parentheses.
+  std::map<pid_t, std::vector<std::pair<pid_t, std::string>>> children;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const auto name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(e.path() / "stat");
+    std::string stat;
+    if (!std::getline(f, stat)) continue;
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    char state;
+    pid_t ppid;
+    if (rest >> state >> ppid)
+      children[ppid].emplace_back(std::stoi(name), stat.substr(open + 1, close - open - 1));
+  }
+  std::vector<pid_t> found, todo{pid};
+  while (!todo.empty()) {
+    const pid_t p = todo.back();
+    todo.pop_back();
+    for (const auto& [child, comm] : children[p]) {
+      todo.push_back(child);
+      if (comm.rfind(prefix, 0) == 0) found.push_back(child);
+    }
+  }
+  return found;
+}
+
 std::set<std::string> shm_files_mapped(pid_t pid) {
   std::set<std::string> files;
   std::ifstream f("/proc/" + std::to_string(pid) + "/maps");

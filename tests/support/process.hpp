@@ -40,6 +40,10 @@ class ChildProcess {
   std::optional<int> status_;
 };
 
+/// The processes below `pid` (children, their children, ...) whose command
+/// name starts with `prefix`, as /proc shows them now.
+std::vector<pid_t> descendants(pid_t pid, const std::string& prefix = "");
+
 /// Number of UDP (v4 and v6) sockets the process `pid` has open.
 int udp_socket_count(pid_t pid);
 
