@@ -162,6 +162,7 @@ for s in $services; do
          # shellcheck disable=SC2206
          [[ -n "$sim_args" ]] && args+=($sim_args) ;;
     mapping) args=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
+    perception) args=(--snapshots "$run/detections") ;;
   esac
   setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
   pid[$s]=$!

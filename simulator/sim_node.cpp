@@ -87,6 +87,14 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
                                                                  });
   ack_sub_ = node.subscribe<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50),
                                                        [this](const auto& m) { on_ack(m); });
+  // For the pictures only: the planner's paths, drawn on the spectator view.
+  if (!config_.snapshot_dir.empty())
+    path_sub_ = node.subscribe<nav_msgs::msg::Path>("path", Qos::latched(), [this](const nav_msgs::msg::Path& m) {
+      std::vector<Eigen::Vector2d> points;
+      for (const auto& p : m.poses()) points.emplace_back(p.pose().position().x(), p.pose().position().y());
+      std::lock_guard lock(paths_mutex_);
+      if (planned_.size() < kMaxPlannedPaths) planned_.push_back(std::move(points));
+    });
 }
 
 bool SimNode::stopping() const {
@@ -273,7 +281,12 @@ void SimNode::write_snapshots(const std::string& when) {
   if (config_.snapshot_dir.empty()) return;
   std::filesystem::create_directories(config_.snapshot_dir);
   const auto dir = std::filesystem::path(config_.snapshot_dir);
-  write_png((dir / ("top_down_" + when + ".png")).string(), sim_.top_down_image());
+  std::vector<std::vector<Eigen::Vector2d>> planned;
+  {
+    std::lock_guard lock(paths_mutex_);
+    planned = planned_;
+  }
+  write_png((dir / ("top_down_" + when + ".png")).string(), sim_.top_down_image(planned));
   write_png((dir / ("head_camera_" + when + ".png")).string(), sim_.camera_image());
   log::info("sim: wrote {}/top_down_{}.png and head_camera_{}.png", config_.snapshot_dir, when, when);
 }

@@ -111,6 +111,11 @@ class SimNode {
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::JointCommand>> joints_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GripperCommand>> gripper_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::ClockAck>> ack_sub_;
+
+  static constexpr std::size_t kMaxPlannedPaths = 500;
+  std::mutex paths_mutex_;
+  std::vector<std::vector<Eigen::Vector2d>> planned_;  ///< under paths_mutex_
+  std::unique_ptr<dds::Subscriber<nav_msgs::msg::Path>> path_sub_;
 };
 
 /// Loads a SimNodeConfig from YAML (empty path: the defaults).

@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace tiago::sim {
@@ -238,22 +241,36 @@ RgbdImage Simulation::camera_image() {
   return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame), camera_prim_);
 }
 
-RgbdImage Simulation::top_down_image() {
+RgbdImage Simulation::top_down_image(const std::vector<std::vector<Eigen::Vector2d>>& planned) {
   update_scene();
   constexpr double kMetresPerPixel = 0.01;
   auto img = render_top_down(scene_, world_.min, world_.max, kMetresPerPixel);
-  // The path the base drove, in green, 3 px wide.
-  for (const auto& p : trail_) {
+  // A dot of (2 half + 1) px at world (x, y).
+  auto dot = [&](const Eigen::Vector2d& p, int half, std::array<std::uint8_t, 3> colour) {
     const int u = static_cast<int>((p.x() - world_.min.x()) / kMetresPerPixel);
     const int v = static_cast<int>((world_.max.y() - p.y()) / kMetresPerPixel);
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
+    for (int dv = -half; dv <= half; ++dv)
+      for (int du = -half; du <= half; ++du) {
         if (u + du < 0 || u + du >= img.width || v + dv < 0 || v + dv >= img.height) continue;
         const auto i = static_cast<std::size_t>(3 * ((v + dv) * img.width + u + du));
-        img.rgb[i] = 30;
-        img.rgb[i + 1] = 170;
-        img.rgb[i + 2] = 60;
+        std::copy(colour.begin(), colour.end(), img.rgb.begin() + static_cast<std::ptrdiff_t>(i));
       }
+  };
+  auto polyline = [&](const std::vector<Eigen::Vector2d>& points, int half, std::array<std::uint8_t, 3> colour) {
+    for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+      const int steps = 1 + static_cast<int>((points[k + 1] - points[k]).norm() / (0.5 * kMetresPerPixel));
+      for (int s = 0; s <= steps; ++s) dot(points[k] + (points[k + 1] - points[k]) * s / steps, half, colour);
+    }
+    if (points.size() == 1) dot(points[0], half, colour);
+  };
+  polyline(trail_, 1, {30, 170, 60});
+  for (const auto& path : planned) polyline(path, 0, {40, 90, 220});
+  for (const auto& jar : world_.jars) {
+    const Eigen::Vector2d centre = jar.base.head<2>();
+    for (int a = 0; a < 72; ++a) {
+      const double t = a * 2 * std::numbers::pi / 72;
+      dot(centre + (jar.radius + 0.02) * Eigen::Vector2d(std::cos(t), std::sin(t)), 0, {240, 140, 0});
+    }
   }
   return img;
 }

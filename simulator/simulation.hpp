@@ -71,9 +71,10 @@ class Simulation {
 
   std::vector<float> lidar_scan();
   RgbdImage camera_image();
-  /// The whole room from above, 1 cm a pixel: robot, furniture, jars, and
-  /// the path the base drove so far (green).
-  RgbdImage top_down_image();
+  /// The whole room from above, 1 cm a pixel: robot, furniture, jars, the
+  /// path the base drove so far (green, 3 px), the `planned` paths over it
+  /// (blue, 1 px; world x, y) and rings where the jars stood at the start.
+  RgbdImage top_down_image(const std::vector<std::vector<Eigen::Vector2d>>& planned = {});
   /// Where the base has been, every 5 cm or 0.5 s (world x, y, m).
   const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
   /// Force each finger's drive exerts (N, positive squeezing): its force

@@ -1,10 +1,11 @@
 # tiago::perception — colour segmentation, 3D placement from depth, and
 # the tracks that fuse repeated sightings. No DDS.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(tiago_perception_lib STATIC
   colour_segmentation.cpp
   object_locator.cpp
   perception_config.cpp
+  snapshot.cpp
   tracker.cpp)
 add_library(tiago::perception ALIAS tiago_perception_lib)
 target_link_libraries(tiago_perception_lib PUBLIC tiago::common Eigen3::Eigen PRIVATE ${OpenCV_LIBS})

@@ -15,11 +15,14 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "YAML file of perception settings")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
+  std::string snapshots;
   app.add_flag("--no-lockstep", free_running, "do not take part in the simulator's lockstep");
+  app.add_option("--snapshots", snapshots, "write a picture of the camera frame into this folder at each new detection");
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_perception", [&] {
     auto cfg = tiago::perception::load_perception_config(config_file);
     if (free_running) cfg.lockstep = false;
+    if (!snapshots.empty()) cfg.snapshot_dir = snapshots;
     tiago::dds::Node node("tiago_perception");
     tiago::perception::PerceptionNode perception(node, cfg);
     tiago::log::info("tiago_perception: looking for {} classes, publishing rt/detections{}", cfg.classes.size(),

@@ -15,6 +15,7 @@ struct PerceptionConfig {
   double track_gate{0.08};  ///< m
   std::string robot;        ///< robot description; empty: deploy/robots/tiago.yaml
   bool lockstep{true};
+  std::string snapshot_dir;  ///< a picture of the frame into here at each new track; empty: none
 
   template <class V> void visit(V& v) {
     v("classes", classes);

@@ -4,8 +4,10 @@
 #include "common/dds/sim_clock.hpp"
 #include "common/logging.hpp"
 #include "common/robot/robot_description.hpp"
+#include "services/perception/snapshot.hpp"
 
 #include <cstring>
+#include <filesystem>
 
 namespace tiago::perception {
 
@@ -59,6 +61,22 @@ std::optional<Eigen::Isometry3d> PerceptionNode::camera_pose_locked(Nanos t) con
          kinematics_.pose(kinematics_.description().camera.frame, q);
 }
 
+void PerceptionNode::write_snapshot_locked(Nanos t, std::size_t first_new, const std::vector<Observation>& seen) {
+  std::string labels;
+  for (std::size_t i = first_new; i < tracker_.tracks().size(); ++i)
+    labels += (labels.empty() ? "" : "+") + config_.classes[tracker_.tracks()[i].class_index].label;
+  const auto path =
+      std::filesystem::path(config_.snapshot_dir) / fmt::format("detection_{:06.1f}s_{}.png", to_seconds(t), labels);
+  try {
+    std::filesystem::create_directories(config_.snapshot_dir);
+    write_snapshot(path, {static_cast<int>(rgb_->width()), static_cast<int>(rgb_->height()), rgb_->data().data()},
+                   seen, config_.classes);
+    log::info("perception: wrote {}", path.string());
+  } catch (const std::exception& e) {
+    log::warn("perception: no snapshot: {}", e.what());
+  }
+}
+
 void PerceptionNode::on_tick(Nanos t) {
   if (!ready_) return;
   std::lock_guard lock(mutex_);
@@ -99,6 +117,7 @@ void PerceptionNode::on_tick(Nanos t) {
   const std::size_t before = tracker_.tracks().size();
   tracker_.update(seen, to_seconds(t));
   ++frames_;
+  if (tracker_.tracks().size() > before && !config_.snapshot_dir.empty()) write_snapshot_locked(t, before, seen);
   rgb_.reset();
 
   tiago_msgs::msg::Detections out;

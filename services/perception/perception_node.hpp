@@ -30,6 +30,7 @@ class PerceptionNode {
  private:
   void on_tick(Nanos t);
   std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t) const;
+  void write_snapshot_locked(Nanos t, std::size_t first_new, const std::vector<Observation>& seen);
 
   PerceptionConfig config_;
   robot::Kinematics kinematics_;

@@ -42,13 +42,15 @@ TEST(Simulation, BaseDrivesOneMetreStraight) {
   EXPECT_EQ(sim.collisions(), 0u);
 }
 
-TEST(Simulation, TheTopDownPictureShowsThePathDriven) {
+TEST(Simulation, TheTopDownPictureShowsThePathDrivenThePathsPlannedAndWhereTheJarsStood) {
   auto sim = kitchen_sim();
   const double r = sim.description().base.wheel_radius;
   drive(sim, 1, 1, 5.0, [&] { return 1.0 - sim.base_pose().x; }, r);
   ASSERT_GE(sim.trail().size(), 20u) << "a point every 5 cm";
   EXPECT_NEAR(sim.trail().back().x(), sim.base_pose().x, 0.06);
-  const auto img = sim.top_down_image();
+  // A planned path that the robot did not follow, south of the start.
+  const std::vector<std::vector<Eigen::Vector2d>> planned{{{0.0, -0.5}, {0.6, -0.5}}};
+  const auto img = sim.top_down_image(planned);
   const auto& w = sim.world();
   // Halfway, under the robot's body no more: 0.5 m along x from the start.
   auto pixel = [&](double x, double y) {
@@ -58,6 +60,10 @@ TEST(Simulation, TheTopDownPictureShowsThePathDriven) {
   };
   EXPECT_EQ(pixel(0.1, 0.0), (std::array<int, 3>{30, 170, 60})) << "the trail is drawn";
   EXPECT_NE(pixel(0.1, 0.3), (std::array<int, 3>{30, 170, 60})) << "and nowhere else";
+  EXPECT_EQ(pixel(0.3, -0.5), (std::array<int, 3>{40, 90, 220})) << "the planned path is drawn";
+  const auto& jar = w.jars.front();
+  EXPECT_EQ(pixel(jar.base.x() + jar.radius + 0.02, jar.base.y()), (std::array<int, 3>{240, 140, 0}))
+      << "a ring round where the jar stood";
 }
 
 TEST(Simulation, BaseTurnsNinetyDegreesOnTheSpot) {
