@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
     bt::MissionContext context;
     auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
     auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
+    auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
     std::unique_ptr<dds::NavigateClient> navigate;
     std::unique_ptr<dds::ManipulateClient> manipulate;
     std::unique_ptr<dds::LockstepParticipant> lockstep;
@@ -65,7 +66,7 @@ int main(int argc, char** argv) {
         !free_running, [&] { return ready && navigate->servers() > 0 && manipulate->servers() > 0; });
     navigate = std::make_unique<dds::NavigateClient>(node, "navigate", *lockstep);
     manipulate = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
-    context = {lockstep.get(), navigate.get(), manipulate.get(), detections.get(), gps.get(), Nanos{0}};
+    context = {lockstep.get(), navigate.get(), manipulate.get(), detections.get(), gps.get(), map.get(), Nanos{0}};
     bt::Factory factory;
     bt::register_mission_nodes(factory, context);
     bt::TreeOptions options;

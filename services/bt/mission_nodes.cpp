@@ -2,6 +2,7 @@
 
 #include "common/logging.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tiago::bt {
@@ -220,7 +221,41 @@ class Wait final : public StatefulAction {
   double until_{0};
 };
 
+/// Waits for the first map (up to `wait` s), then succeeds if enough of it is known.
+class MapKnown final : public StatefulAction {
+ public:
+  MapKnown(NodeConfig c, MissionContext& m) : StatefulAction(std::move(c)), context_(m) {}
+  static PortList provided_ports() {
+    return {input_port<double>("min_known", 0.5, "fraction of the map's cells that must be known (free or occupied)"),
+            input_port<double>("wait", 2.0, "s of simulation time to wait for the first map")};
+  }
+
+ private:
+  Status on_start() override {
+    start_ = now();
+    return on_running();
+  }
+  Status on_running() override {
+    const auto map = context_.map->get();
+    if (!map && now() - start_ < get_input<double>("wait")) return Status::kRunning;
+    const double known = map ? known_fraction(*map) : 0.0, needed = get_input<double>("min_known");
+    log::info("bt: {}: {:.0f} % of the map is known, {:.0f} % needed{}", stamp(context_), 100 * known, 100 * needed,
+              known >= needed ? "" : ": mapping first");
+    return known >= needed ? Status::kSuccess : Status::kFailure;
+  }
+  void on_halted() override {}
+  MissionContext& context_;
+  double start_{0};
+};
+
 }  // namespace
+
+double known_fraction(const nav_msgs::msg::OccupancyGrid& map) {
+  const auto& cells = map.data();
+  if (cells.empty()) return 0.0;
+  const auto unknown = std::count(cells.begin(), cells.end(), static_cast<char>(-1));
+  return 1.0 - static_cast<double>(unknown) / static_cast<double>(cells.size());
+}
 
 void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<Navigate>("Navigate", std::ref(m));
@@ -235,14 +270,20 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
       "ApproachPose",
       [&m](Node& n) {
         const auto jar = sized(n, "jar", n.get_input<Vec>("jar"), 2, 3);
-        const auto gps = m.gps->get();
-        if (!gps) throw std::runtime_error(n.describe() + ": no pose on gps yet");
-        const double dx = jar[0] - gps->point().x(), dy = jar[1] - gps->point().y();
+        auto from = n.get_input<Vec>("from");
+        if (from.empty()) {
+          const auto gps = m.gps->get();
+          if (!gps) throw std::runtime_error(n.describe() + ": no pose on gps yet");
+          from = {gps->point().x(), gps->point().y()};
+        }
+        sized(n, "from", from, 2, 2);
+        const double dx = jar[0] - from[0], dy = jar[1] - from[1];
         const double yaw = std::atan2(dy, dx), d = n.get_input<double>("distance");
         n.set_output("pose", Vec{jar[0] - d * std::cos(yaw), jar[1] - d * std::sin(yaw), yaw});
         return Status::kSuccess;
       },
       {input_port<Vec>("jar", "x;y[;z], world"), input_port<double>("distance", 0.6, "m short of the jar"),
+       input_port<Vec>("from", Vec{}, "x;y the jar is approached from (default: where the robot is)"),
        output_port<Vec>("pose", "x;y;yaw")});
   f.register_simple_action(
       "Say",
@@ -254,6 +295,7 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
       {input_port<std::string>("message", "the progress line"),
        input_port<std::string>("what", std::string(), "appended to it: a {key}, say")});
   f.register_node<Wait>("Wait");
+  f.register_node<MapKnown>("MapKnown", std::ref(m));
 }
 
 }  // namespace tiago::bt

@@ -13,9 +13,14 @@
 ///   Release (open the gripper where it is).
 /// - FindJar [label, min_sightings=3, timeout=5 s; out jar: x;y;z]: waits for a
 ///   detection of that label seen often enough.
-/// - ApproachPose [jar, distance; out pose: x;y;yaw]: `distance` short of the
-///   jar on the line from the robot, facing it.
+/// - ApproachPose [jar, distance, from; out pose: x;y;yaw]: `distance` short
+///   of the jar on the line from `from` (default: the robot), facing it.
 /// - Wait [seconds] (simulation time), Say [message]: a progress line.
+/// - MapKnown [min_known=0.5, wait=2 s]: waits for the first map, then succeeds
+///   if that fraction of its cells is known, as when the mapping service
+///   loaded a saved map; the trees map the room if not. A map saved after
+///   mapping the kitchen is 65 % known (its rectangle holds space behind
+///   the walls), the first map of a fresh start 0 %.
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
@@ -30,8 +35,12 @@ struct MissionContext {
   dds::ManipulateClient* manipulate{nullptr};
   dds::Latest<tiago_msgs::msg::Detections>* detections{nullptr};
   dds::Latest<geometry_msgs::msg::PointStamped>* gps{nullptr};
+  dds::Latest<nav_msgs::msg::OccupancyGrid>* map{nullptr};
   Nanos now{0};  ///< the tick being served
 };
+
+/// The fraction of the map's cells that are known (free or occupied).
+double known_fraction(const nav_msgs::msg::OccupancyGrid& map);
 
 /// Registers every mission node on `factory`; `context` must outlive the trees.
 void register_mission_nodes(Factory& factory, MissionContext& context);

@@ -6,11 +6,13 @@
 <root BTCPP_format="4" main_tree_to_execute="ThreeJars">
   <BehaviorTree ID="ThreeJars">
     <Sequence name="mission">
-      <SubTree ID="MapKitchen"/>
+      <!-- Mapping is skipped when the mapping service loaded a saved map
+           (deploy/compose.sh mission TREE --map MAP.yaml). -->
+      <Fallback name="a saved map, or map the kitchen">
+        <MapKnown min_known="0.5"/>
+        <SubTree ID="MapKitchen"/>
+      </Fallback>
       <ArmPose name="tuck the arm" pose="tucked"/>
-      <Navigate name="to the counter" goal="0.9;0.2;0.0"/>
-      <ArmPose name="look at the counter" pose="look_at_counter"/>
-      <Wait seconds="1.0"/>
       <Fallback name="carry honey or give up">
         <SubTree ID="CarryJar" label="honey" spot="-0.35;-1.30;0.74"/>
         <SubTree ID="GiveUp" label="honey"/>
@@ -30,9 +32,7 @@
   <!-- The seed's mapping phase: look round, then drive the exploration route. -->
   <BehaviorTree ID="MapKitchen">
     <Sequence name="map the kitchen">
-      <Wait seconds="1.5"/>
-      <TurnTo yaw="3.1416"/>
-      <TurnTo yaw="-1.5708"/>
+      <Wait seconds="0.5"/>
       <RetryUntilSuccessful num_attempts="3"><Navigate goal="0.65;-1.2"/></RetryUntilSuccessful>
       <RetryUntilSuccessful num_attempts="3"><Navigate goal="0.45;-2.9"/></RetryUntilSuccessful>
       <RetryUntilSuccessful num_attempts="3"><Navigate goal="-1.5;-3.3"/></RetryUntilSuccessful>
@@ -48,17 +48,19 @@
       <Say message="gave up on" what="{label}"/>
       <Release name="let go of anything held"/>
       <ArmPose name="tuck" pose="tucked"/>
-      <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
-      <ArmPose name="look" pose="look_at_counter"/>
     </Sequence>
   </BehaviorTree>
 
-  <!-- One jar from the counter to `spot` on the table (fails if it cannot). -->
+  <!-- One jar from the counter to `spot` on the table (fails if it cannot).
+       The camera saw the counter from the start pose: the jar's track is
+       there from the first second on, wherever the robot is now. -->
   <BehaviorTree ID="CarryJar">
     <Sequence name="carry a jar">
       <FindJar label="{label}" jar="{jar}" timeout="5"/>
-      <ApproachPose jar="{jar}" distance="0.6" pose="{park}"/>
+      <!-- Parked on the line from the middle of the room, facing the jar. -->
+      <ApproachPose jar="{jar}" from="0.9;0.2" distance="0.6" pose="{park}"/>
       <Navigate name="to the jar" goal="{park}"/>
+      <ArmPose name="look" pose="look_at_counter"/>
       <RetryUntilSuccessful num_attempts="2">
         <Sequence name="pick up">
           <Say message="pick up attempted:" what="{label}"/>
@@ -74,8 +76,6 @@
       <Say message="released" what="{label}"/>
       <ArmPose name="tuck" pose="tucked"/>
       <DriveStraight name="back off" distance="-0.2"/>
-      <Navigate name="back to the counter" goal="0.9;0.2;0.0"/>
-      <ArmPose name="look" pose="look_at_counter"/>
     </Sequence>
   </BehaviorTree>
 </root>
