@@ -1,7 +1,7 @@
 # tiago_manipulation settings (every key optional; these are the defaults).
 joint_tolerance: 0.01      # rad (m for the torso): a move is done within this of its targets
-speed_scale: 0.5           # of each joint's speed limit, for the slowest joint of a move (all arrive together)
-slow_scale: 0.2            # the same for the last few centimetres onto a jar or a surface
+speed_scale: 0.8           # of each joint's speed limit, for the slowest joint of a move (all arrive together)
+slow_scale: 0.3            # the same for the last few centimetres onto a jar or a surface
 move_timeout: 15.0         # s per move
 grasp_force: 14.0          # N per finger when closing (the gripper gives at most 16)
 force_threshold: 10.0      # N per finger for a grasp to count

@@ -34,8 +34,8 @@ const char* to_string(TaskError e);
 
 struct TaskConfig {
   double joint_tolerance{0.01};      ///< rad (m for the torso): a move is done within this of its targets
-  double speed_scale{0.5};           ///< of each joint's speed limit, for the slowest joint of a move
-  double slow_scale{0.2};            ///< for the last few centimetres onto a jar or a table
+  double speed_scale{0.8};           ///< of each joint's speed limit, for the slowest joint of a move
+  double slow_scale{0.3};            ///< for the last few centimetres onto a jar or a table
   double move_timeout{15.0};         ///< s per move
   double grasp_force{14.0};          ///< N per finger when closing (the simulator's drive gives up to 16)
   double force_threshold{10.0};      ///< N per finger for a grasp to count (the robot file's)
