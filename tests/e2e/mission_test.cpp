@@ -1,11 +1,16 @@
 // The whole mission end to end, as the README runs it: deploy/compose.sh
 // mission starts the simulator and the six services, tiago_bt runs
 // three_jars.xml, and the judge (tiago_evaluate, from ground truth) says
-// whether the three jars stand upright and apart on the table.
+// whether the three jars stand upright and apart on the table. And the
+// mission's recovery: on a saved map, with a jar missing from the counter.
+#include "common/grid/grid.hpp"
+#include "services/mapping/map_io.hpp"
+#include "tests/eval/world_raster.hpp"
 #include "tests/support/process.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -18,30 +23,101 @@ namespace tiago {
 namespace {
 
 using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+const std::string kKitchen = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
+const std::string kThreeJars = TIAGO_SOURCE_DIR "/services/bt/trees/three_jars.xml";
+
+/// deploy/compose.sh mission, as a user runs it: its exit code, and the
+/// judge's result.json (null if there is none).
+struct Mission {
+  std::optional<int> exit_code;
+  nlohmann::json result;
+  std::string log;
+};
+
+Mission run_mission(int domain, const fs::path& run, std::vector<std::string> options) {
+  auto env = test::dds_env(test::test_domain(domain), "info");
+  env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
+  const auto log = test::temp_log("mission_" + run.filename().string());
+  std::vector<std::string> argv{"/bin/bash",     TIAGO_SOURCE_DIR "/deploy/compose.sh", "mission", kThreeJars,
+                                "--out",         run.string(),
+                                "--timeout",     "500"};
+  argv.insert(argv.end(), options.begin(), options.end());
+  test::ChildProcess compose(argv, env, log);
+  Mission m;
+  m.exit_code = compose.wait(540s);
+  m.log = test::read_file(log);
+  if (std::ifstream f(run / "result.json"); f) m.result = nlohmann::json::parse(f);
+  return m;
+}
 
 TEST(Mission, ThreeJarsEndUprightOnTheTableWithoutTouchingAnything) {
-  const auto run = std::filesystem::temp_directory_path() / ("mission_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(run);
-  auto env = test::dds_env(test::test_domain(62), "info");
-  env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
-  const auto log = test::temp_log("mission");
-  test::ChildProcess compose({"/bin/bash", TIAGO_SOURCE_DIR "/deploy/compose.sh", "mission",
-                              TIAGO_SOURCE_DIR "/services/bt/trees/three_jars.xml", "--out", run.string(),
-                              "--timeout", "500"},
-                             env, log);
-  EXPECT_EQ(compose.wait(540s), std::optional<int>(0)) << test::read_file(log);
-  std::ifstream f(run / "result.json");
-  ASSERT_TRUE(f) << "no result.json\n" << test::read_file(log);
-  const auto result = nlohmann::json::parse(f);
+  const auto run = fs::temp_directory_path() / ("mission_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  const auto mission = run_mission(62, run, {});
+  EXPECT_EQ(mission.exit_code, std::optional<int>(0)) << mission.log;
+  ASSERT_FALSE(mission.result.is_null()) << "no result.json\n" << mission.log;
+  const auto& result = mission.result;
   std::cout << "FIGURE mission_sim_time_s " << result["sim_time_s"] << " s\nFIGURE mission_wall_time_s "
-            << result["wall_time_s"] << " s\nFIGURE mission_distance_m " << result["distance_driven_m"] << " m\n";
+            << result["wall_time_s"] << " s\nFIGURE mission_distance_m " << result["distance_driven_m"]
+            << " m\nFIGURE mission_lower_bound_s " << result["lower_bound_s"]["total"] << " s (drive "
+            << result["lower_bound_s"]["drive"] << ", joints " << result["lower_bound_s"]["joints"] << ")\n";
+  EXPECT_GT(result["lower_bound_s"]["joints"].get<double>(), 1.0) << "the arm moved";
+  EXPECT_LT(result["lower_bound_s"]["total"].get<double>(), result["sim_time_s"].get<double>());
   EXPECT_TRUE(result["success"].get<bool>()) << result.dump(2);
   EXPECT_EQ(result["jars_placed"].get<int>(), 3);
   EXPECT_EQ(result["collisions"].get<int>(), 0) << test::read_file((run / "sim.log").string());
   for (const auto& jar : result["jars"]) EXPECT_LT(jar["tilt_deg"].get<double>(), 10) << jar.dump();
   for (const char* picture : {"top_down_end.png", "head_camera_end.png", "map.yaml"})
-    EXPECT_TRUE(std::filesystem::exists(run / picture)) << picture;
-  if (!HasFailure()) std::filesystem::remove_all(run);
+    EXPECT_TRUE(fs::exists(run / picture)) << picture;
+  // A camera snapshot of each jar's first detection.
+  for (const std::string label : {"honey", "jam_red", "jam_purple"}) {
+    bool found = false;
+    for (const auto& e : fs::directory_iterator(run / "detections"))
+      found = found || e.path().filename().string().find(label) != std::string::npos;
+    EXPECT_TRUE(found) << "no snapshot of " << label << " in " << (run / "detections");
+  }
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+// The purple jar is not on the counter. On a saved map the tree skips
+// mapping, looks for the purple jar in vain, says it gives up on it, and
+// carries the red jar after it all the same.
+TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
+  const auto run = fs::temp_directory_path() / ("mission_give_up_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  fs::create_directories(run);
+  YAML::Node world = YAML::LoadFile(kKitchen);
+  YAML::Node jars;
+  for (const auto& jar : world["jars"])
+    if (jar["label"].as<std::string>() != "jam_purple") jars.push_back(jar);
+  ASSERT_EQ(jars.size(), 2u);
+  world["jars"] = jars;
+  const auto world_file = run / "world.yaml";
+  std::ofstream(world_file) << world;
+  // The saved map: a perfect one of the kitchen, as a good earlier run left.
+  const auto kitchen = sim::load_world(world_file.string());
+  const auto map_file = run / "saved_map.yaml";
+  mapping::save_map(eval::rasterise(kitchen, grid::covering(kitchen.min, kitchen.max, 0.025), eval::kLidarHeight),
+                    map_file);
+
+  const auto mission = run_mission(63, run / "out", {"--world", world_file.string(), "--map", map_file.string()});
+  const auto tree = test::read_file((run / "out" / "driver.log").string());
+  EXPECT_NE(tree.find("of the map is known"), std::string::npos) << tree;
+  EXPECT_EQ(tree.find("map made"), std::string::npos) << "the tree mapped the kitchen again:\n" << tree;
+  EXPECT_NE(tree.find("gave up on jam_purple"), std::string::npos) << tree;
+  const auto red = tree.find("released jam_red");
+  EXPECT_NE(red, std::string::npos) << tree;
+  EXPECT_GT(red, tree.find("gave up on jam_purple")) << "the red jar comes after the purple one";
+  EXPECT_NE(tree.find("released honey"), std::string::npos) << tree;
+  // Both jars that are there stand on the table.
+  EXPECT_EQ(mission.exit_code, std::optional<int>(0)) << mission.log;
+  ASSERT_FALSE(mission.result.is_null()) << "no result.json\n" << mission.log;
+  EXPECT_EQ(mission.result["jars_placed"].get<int>(), 2) << mission.result.dump(2);
+  EXPECT_EQ(mission.result["collisions"].get<int>(), 0) << mission.result.dump(2);
+  std::cout << "FIGURE mission_saved_map_two_jars_sim_time_s " << mission.result["sim_time_s"] << " s\n";
+  if (!HasFailure()) fs::remove_all(run);
 }
 
 }  // namespace

@@ -19,18 +19,27 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tiago_evaluate: judges a mission from rt/sim/ground_truth (never read by the robot): when stopped (SIGINT,\n"
       "SIGTERM) it writes a JSON file with each jar's place and whether it is on the table, upright (under 10\n"
-      "degrees) and apart from the others, the simulation and wall time, the path driven and the collisions.\n"
+      "degrees) and apart from the others, the simulation and wall time, the path driven and the collisions,\n"
+      "and a lower bound on the time: the path at the base's top speed plus the joint motions (rt/joint_states)\n"
+      "with the slowest joint at its speed limit.\n"
       "Exit code 0 if every jar is placed, 1 if not, 2 on bad arguments."};
   std::string out = "result.json", world_file;
   app.add_option("--out", out, "where to write the result")->capture_default_str();
   app.add_option("--world", world_file, "world file (default deploy/worlds/kitchen.yaml)")->check(CLI::ExistingFile);
+  std::string robot_file = tiago::robot::default_robot_file().string();
+  app.add_option("--robot", robot_file, "robot description (its speed limits)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_evaluate", [&] {
     const auto world = tiago::sim::load_world(world_file.empty() ? tiago::sim::default_world_file()
                                                                  : std::filesystem::path(world_file));
+    const auto robot = tiago::robot::load_robot(robot_file);
     std::mutex mutex;
     std::optional<tiago_msgs::msg::GroundTruth> first, last;
     double path = 0;
+    double joint_motion_s = 0;  // the least time for the joint motions seen
+    std::optional<sensor_msgs::msg::JointState> last_joints;
     std::optional<std::chrono::steady_clock::time_point> wall_first, wall_last;
     tiago::dds::Node node("tiago_evaluate");
     auto sub = node.subscribe<tiago_msgs::msg::GroundTruth>(
@@ -45,7 +54,17 @@ int main(int argc, char** argv) {
           last = m;
           wall_last = std::chrono::steady_clock::now();
         });
-    tiago::log::info("tiago_evaluate: listening to rt/sim/ground_truth; writes {} when stopped", out);
+    auto joints_sub = node.subscribe<sensor_msgs::msg::JointState>(
+        "joint_states", tiago::dds::Qos::sensor(), [&](const sensor_msgs::msg::JointState& m) {
+          std::lock_guard lock(mutex);
+          // A sample lost between two makes the straight difference: still a lower bound.
+          if (last_joints && last_joints->name() == m.name())
+            joint_motion_s +=
+                tiago::eval::least_joint_motion_time(robot, m.name(), last_joints->position(), m.position());
+          last_joints = m;
+        });
+    tiago::log::info("tiago_evaluate: listening to rt/sim/ground_truth and rt/joint_states; writes {} when stopped",
+                     out);
     while (!tiago::shutdown::wait_for(std::chrono::seconds(30))) {
     }
     std::lock_guard lock(mutex);
@@ -77,6 +96,10 @@ int main(int argc, char** argv) {
       j["sim_time_s"] = tiago::to_seconds(tiago::dds::from_msg(last->header().stamp()));
       j["wall_time_s"] = std::chrono::duration<double>(*wall_last - *wall_first).count();
       j["distance_driven_m"] = path;
+      const double top_speed = robot.base.max_wheel_speed * robot.base.wheel_radius;
+      j["lower_bound_s"] = {{"drive", path / top_speed},
+                            {"joints", joint_motion_s},
+                            {"total", path / top_speed + joint_motion_s}};
       j["collisions"] = last->collisions();
     }
     std::ofstream f(out);

@@ -38,4 +38,16 @@ MissionVerdict judge(const sim::World& world, const std::vector<ObjectPose>& obj
   return v;
 }
 
+double least_joint_motion_time(const robot::RobotDescription& robot, const std::vector<std::string>& names,
+                               const std::vector<double>& before, const std::vector<double>& after) {
+  double t = 0;
+  for (std::size_t i = 0; i < names.size() && i < before.size() && i < after.size(); ++i) {
+    const auto joint = std::find_if(robot.joints.begin(), robot.joints.end(),
+                                    [&](const robot::Joint& j) { return j.name == names[i]; });
+    if (joint == robot.joints.end() || joint->velocity <= 0) continue;
+    t = std::max(t, std::abs(after[i] - before[i]) / joint->velocity);
+  }
+  return t;
+}
+
 }  // namespace tiago::eval

@@ -4,6 +4,7 @@
 /// mission succeeded: each jar on the placement surface (the kitchen
 /// table's top), upright (tilt under 10 degrees), not touching another.
 
+#include "common/robot/robot_description.hpp"
 #include "simulator/world.hpp"
 
 #include <Eigen/Geometry>
@@ -36,5 +37,12 @@ struct MissionVerdict {
 
 /// @throws std::invalid_argument if a jar of the world has no pose.
 MissionVerdict judge(const sim::World& world, const std::vector<ObjectPose>& objects);
+
+/// The least time in which the joints could have gone from `before` to
+/// `after` (positions of the joints `names`, rad or m): the slowest joint at
+/// its speed limit. Joints the robot has no speed limit for are left out.
+/// Summed over a run's joint states, a lower bound for its arm motions.
+double least_joint_motion_time(const robot::RobotDescription& robot, const std::vector<std::string>& names,
+                               const std::vector<double>& before, const std::vector<double>& after);
 
 }  // namespace tiago::eval

@@ -40,3 +40,21 @@ TEST(MissionJudge, AJarOnTheCounterTippedOrTouchingAnotherIsNotPlaced) {
 
 }  // namespace
 }  // namespace tiago::eval
+
+namespace tiago::eval {
+namespace {
+
+TEST(LowerBound, TheSlowestJointAtItsSpeedLimitSetsTheLeastTime) {
+  const auto robot = robot::load_robot(robot::default_robot_file());
+  const auto& arm1 = robot.joint("arm_1_joint");
+  const auto& torso = robot.joint("torso_lift_joint");
+  const std::vector<std::string> names{"arm_1_joint", "torso_lift_joint", "no_such_joint"};
+  // The arm joint moves 0.5 rad, the torso 0.1 m, the unknown one is left out.
+  const double t = least_joint_motion_time(robot, names, {0.0, 0.1, 0.0}, {0.5, 0.2, 100.0});
+  EXPECT_DOUBLE_EQ(t, std::max(0.5 / arm1.velocity, 0.1 / torso.velocity));
+  EXPECT_DOUBLE_EQ(least_joint_motion_time(robot, names, {0.5, 0.2, 0}, {0.0, 0.1, 0}), t) << "either way";
+  EXPECT_DOUBLE_EQ(least_joint_motion_time(robot, names, {0.3, 0.2, 0}, {0.3, 0.2, 0}), 0.0) << "standing still";
+}
+
+}  // namespace
+}  // namespace tiago::eval
