@@ -221,13 +221,15 @@ class Wait final : public StatefulAction {
   double until_{0};
 };
 
-/// Waits for the first map (up to `wait` s), then succeeds if enough of it is known.
+/// After `wait` s of simulation time, succeeds if enough of the newest map is
+/// known. A fixed wait, not the first map's arrival: when that arrives is up
+/// to DDS, and the tree must take the same branch in every run.
 class MapKnown final : public StatefulAction {
  public:
   MapKnown(NodeConfig c, MissionContext& m) : StatefulAction(std::move(c)), context_(m) {}
   static PortList provided_ports() {
     return {input_port<double>("min_known", 0.5, "fraction of the map's cells that must be known (free or occupied)"),
-            input_port<double>("wait", 2.0, "s of simulation time to wait for the first map")};
+            input_port<double>("wait", 0.5, "s of simulation time before it looks at the map")};
   }
 
  private:
@@ -236,8 +238,8 @@ class MapKnown final : public StatefulAction {
     return on_running();
   }
   Status on_running() override {
+    if (now() - start_ < get_input<double>("wait")) return Status::kRunning;
     const auto map = context_.map->get();
-    if (!map && now() - start_ < get_input<double>("wait")) return Status::kRunning;
     const double known = map ? known_fraction(*map) : 0.0, needed = get_input<double>("min_known");
     log::info("bt: {}: {:.0f} % of the map is known, {:.0f} % needed{}", stamp(context_), 100 * known, 100 * needed,
               known >= needed ? "" : ": mapping first");

@@ -16,8 +16,8 @@
 /// - ApproachPose [jar, distance, from; out pose: x;y;yaw]: `distance` short
 ///   of the jar on the line from `from` (default: the robot), facing it.
 /// - Wait [seconds] (simulation time), Say [message]: a progress line.
-/// - MapKnown [min_known=0.5, wait=2 s]: waits for the first map, then succeeds
-///   if that fraction of its cells is known, as when the mapping service
+/// - MapKnown [min_known=0.5, wait=0.5 s]: after `wait`, succeeds if that
+///   fraction of the newest map's cells is known, as when the mapping service
 ///   loaded a saved map; the trees map the room if not. A map saved after
 ///   mapping the kitchen is 65 % known (its rectangle holds space behind
 ///   the walls), the first map of a fresh start 0 %.

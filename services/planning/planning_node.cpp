@@ -67,7 +67,8 @@ PlanningNode::PlanningNode(dds::Node& node, const PlanningConfig& config)
         try {
           auto g = dds::from_msg(m);
           std::lock_guard lock(mutex_);
-          cspace_ = std::move(g);
+          cspaces_.emplace_back(dds::from_msg(m.header().stamp()), std::move(g));
+          if (cspaces_.size() > 2) cspaces_.pop_front();
         } catch (const std::invalid_argument& e) {
           log::warn("planning: ignored a configuration space: {}", e.what());
         }
@@ -147,7 +148,12 @@ tiago_msgs::msg::PlanResult PlanningNode::answer(const tiago_msgs::msg::PlanGoal
       r.message("cancelled before planning");
       return r;
     }
-    cspace = cspace_;
+    // Each cspace is stamped with the tick that made it.
+    const Nanos sent = dds::from_msg(g.goal_id().stamp());
+    for (auto it = cspaces_.rbegin(); it != cspaces_.rend(); ++it) {
+      cspace = it->second;
+      if (it->first < sent) break;
+    }
   }
   PlanRequest req;
   req.start = {g.start().x(), g.start().y()};

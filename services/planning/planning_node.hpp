@@ -53,7 +53,10 @@ class PlanningNode {
   std::condition_variable cv_;
   std::deque<tiago_msgs::msg::PlanGoal> queue_;
   std::set<std::string> cancelled_;
-  grid::OccupancyGrid cspace_;
+  /// The two newest configuration spaces and their stamps (newest last): a
+  /// request is planned on the newest one made before the request's tick,
+  /// since the one of its own tick may or may not be here yet.
+  std::deque<std::pair<Nanos, grid::OccupancyGrid>> cspaces_;
   std::uint64_t served_{0};
   bool stopping_{false};
   std::unique_ptr<dds::Publisher<nav_msgs::msg::Path>> path_pub_;

@@ -12,8 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <signal.h>
+
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #ifndef TIAGO_SOURCE_DIR
 #error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
@@ -36,11 +39,12 @@ struct Mission {
   std::string log;
 };
 
-Mission run_mission(int domain, const fs::path& run, std::vector<std::string> options) {
+Mission run_mission(int domain, const fs::path& run, std::vector<std::string> options,
+                    const std::string& tree = kThreeJars) {
   auto env = test::dds_env(test::test_domain(domain), "info");
   env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
   const auto log = test::temp_log("mission_" + run.filename().string());
-  std::vector<std::string> argv{"/bin/bash",     TIAGO_SOURCE_DIR "/deploy/compose.sh", "mission", kThreeJars,
+  std::vector<std::string> argv{"/bin/bash",     TIAGO_SOURCE_DIR "/deploy/compose.sh", "mission", tree,
                                 "--out",         run.string(),
                                 "--timeout",     "500"};
   argv.insert(argv.end(), options.begin(), options.end());
@@ -50,6 +54,13 @@ Mission run_mission(int domain, const fs::path& run, std::vector<std::string> op
   m.log = test::read_file(log);
   if (std::ifstream f(run / "result.json"); f) m.result = nlohmann::json::parse(f);
   return m;
+}
+
+/// A perfect saved map of the world file `world`, written to `file`.
+void save_perfect_map(const fs::path& world, const fs::path& file) {
+  const auto kitchen = sim::load_world(world.string());
+  mapping::save_map(eval::rasterise(kitchen, grid::covering(kitchen.min, kitchen.max, 0.025), eval::kLidarHeight),
+                    file);
 }
 
 TEST(Mission, ThreeJarsEndUprightOnTheTableWithoutTouchingAnything) {
@@ -97,10 +108,8 @@ TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   const auto world_file = run / "world.yaml";
   std::ofstream(world_file) << world;
   // The saved map: a perfect one of the kitchen, as a good earlier run left.
-  const auto kitchen = sim::load_world(world_file.string());
   const auto map_file = run / "saved_map.yaml";
-  mapping::save_map(eval::rasterise(kitchen, grid::covering(kitchen.min, kitchen.max, 0.025), eval::kLidarHeight),
-                    map_file);
+  save_perfect_map(world_file, map_file);
 
   const auto mission = run_mission(63, run / "out", {"--world", world_file.string(), "--map", map_file.string()});
   const auto tree = test::read_file((run / "out" / "driver.log").string());
@@ -117,6 +126,56 @@ TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   EXPECT_EQ(mission.result["jars_placed"].get<int>(), 2) << mission.result.dump(2);
   EXPECT_EQ(mission.result["collisions"].get<int>(), 0) << mission.result.dump(2);
   std::cout << "FIGURE mission_saved_map_two_jars_sim_time_s " << mission.result["sim_time_s"] << " s\n";
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+// The services started one by one by hand, the tree first and the simulator
+// last, give the very run that compose.sh gives: lockstep time starts once
+// every participant is there, and from then on the run repeats bit for bit.
+TEST(Mission, ServicesStartedByHandInAnyOrderGiveTheSameRunAsCompose) {
+  const auto run = fs::temp_directory_path() / ("mission_by_hand_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  fs::create_directories(run / "hand");
+  const auto map = run / "saved_map.yaml";
+  save_perfect_map(kKitchen, map);
+  const std::string tree = TIAGO_SOURCE_DIR "/services/bt/trees/one_jar.xml";
+  auto env = test::dds_env(test::test_domain(65), "info");
+  const std::string bin = TIAGO_BUILD_DIR;
+  const auto hand = run / "hand";
+  auto log = [&](const std::string& name) { return (hand / (name + ".log")).string(); };
+  std::vector<std::unique_ptr<test::ChildProcess>> services;
+  test::ChildProcess judge({bin + "/tests/eval/tiago_evaluate", "--out", (hand / "result.json").string()}, env,
+                           log("evaluate"));
+  test::ChildProcess bt({bin + "/services/bt/tiago_bt", tree}, env, log("driver"));
+  for (const auto& argv : std::vector<std::vector<std::string>>{
+           {bin + "/services/manipulation/tiago_manipulation"},
+           {bin + "/services/perception/tiago_perception"},
+           {bin + "/services/navigation/tiago_navigation"},
+           {bin + "/services/planning/tiago_planning"},
+           {bin + "/services/mapping/tiago_mapping", "--load", map.string()},
+           {bin + "/simulator/tiago_sim", "--wait-for", "6", "--stop-on-leave"}}) {
+    const auto name = fs::path(argv[0]).filename().string();
+    services.push_back(std::make_unique<test::ChildProcess>(argv, env, log(name)));
+  }
+  EXPECT_EQ(bt.wait(300s), std::optional<int>(0)) << test::read_file(log("driver"));
+  // The simulator stops when the tree leaves; then the rest, and the judge.
+  EXPECT_EQ(services.back()->wait(30s), std::optional<int>(0)) << test::read_file(log("tiago_sim"));
+  for (auto& s : services) s->signal(SIGINT);
+  for (auto& s : services) EXPECT_EQ(s->wait(10s), std::optional<int>(0));
+  judge.signal(SIGINT);
+  judge.wait(10s);
+  std::ifstream f(hand / "result.json");
+  ASSERT_TRUE(f) << "no result.json\n" << test::read_file(log("evaluate"));
+  const auto by_hand = nlohmann::json::parse(f);
+
+  const auto composed = run_mission(66, run / "compose", {"--map", map.string()}, tree);
+  // (compose.sh exits 1: one_jar.xml leaves two jars on the counter.)
+  ASSERT_FALSE(composed.result.is_null()) << composed.log;
+  std::cout << "FIGURE one_jar_saved_map_sim_time_s " << by_hand["sim_time_s"] << " s\n";
+  EXPECT_EQ(by_hand["sim_time_s"], composed.result["sim_time_s"]);
+  EXPECT_EQ(by_hand["distance_driven_m"], composed.result["distance_driven_m"]) << "bit for bit";
+  EXPECT_EQ(by_hand["jars"], composed.result["jars"]) << by_hand.dump(2) << composed.result.dump(2);
+  EXPECT_EQ(by_hand["jars_placed"].get<int>(), 1) << by_hand.dump(2);
   if (!HasFailure()) fs::remove_all(run);
 }
 
