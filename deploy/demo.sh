@@ -32,7 +32,7 @@ set +e
 mission_rc=$?
 set -e
 # The tree's progress and the collision count, without the log prefixes.
-grep -h "bt: t = .*: \(map made\|found\|pick up\|gripped\|released\|finished\)\|collision\|touches" \
+grep -h "bt: t = .*: \(.* of the map is known\|map made\|found\|pick up\|gripped\|released\|gave up\|finished\)\|collision\|touches" \
   "$run/driver.log" "$run/sim.log" | sed -E 's/^(\[[^]]*\] ){3}//'
 echo "== the map against the world file (green found, blue missed, red wrong: $run/map_vs_world.png)"
 "$iou" --map "$run/map.yaml" --picture "$run/map_vs_world.png" --min-iou 0.9 | tee "$run/map_iou.txt" || echo "demo: the map is below the IoU target of 0.9"
@@ -56,8 +56,11 @@ echo "== demo finished. In $run:"
 echo "   result.json: the mission judged from ground truth (success, jars_placed, times, distance, collisions)"
 echo "   map.yaml/.pgm (map_server format) and map_cspace.*: the map the lidar built and its configuration space"
 echo "   map_vs_world.png, map_iou.txt: the map scored against the world file"
-echo "   top_down_{start,end}.png, head_camera_{start,end}.png: the room from above and the robot's camera"
+echo "   top_down_{start,end}.png, head_camera_{start,end}.png: the room from above (path driven green, paths"
+echo "   planned blue, where the jars stood orange) and the robot's camera; detections/: the camera at each new track"
 echo "   sim.log, mapping.log, planning.log, navigation.log, perception.log, manipulation.log, driver.log"
 echo "   (tiago_bt), evaluate.log: one log per process"
 echo "   Fast DDS files in /dev/shm before the demo: $shm_before, after: $shm_after"
+echo "   Again on the map this run saved (no mapping phase):"
+echo "   deploy/compose.sh mission services/bt/trees/three_jars.xml --map $run/map.yaml"
 exit "$mission_rc"
