@@ -10,19 +10,6 @@ constexpr double kEps = 1e-9;
 
 }  // namespace
 
-bool Aabb::hit(const Eigen::Vector3d& o, const Eigen::Vector3d& inv, double t_max) const {
-  double t0 = 0, t1 = t_max;
-  for (int a = 0; a < 3; ++a) {
-    double n = (lo[a] - o[a]) * inv[a];
-    double f = (hi[a] - o[a]) * inv[a];
-    if (n > f) std::swap(n, f);
-    t0 = std::max(t0, n);
-    t1 = std::min(t1, f);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
 Aabb Primitive::bounds() const {
   // Corners of the local bounding box, moved to the world. Spheres and
   // cylinders use half.x() as their radius whatever the other entries say.
@@ -43,8 +30,14 @@ std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect(const Eig
                                                                        const Eigen::Vector3d& origin,
                                                                        const Eigen::Vector3d& dir,
                                                                        double t_max) const {
-  const Eigen::Vector3d o = inv * origin;
-  const Eigen::Vector3d d = inv.linear() * dir;
+  auto h = intersect_local(inv * origin, inv.linear() * dir, t_max);
+  if (h) h->second = (pose.linear() * h->second).normalized();
+  return h;
+}
+
+std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect_local(const Eigen::Vector3d& o,
+                                                                             const Eigen::Vector3d& d,
+                                                                             double t_max) const {
   double best = t_max;
   Eigen::Vector3d n_local;
   bool found = false;
@@ -122,7 +115,7 @@ std::optional<std::pair<double, Eigen::Vector3d>> Primitive::intersect(const Eig
     }
   }
   if (!found) return std::nullopt;
-  return std::make_pair(best, (pose.linear() * n_local).normalized());
+  return std::make_pair(best, n_local);
 }
 
 int Scene::add(const Primitive& p) {
@@ -135,10 +128,12 @@ void Scene::set_pose(int index, const Eigen::Isometry3d& pose) { prims_.at(index
 void Scene::build() {
   bounds_.resize(prims_.size());
   inverses_.resize(prims_.size());
+  inverse_rotations_.resize(prims_.size());
   order_.resize(prims_.size());
   for (std::size_t i = 0; i < prims_.size(); ++i) {
     bounds_[i] = prims_[i].bounds();
     inverses_[i] = prims_[i].pose.inverse();
+    inverse_rotations_[i] = inverses_[i].linear();
     order_[i] = static_cast<int>(i);
   }
   nodes_.clear();
@@ -172,8 +167,9 @@ int Scene::build_node(int first, int count) {
   return index;
 }
 
-std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
-                               int skip) const {
+template <class LocalOrigin>
+std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
+                                    int skip, LocalOrigin local_origin) const {
   if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
   std::optional<Hit> best;
@@ -187,10 +183,11 @@ std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vecto
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const int p = order_[i];
-        if (p == skip) continue;
-        if (auto h = prims_[p].intersect(inverses_[p], origin, dir, limit)) {
+        // The primitive's own box first: cheap, and it spares most exact tests.
+        if (p == skip || !bounds_[p].hit(origin, inv, limit)) continue;
+        if (auto h = prims_[p].intersect_local(local_origin(p), inverse_rotations_[p] * dir, limit)) {
           limit = h->first;
-          best = Hit{h->first, h->second, p};
+          best = Hit{h->first, h->second, p};  // the normal is local until the end
         }
       }
     } else {
@@ -198,7 +195,24 @@ std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vecto
       stack[top++] = n.right;
     }
   }
+  if (best) best->normal = (prims_[best->primitive].pose.linear() * best->normal).normalized();
   return best;
+}
+
+std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
+                               int skip) const {
+  return cast_with(origin, dir, t_max, skip, [&](int p) -> Eigen::Vector3d { return inverses_[p] * origin; });
+}
+
+Scene::Eye Scene::eye(const Eigen::Vector3d& origin) const {
+  Eye e{origin, {}};
+  e.local.reserve(prims_.size());
+  for (const auto& inv : inverses_) e.local.push_back(inv * origin);
+  return e;
+}
+
+std::optional<Hit> Scene::cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip) const {
+  return cast_with(eye.origin, dir, t_max, skip, [&](int p) -> const Eigen::Vector3d& { return eye.local[p]; });
 }
 
 }  // namespace tiago::sim

@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -18,8 +20,17 @@ struct Aabb {
     lo = lo.cwiseMin(o.lo);
     hi = hi.cwiseMax(o.hi);
   }
-  /// Entry distance of the ray into the box within [0, t_max], if it enters.
-  bool hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir, double t_max) const;
+  /// Whether the ray enters the box within [0, t_max] (inline: it is the
+  /// innermost test of every cast).
+  bool hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir, double t_max) const {
+    double t0 = 0, t1 = t_max;
+    for (int a = 0; a < 3; ++a) {
+      const double n = (lo[a] - origin[a]) * inv_dir[a], f = (hi[a] - origin[a]) * inv_dir[a];
+      t0 = std::max(t0, std::min(n, f));
+      t1 = std::min(t1, std::max(n, f));
+    }
+    return t0 <= t1;
+  }
 };
 
 struct Primitive {
@@ -42,6 +53,10 @@ struct Primitive {
   std::optional<std::pair<double, Eigen::Vector3d>> intersect(const Eigen::Isometry3d& inverse,
                                                               const Eigen::Vector3d& origin,
                                                               const Eigen::Vector3d& dir, double t_max) const;
+  /// The same in the shape's own coordinates: origin `o` and direction `d`
+  /// (unit length) already moved into them; the normal is local too.
+  std::optional<std::pair<double, Eigen::Vector3d>> intersect_local(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                                                    double t_max) const;
 };
 
 struct Hit {
@@ -63,6 +78,16 @@ class Scene {
   std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
                           int skip = -1) const;
 
+  /// Many rays from one origin (a camera frame, a lidar sweep): the origin
+  /// moved into every primitive's coordinates once, not once a ray.
+  struct Eye {
+    Eigen::Vector3d origin;
+    std::vector<Eigen::Vector3d> local;  ///< per primitive
+  };
+  Eye eye(const Eigen::Vector3d& origin) const;
+  /// cast() from the eye's origin: the same hits.
+  std::optional<Hit> cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip = -1) const;
+
   const std::vector<Primitive>& primitives() const { return prims_; }
   std::size_t size() const { return prims_.size(); }
 
@@ -73,9 +98,13 @@ class Scene {
     int first{0}, count{0};   ///< leaf: range in order_
   };
   int build_node(int first, int count);
+  template <class LocalOrigin>
+  std::optional<Hit> cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max, int skip,
+                               LocalOrigin local_origin) const;
 
   std::vector<Primitive> prims_;
   std::vector<Eigen::Isometry3d> inverses_;  ///< of each primitive's pose, from build()
+  std::vector<Eigen::Matrix3d> inverse_rotations_;  ///< their rotations, for directions
   std::vector<Aabb> bounds_;
   std::vector<int> order_;
   std::vector<Node> nodes_;

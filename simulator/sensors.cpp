@@ -50,11 +50,11 @@ std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, cons
   std::vector<float> ranges(static_cast<std::size_t>(spec.beams));
   std::normal_distribution<double> noise(0.0, spec.noise_sigma > 0 ? spec.noise_sigma : 1.0);
   const double step = spec.beams > 1 ? spec.field_of_view / (spec.beams - 1) : 0.0;
-  const Eigen::Vector3d origin = pose.translation();
+  const auto eye = scene.eye(pose.translation());
   for (int i = 0; i < spec.beams; ++i) {
     const double a = -spec.field_of_view / 2 + i * step;
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    auto hit = scene.cast(origin, dir, spec.range_max, skip);
+    auto hit = scene.cast(eye, dir, spec.range_max, skip);
     double r = hit ? hit->distance : std::numeric_limits<double>::infinity();
     if (hit && spec.noise_sigma > 0) r = std::max(0.0, r + noise(rng));
     ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
@@ -75,6 +75,7 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
   img.rgb.assign(static_cast<std::size_t>(p.width * p.height * 3), 0);
   img.depth.assign(static_cast<std::size_t>(p.width * p.height), std::numeric_limits<float>::quiet_NaN());
   const Eigen::Vector3d origin = cam.translation();
+  const auto eye = ws.scene.eye(origin);
   const Eigen::Matrix3d R = cam.linear();
   const Eigen::Vector3d light = (R * Eigen::Vector3d(-0.3, 0.2, 1.0)).normalized();
   const Rgb sky{0.62, 0.66, 0.70};
@@ -84,7 +85,7 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
         // Optical ray through pixel (u, v): right is -y, down is -z.
         const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
         const Eigen::Vector3d dir = (R * ray_cam).normalized();
-        const auto hit = ws.scene.cast(origin, dir, spec.depth_max / dir.dot(R.col(0)), skip);
+        const auto hit = ws.scene.cast(eye, dir, spec.depth_max / dir.dot(R.col(0)), skip);
         const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
         Rgb c = sky;
         double shade = 1.0;
