@@ -169,11 +169,18 @@ int Scene::build_node(int first, int count) {
 
 template <class LocalOrigin>
 std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
-                                    int skip, LocalOrigin local_origin) const {
+                                    int skip, int hint, LocalOrigin local_origin) const {
   if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
   std::optional<Hit> best;
   double limit = t_max;
+  if (hint == skip || hint < 0 || hint >= static_cast<int>(prims_.size())) hint = -1;
+  if (hint >= 0) {
+    if (auto h = prims_[hint].intersect_local(local_origin(hint), inverse_rotations_[hint] * dir, limit)) {
+      limit = h->first;
+      best = Hit{h->first, h->second, hint};
+    }
+  }
   int stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -184,7 +191,7 @@ std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::
       for (int i = n.first; i < n.first + n.count; ++i) {
         const int p = order_[i];
         // The primitive's own box first: cheap, and it spares most exact tests.
-        if (p == skip || !bounds_[p].hit(origin, inv, limit)) continue;
+        if (p == skip || p == hint || !bounds_[p].hit(origin, inv, limit)) continue;
         if (auto h = prims_[p].intersect_local(local_origin(p), inverse_rotations_[p] * dir, limit)) {
           limit = h->first;
           best = Hit{h->first, h->second, p};  // the normal is local until the end
@@ -201,7 +208,7 @@ std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::
 
 std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
                                int skip) const {
-  return cast_with(origin, dir, t_max, skip, [&](int p) -> Eigen::Vector3d { return inverses_[p] * origin; });
+  return cast_with(origin, dir, t_max, skip, -1, [&](int p) -> Eigen::Vector3d { return inverses_[p] * origin; });
 }
 
 Scene::Eye Scene::eye(const Eigen::Vector3d& origin) const {
@@ -211,8 +218,9 @@ Scene::Eye Scene::eye(const Eigen::Vector3d& origin) const {
   return e;
 }
 
-std::optional<Hit> Scene::cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip) const {
-  return cast_with(eye.origin, dir, t_max, skip, [&](int p) -> const Eigen::Vector3d& { return eye.local[p]; });
+std::optional<Hit> Scene::cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip, int hint) const {
+  return cast_with(eye.origin, dir, t_max, skip, hint,
+                   [&](int p) -> const Eigen::Vector3d& { return eye.local[p]; });
 }
 
 }  // namespace tiago::sim

@@ -85,8 +85,11 @@ class Scene {
     std::vector<Eigen::Vector3d> local;  ///< per primitive
   };
   Eye eye(const Eigen::Vector3d& origin) const;
-  /// cast() from the eye's origin: the same hits.
-  std::optional<Hit> cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip = -1) const;
+  /// cast() from the eye's origin: the same hits. `hint` is a primitive the
+  /// ray probably hits (the one its neighbour hit): tried first, its hit
+  /// bounds the search, so the hierarchy is walked only nearer than that.
+  std::optional<Hit> cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip = -1,
+                          int hint = -1) const;
 
   const std::vector<Primitive>& primitives() const { return prims_; }
   std::size_t size() const { return prims_.size(); }
@@ -100,7 +103,7 @@ class Scene {
   int build_node(int first, int count);
   template <class LocalOrigin>
   std::optional<Hit> cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max, int skip,
-                               LocalOrigin local_origin) const;
+                               int hint, LocalOrigin local_origin) const;
 
   std::vector<Primitive> prims_;
   std::vector<Eigen::Isometry3d> inverses_;  ///< of each primitive's pose, from build()

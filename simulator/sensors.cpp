@@ -51,10 +51,12 @@ std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, cons
   std::normal_distribution<double> noise(0.0, spec.noise_sigma > 0 ? spec.noise_sigma : 1.0);
   const double step = spec.beams > 1 ? spec.field_of_view / (spec.beams - 1) : 0.0;
   const auto eye = scene.eye(pose.translation());
+  int last = -1;  // what the beam before hit
   for (int i = 0; i < spec.beams; ++i) {
     const double a = -spec.field_of_view / 2 + i * step;
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    auto hit = scene.cast(eye, dir, spec.range_max, skip);
+    auto hit = scene.cast(eye, dir, spec.range_max, skip, last);
+    last = hit ? hit->primitive : -1;
     double r = hit ? hit->distance : std::numeric_limits<double>::infinity();
     if (hit && spec.noise_sigma > 0) r = std::max(0.0, r + noise(rng));
     ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
@@ -81,11 +83,13 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
   const Rgb sky{0.62, 0.66, 0.70};
   auto rows = [&](int v0, int v1) {
     for (int v = v0; v < v1; ++v) {
+      int last = -1;  // what the pixel to the left hit
       for (int u = 0; u < p.width; ++u) {
         // Optical ray through pixel (u, v): right is -y, down is -z.
         const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
         const Eigen::Vector3d dir = (R * ray_cam).normalized();
-        const auto hit = ws.scene.cast(eye, dir, spec.depth_max / dir.dot(R.col(0)), skip);
+        const auto hit = ws.scene.cast(eye, dir, spec.depth_max / dir.dot(R.col(0)), skip, last);
+        last = hit ? hit->primitive : -1;
         const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
         Rgb c = sky;
         double shade = 1.0;
