@@ -6,7 +6,7 @@
 #                          [--timeout S] [--sim-args "ARGS"] -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
 #        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--map MAP.yaml] [--timeout S]
-#        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"]
+#        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"] [--map MAP.yaml]
 #        deploy/compose.sh down [--run DIR]
 # `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
 # DIR/result.json says how it went; exit 0 only if every jar was placed.
@@ -114,6 +114,12 @@ fi
 
 declare -A pid=()
 order=()
+# A service that has ended and been waited for: nothing left to stop.
+forget() {
+  local rest=() o
+  for o in "${order[@]}"; do [[ "$o" == "$1" ]] || rest+=("$o"); done
+  order=("${rest[@]}")
+}
 # One SIGINT, 5 s to stop, then SIGKILL; says so unless it stopped cleanly.
 stop_one() {
   local name=$1 p=$2 code=0
@@ -198,15 +204,13 @@ while true; do
         # may take a moment more to exit.
         for _ in $(seq 100); do kill -0 "$driver_pid" 2>/dev/null || break; sleep 0.1; done
         if ! kill -0 "$driver_pid" 2>/dev/null; then
-          rest=(); for o in "${order[@]}"; do [[ "$o" == sim ]] || rest+=("$o"); done
-          order=("${rest[@]}")
+          forget sim
           continue 2
         fi
       fi
       echo "compose: $s exited early with code $src; the end of its log:" >&2
       tail -n 15 "$run/$s.log" >&2
-      rest=(); for o in "${order[@]}"; do [[ "$o" == "$s" ]] || rest+=("$o"); done
-      order=("${rest[@]}")
+      forget "$s"
       stop_all
       exit 1
     fi
