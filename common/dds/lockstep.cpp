@@ -29,6 +29,12 @@ LockstepParticipant::~LockstepParticipant() {
   }
   cv_.notify_all();
   if (keep_alive_.joinable()) keep_alive_.join();
+  // The leave must reach the simulator before the writer goes with this
+  // object: a writer deleted at once may drop it, and the simulator then
+  // drops the participant 2 s later instead, its time going on meanwhile
+  // (a run's end tick, with --stop-on-leave, would depend on the machine).
+  if (enabled_ && !ack_pub_->wait_for_acknowledgments(std::chrono::seconds(1)))
+    log::warn("{}: the simulator did not confirm that it left", name_);
 }
 
 void LockstepParticipant::stop() { clock_sub_.reset(); }

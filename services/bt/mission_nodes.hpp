@@ -20,7 +20,7 @@
 ///   fraction of the newest map's cells is known, as when the mapping service
 ///   loaded a saved map; the trees map the room if not. A map saved after
 ///   mapping the kitchen is 65 % known (its rectangle holds space behind
-///   the walls), the first map of a fresh start 0 %.
+///   the walls), a fresh start's map after 0.5 s 29 %.
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
