@@ -223,4 +223,75 @@ std::optional<Hit> Scene::cast(const Eye& eye, const Eigen::Vector3d& dir, doubl
                    [&](int p) -> const Eigen::Vector3d& { return eye.local[p]; });
 }
 
+Scene::Bundle Scene::bundle(const Eye& eye, const std::array<Eigen::Vector3d, 4>& corners, double t_max) const {
+  // The cone's side planes through the eye, normals pointing in.
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  for (const auto& c : corners) axis += c.normalized();
+  std::array<Eigen::Vector3d, 4> normals;
+  for (int i = 0; i < 4; ++i) {
+    normals[i] = corners[i].cross(corners[(i + 1) % 4]);
+    if (normals[i].dot(axis) < 0) normals[i] = -normals[i];
+  }
+  // A box is out if it lies wholly outside one side, or farther than t_max.
+  auto near = [&](const Aabb& b) {
+    return (b.lo - eye.origin).cwiseMax(eye.origin - b.hi).cwiseMax(0.0).norm();
+  };
+  auto inside = [&](const Aabb& b) {
+    const Eigen::Vector3d centre = (b.lo + b.hi) / 2 - eye.origin, half = (b.hi - b.lo) / 2;
+    for (const auto& n : normals)
+      if (n.dot(centre) + n.cwiseAbs().dot(half) < 0) return false;
+    return near(b) <= t_max;
+  };
+  std::vector<std::pair<double, int>> found;
+  if (!nodes_.empty()) {
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!inside(n.box)) continue;
+      if (n.left >= 0) {
+        stack[top++] = n.left;
+        stack[top++] = n.right;
+        continue;
+      }
+      for (int i = n.first; i < n.first + n.count; ++i)
+        if (inside(bounds_[order_[i]])) found.emplace_back(near(bounds_[order_[i]]), order_[i]);
+    }
+  }
+  std::sort(found.begin(), found.end());
+  Bundle b;
+  b.primitives.reserve(found.size());
+  b.near.reserve(found.size());
+  for (const auto& [d, p] : found) {
+    b.near.push_back(d);
+    b.primitives.push_back(p);
+  }
+  return b;
+}
+
+std::optional<Hit> Scene::cast(const Eye& eye, const Bundle& bundle, const Eigen::Vector3d& dir, double t_max,
+                               int skip, int hint) const {
+  const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+  std::optional<Hit> best;
+  double limit = t_max;
+  if (hint == skip || hint < 0 || hint >= static_cast<int>(prims_.size())) hint = -1;
+  if (hint >= 0) {
+    if (auto h = prims_[hint].intersect_local(eye.local[hint], inverse_rotations_[hint] * dir, limit)) {
+      limit = h->first;
+      best = Hit{h->first, h->second, hint};
+    }
+  }
+  for (std::size_t k = 0; k < bundle.primitives.size() && bundle.near[k] <= limit; ++k) {
+    const int p = bundle.primitives[k];
+    if (p == skip || p == hint || !bounds_[p].hit(eye.origin, inv, limit)) continue;
+    if (auto h = prims_[p].intersect_local(eye.local[p], inverse_rotations_[p] * dir, limit)) {
+      limit = h->first;
+      best = Hit{h->first, h->second, p};
+    }
+  }
+  if (best) best->normal = (prims_[best->primitive].pose.linear() * best->normal).normalized();
+  return best;
+}
+
 }  // namespace tiago::sim

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -90,6 +91,20 @@ class Scene {
   /// bounds the search, so the hierarchy is walked only nearer than that.
   std::optional<Hit> cast(const Eye& eye, const Eigen::Vector3d& dir, double t_max, int skip = -1,
                           int hint = -1) const;
+
+  /// The primitives that rays from the eye inside a convex cone may hit
+  /// within t_max, nearest box first: a camera tile's share of the scene.
+  struct Bundle {
+    std::vector<int> primitives;
+    std::vector<double> near;  ///< distance from the eye to each one's box, ascending
+  };
+  /// `corners`: four directions round the cone, in order (either way round).
+  Bundle bundle(const Eye& eye, const std::array<Eigen::Vector3d, 4>& corners, double t_max) const;
+  /// cast() of a ray inside the bundle's cone: the same hit, with no walk of
+  /// the hierarchy, testing the bundle's primitives only as far as the
+  /// nearest hit so far.
+  std::optional<Hit> cast(const Eye& eye, const Bundle& bundle, const Eigen::Vector3d& dir, double t_max,
+                          int skip = -1, int hint = -1) const;
 
   const std::vector<Primitive>& primitives() const { return prims_; }
   std::size_t size() const { return prims_.size(); }

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -69,6 +70,74 @@ Pinhole pinhole(const robot::Camera& spec) {
   return {spec.width, spec.height, fx, fx, (spec.width - 1) / 2.0, (spec.height - 1) / 2.0};
 }
 
+namespace {
+
+/// One camera frame's constants and where its pixels go. Each rendering
+/// thread works on its own copy: reading constants that share a cache line
+/// with another thread's stack made two threads slower than one.
+struct CameraFrame {
+  const WorldScene* ws;
+  const Scene::Eye* eye;
+  Pinhole p;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d light;
+  double depth_min, depth_max;
+  int skip;
+  std::uint8_t* rgb;
+  float* depth;
+
+  /// Optical ray through image point (u, v): right is -y, down is -z.
+  Eigen::Vector3d ray(double u, double v) const {
+    return R * Eigen::Vector3d(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
+  }
+
+  void pixel(int u, int v, const Scene::Bundle& bundle, int& last) const {
+    const Eigen::Vector3d dir = ray(u, v).normalized();
+    const double cos_axis = dir.dot(R.col(0));
+    const auto hit = ws->scene.cast(*eye, bundle, dir, depth_max / cos_axis, skip, last);
+    last = hit ? hit->primitive : -1;
+    const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
+    Rgb c{0.62, 0.66, 0.70};  // the sky
+    double shade = 1.0;
+    if (hit) {
+      const double z = hit->distance * cos_axis;
+      if (z >= depth_min) depth[idx] = static_cast<float>(z);
+      c = ws->colours[static_cast<std::size_t>(hit->primitive)];
+      // Ambient plus Lambertian light: faces turned away are darker.
+      shade = 0.45 + 0.55 * std::max(0.0, hit->normal.dot(light));
+    }
+    rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
+    rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
+    rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
+  }
+
+  /// Rows of tiles first_row, first_row + row_step, ... Each tile of kTile
+  /// x kTile pixels casts against the few primitives its cone of rays can
+  /// meet, so that a ray walks no hierarchy.
+  void tiles(int first_row, int row_step) const {
+    constexpr int kTile = 16;
+    for (int v0 = first_row * kTile; v0 < p.height; v0 += row_step * kTile) {
+      const int v1 = std::min(p.height, v0 + kTile);
+      for (int u0 = 0; u0 < p.width; u0 += kTile) {
+        const int u1 = std::min(p.width, u0 + kTile);
+        // Half a pixel beyond the outer pixel centres, the cone holds every
+        // ray of the tile; the farthest reach is along its most oblique corner.
+        const std::array<Eigen::Vector3d, 4> corners{ray(u0 - 0.5, v0 - 0.5), ray(u1 - 0.5, v0 - 0.5),
+                                                     ray(u1 - 0.5, v1 - 0.5), ray(u0 - 0.5, v1 - 0.5)};
+        double reach = 0;
+        for (const auto& c : corners) reach = std::max(reach, depth_max * c.norm());
+        const auto bundle = ws->scene.bundle(*eye, corners, reach);
+        for (int v = v0; v < v1; ++v) {
+          int last = -1;  // what the pixel to the left hit
+          for (int u = u0; u < u1; ++u) pixel(u, v, bundle, last);
+        }
+      }
+    }
+  }
+};
+
+}  // namespace
+
 RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eigen::Isometry3d& cam, int skip) {
   const Pinhole p = pinhole(spec);
   RgbdImage img;
@@ -76,41 +145,16 @@ RgbdImage render_rgbd(const WorldScene& ws, const robot::Camera& spec, const Eig
   img.height = p.height;
   img.rgb.assign(static_cast<std::size_t>(p.width * p.height * 3), 0);
   img.depth.assign(static_cast<std::size_t>(p.width * p.height), std::numeric_limits<float>::quiet_NaN());
-  const Eigen::Vector3d origin = cam.translation();
-  const auto eye = ws.scene.eye(origin);
+  const auto eye = ws.scene.eye(cam.translation());
   const Eigen::Matrix3d R = cam.linear();
-  const Eigen::Vector3d light = (R * Eigen::Vector3d(-0.3, 0.2, 1.0)).normalized();
-  const Rgb sky{0.62, 0.66, 0.70};
-  auto rows = [&](int v0, int v1) {
-    for (int v = v0; v < v1; ++v) {
-      int last = -1;  // what the pixel to the left hit
-      for (int u = 0; u < p.width; ++u) {
-        // Optical ray through pixel (u, v): right is -y, down is -z.
-        const Eigen::Vector3d ray_cam(1.0, -(u - p.cx) / p.fx, -(v - p.cy) / p.fy);
-        const Eigen::Vector3d dir = (R * ray_cam).normalized();
-        const auto hit = ws.scene.cast(eye, dir, spec.depth_max / dir.dot(R.col(0)), skip, last);
-        last = hit ? hit->primitive : -1;
-        const std::size_t idx = static_cast<std::size_t>(v * p.width + u);
-        Rgb c = sky;
-        double shade = 1.0;
-        if (hit) {
-          const double z = hit->distance * dir.dot(R.col(0));
-          if (z >= spec.depth_min) img.depth[idx] = static_cast<float>(z);
-          c = ws.colours[static_cast<std::size_t>(hit->primitive)];
-          // Ambient plus Lambertian light: faces turned away are darker.
-          shade = 0.45 + 0.55 * std::max(0.0, hit->normal.dot(light));
-        }
-        img.rgb[3 * idx + 0] = static_cast<std::uint8_t>(std::clamp(c.r * shade * 255.0, 0.0, 255.0));
-        img.rgb[3 * idx + 1] = static_cast<std::uint8_t>(std::clamp(c.g * shade * 255.0, 0.0, 255.0));
-        img.rgb[3 * idx + 2] = static_cast<std::uint8_t>(std::clamp(c.b * shade * 255.0, 0.0, 255.0));
-      }
-    }
-  };
-  // Two halves on two threads: every pixel is its own pure function, so the
-  // image is the same whatever the split.
-  std::thread upper(rows, 0, p.height / 2);
-  rows(p.height / 2, p.height);
-  upper.join();
+  const CameraFrame frame{&ws,  &eye,          p,    R, (R * Eigen::Vector3d(-0.3, 0.2, 1.0)).normalized(),
+                          spec.depth_min, spec.depth_max, skip, img.rgb.data(), img.depth.data()};
+  // Alternate rows of tiles on two threads: every pixel is its own pure
+  // function, so the image is the same whatever the split.
+  std::thread other([copy = frame] { copy.tiles(1, 2); });
+  const CameraFrame mine = frame;
+  mine.tiles(0, 2);
+  other.join();
   return img;
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace tiago::sim {
@@ -76,6 +78,46 @@ TEST(Raycast, ManyPrimitivesGiveTheSameAnswerAsBruteForce) {
       EXPECT_NEAR(fast->distance, brute, 1e-12) << k;
     }
   }
+}
+
+TEST(Raycast, ARayInABundleHitsWhatItHitsThroughTheHierarchy) {
+  Scene s;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-5, 5), size(0.05, 0.4), ang(-M_PI, M_PI), unit(0, 1);
+  for (int i = 0; i < 200; ++i)
+    s.add({static_cast<Primitive::Shape>(i % 3), at(pos(rng), pos(rng), pos(rng) / 5, ang(rng)),
+           {size(rng), size(rng), size(rng)}, 0});
+  s.build();
+  const auto eye = s.eye({0.3, -0.2, 0.1});
+  std::size_t largest = 0;
+  for (int k = 0; k < 50; ++k) {
+    // A narrow cone round a random axis, as a camera tile's.
+    const double a = ang(rng), e = 0.3 * (unit(rng) - 0.5), w = 0.05 + 0.2 * unit(rng);
+    auto direction = [](double yaw, double pitch) {
+      return Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    };
+    const std::array<Eigen::Vector3d, 4> corners{direction(a - w, e - w), direction(a + w, e - w),
+                                                 direction(a + w, e + w), direction(a - w, e + w)};
+    const auto bundle = s.bundle(eye, corners, 8);
+    largest = std::max(largest, bundle.primitives.size());
+    ASSERT_TRUE(std::is_sorted(bundle.near.begin(), bundle.near.end()));
+    int last = -1;
+    for (int r = 0; r < 40; ++r) {
+      // Any direction inside the cone: a positive blend of its corners.
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (const auto& c : corners) d += unit(rng) * c;
+      d.normalize();
+      const auto through_tree = s.cast(eye, d, 8);
+      const auto through_bundle = s.cast(eye, bundle, d, 8, -1, last);
+      last = through_bundle ? through_bundle->primitive : -1;
+      ASSERT_EQ(through_tree.has_value(), through_bundle.has_value()) << k << " " << r;
+      if (through_tree) {
+        EXPECT_NEAR(through_tree->distance, through_bundle->distance, 1e-12) << k << " " << r;
+        EXPECT_NEAR((through_tree->normal - through_bundle->normal).norm(), 0, 1e-9) << k << " " << r;
+      }
+    }
+  }
+  EXPECT_LT(largest, s.size() / 4) << "a narrow cone should hold few of the primitives";
 }
 
 TEST(World, KitchenHasItsFixturesJarsAndChairs) {
