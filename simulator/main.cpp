@@ -53,9 +53,10 @@ int main(int argc, char** argv) {
     sim.run();
     const auto& s = sim.stats();
     tiago::log::info("tiago_sim: stopped at t = {:.2f} s after {} steps (physics {:.3f} s, lidar {:.3f} s, camera "
-                     "{:.3f} s, publishing {:.3f} s, waiting {:.3f} s of wall time; {} commands rejected)",
-                     sim.simulation().time(), s.steps, s.physics_s, s.lidar_s, s.camera_s, s.publish_s, s.wait_s,
-                     s.rejected_commands);
+                     "{:.3f} s, publishing {:.3f} s, commands {:.3f} s, waiting {:.3f} s of wall time; {} commands "
+                     "rejected)",
+                     sim.simulation().time(), s.steps, s.physics_s, s.lidar_s, s.camera_s, s.publish_s, s.commands_s,
+                     s.wait_s, s.rejected_commands);
     const auto& base = sim.simulation().base_pose();
     tiago::log::info("tiago_sim: the base ends at ({:.3f}, {:.3f}, {:.3f}) after {} collision(s) with the furniture",
                      base.x, base.y, base.yaw, sim.simulation().collisions());

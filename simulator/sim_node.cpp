@@ -175,6 +175,9 @@ void SimNode::apply_commands() {
 }
 
 void SimNode::publish_tick(bool lidar_due, bool camera_due) {
+  // Publishing's share is all of this but the ray casting.
+  const auto start = Steady::now();
+  const double casting_before = stats_.lidar_s + stats_.camera_s;
   const Nanos t = sim_.time_ns();
   const auto& pose = sim_.base_pose();
   if (lidar_due) {
@@ -239,7 +242,6 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
     info.p({p.fx, 0, p.cx, 0, 0, p.fy, p.cy, 0, 0, 0, 1, 0});
     info_pub_->publish(info);
   }
-  const auto t0 = Steady::now();
   geometry_msgs::msg::PointStamped gps;
   gps.header(header(t, "world"));
   gps.point().x(pose.x);
@@ -274,7 +276,7 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
   rosgraph_msgs::msg::Clock clock;
   clock.clock(dds::to_msg(t));
   clock_pub_->publish(clock);
-  stats_.publish_s += seconds_since(t0);
+  stats_.publish_s += seconds_since(start) - (stats_.lidar_s + stats_.camera_s - casting_before);
 }
 
 void SimNode::write_snapshots(const std::string& when) {
@@ -326,10 +328,12 @@ void SimNode::run() {
                                    std::chrono::duration<double>(sim_.time() / config_.real_time_factor));
       std::this_thread::sleep_until(due);
     }
-    apply_commands();
     const auto t0 = Steady::now();
+    apply_commands();
+    const auto t1 = Steady::now();
+    stats_.commands_s += std::chrono::duration<double>(t1 - t0).count();
     sim_.step(dt);
-    stats_.physics_s += seconds_since(t0);
+    stats_.physics_s += seconds_since(t1);
     ++stats_.steps;
     if (sim_.time() - last_report >= 10.0) {
       last_report = sim_.time();

@@ -52,7 +52,7 @@ struct SimNodeConfig {
 /// Counters for the benchmark and the log.
 struct SimStats {
   std::uint64_t steps{0};
-  double physics_s{0}, lidar_s{0}, camera_s{0}, publish_s{0}, wait_s{0};  ///< wall time spent in each
+  double physics_s{0}, lidar_s{0}, camera_s{0}, publish_s{0}, commands_s{0}, wait_s{0};  ///< wall time spent in each
   std::uint64_t rejected_commands{0};
   std::uint64_t dropped_participants{0};
 };

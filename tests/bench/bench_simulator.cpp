@@ -56,13 +56,13 @@ int main(int argc, char** argv) {
     // The simulator's own account of its wall time, from its last line.
     const std::string text = test::read_file(log);
     std::smatch m;
-    const std::regex re(R"(physics ([0-9.]+) s, lidar ([0-9.]+) s, camera ([0-9.]+) s, publishing ([0-9.]+) s, waiting ([0-9.]+) s)");
+    const std::regex re(R"(physics ([0-9.]+) s, lidar ([0-9.]+) s, camera ([0-9.]+) s, publishing ([0-9.]+) s, commands ([0-9.]+) s, waiting ([0-9.]+) s)");
     if (!std::regex_search(text, m, re)) {
       log::error("no cost split in the simulator's log {}", log);
       return 1;
     }
     const double physics = std::stod(m[1]), lidar = std::stod(m[2]), cam = std::stod(m[3]), pub = std::stod(m[4]),
-                 waiting = std::stod(m[5]);
+                 commands = std::stod(m[5]), waiting = std::stod(m[6]);
     const double rtf = duration / wall;
     std::printf("simulated %.1f s in %.2f s of wall time: %.1fx real time (camera %s)\n", duration, wall, rtf,
                 camera ? "on" : "off");
@@ -71,13 +71,15 @@ int main(int argc, char** argv) {
                                                                       {"lidar ray casting", lidar},
                                                                       {"camera ray casting", cam},
                                                                       {"DDS publishing", pub},
-                                                                      {"waiting for the client", waiting}})
+                                                                      {"DDS taking commands", commands},
+                                                                      {"waiting for the client", waiting},
+                                                                      {"the rest", wall - physics - lidar - cam - pub - commands - waiting}})
       std::printf("%-28s %10.3f %7.1f%%\n", name, v, 100.0 * v / wall);
     std::printf("FIGURE sim_rtf %.2f x\n", rtf);
     std::printf("FIGURE sim_physics_ms_per_s %.2f ms\n", 1000 * physics / duration);
     std::printf("FIGURE sim_lidar_ms_per_s %.2f ms\n", 1000 * lidar / duration);
     std::printf("FIGURE sim_camera_ms_per_s %.2f ms\n", 1000 * cam / duration);
-    std::printf("FIGURE sim_dds_ms_per_s %.2f ms\n", 1000 * pub / duration);
+    std::printf("FIGURE sim_dds_ms_per_s %.2f ms\n", 1000 * (pub + commands) / duration);
     std::printf("FIGURE sim_lockstep_wait_ms_per_s %.2f ms\n", 1000 * waiting / duration);
     return 0;
   });
