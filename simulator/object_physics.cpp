@@ -167,18 +167,22 @@ ObjectPhysics::ObjectPhysics(const World& world, ObjectPhysicsOptions o)
   s.integrator->setFixedStepSize(o.step);
   s.stepper = std::make_unique<SimTK::TimeStepper>(s.system, *s.integrator);
   s.stepper->initialize(s.state);
+  constexpr double kSettleStep = 0.01;
+  for (double t = 0; t < o.settle_max && still_for_ < o.sleep_after; t += kSettleStep) integrate(kSettleStep);
 }
 
 ObjectPhysics::~ObjectPhysics() = default;
 
 void ObjectPhysics::advance(double dt) {
-  auto& s = *impl_;
-  const long steps = std::lround(dt / s.step);
-  const double span = static_cast<double>(steps) * s.step;
+  const long steps = std::lround(dt / impl_->step);
+  const double span = static_cast<double>(steps) * impl_->step;
   time_ += span;
-  if (asleep_) return;
+  if (!asleep_) integrate(span);
+}
+
+void ObjectPhysics::integrate(double span) {
+  auto& s = *impl_;
   s.stepper->stepTo(s.stepper->getTime() + span);
-  if (!options_.sleep) return;
   const auto& st = s.integrator->getState();
   bool still = true;
   for (const auto& j : s.bodies) {
@@ -186,7 +190,7 @@ void ObjectPhysics::advance(double dt) {
     still = still && v[0].norm() < options_.sleep_speed && v[1].norm() < options_.sleep_speed;
   }
   still_for_ = still ? still_for_ + span : 0.0;
-  if (still_for_ >= options_.sleep_after) asleep_ = true;
+  if (options_.sleep && still_for_ >= options_.sleep_after) asleep_ = true;
 }
 
 void ObjectPhysics::wake() {

@@ -37,6 +37,10 @@ struct ObjectPhysicsOptions {
   bool sleep{true};
   double sleep_speed{1e-4};       ///< m/s and rad/s
   double sleep_after{0.5};        ///< s
+  /// A run starts from a world at rest: before time 0 the objects settle
+  /// into their contacts until they have been still for sleep_after, for at
+  /// most this long (s; 0 leaves them exactly where the world file puts them).
+  double settle_max{5.0};
 };
 
 class ObjectPhysics {
@@ -65,6 +69,9 @@ class ObjectPhysics {
   bool asleep() const { return asleep_; }
 
  private:
+  /// Integrates span (s) and tracks how long the objects have been still.
+  void integrate(double span);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> names_;

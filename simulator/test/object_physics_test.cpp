@@ -38,6 +38,20 @@ TEST(ObjectPhysics, JarsLeftOnTheCounterStayPut) {
   }
 }
 
+TEST(ObjectPhysics, ARunStartsWithTheObjectsAtRestWhereTheWorldFilePutsThem) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  EXPECT_TRUE(physics.asleep()) << "settled before time 0";
+  EXPECT_EQ(physics.time(), 0.0);
+  for (std::size_t i = 0; i < w.jars.size(); ++i) {
+    EXPECT_LT(physics.speed(i), 1e-4) << w.jars[i].name;
+    EXPECT_LT((physics.pose(i).translation() - w.jars[i].base).norm(), 0.001) << w.jars[i].name;
+  }
+  ObjectPhysicsOptions unsettled;
+  unsettled.settle_max = 0;
+  EXPECT_FALSE(ObjectPhysics(w, unsettled).asleep()) << "without settling, the contacts have yet to take the weight";
+}
+
 TEST(ObjectPhysics, DroppedJarFallsOntoTheTableAndStandsUpright) {
   const World w = kitchen();
   ObjectPhysics physics(w);
