@@ -51,11 +51,14 @@ JointServos::JointServos(const robot::Kinematics& k) : kinematics_(k) {
   lower_ = Eigen::VectorXd(n);
   upper_ = Eigen::VectorXd(n);
   max_speed_ = Eigen::VectorXd(n);
+  max_effort_ = Eigen::VectorXd(n);
+  effort_ = Eigen::VectorXd::Zero(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& j = k.description().joint(k.joint_names()[static_cast<std::size_t>(i)]);
     lower_[i] = j.lower;
     upper_[i] = j.upper;
     max_speed_[i] = speed_[i] = j.velocity;
+    max_effort_[i] = j.effort;
   }
 }
 
@@ -86,12 +89,105 @@ std::optional<std::string> JointServos::command(const std::vector<std::string>& 
   return std::nullopt;
 }
 
-void JointServos::step(double dt) {
+void JointServos::step(double dt, const JointLoads& loads) {
+  overloaded_.clear();
   for (Eigen::Index i = 0; i < q_.size(); ++i) {
-    const double step = std::clamp(target_[i] - q_[i], -speed_[i] * dt, speed_[i] * dt);
+    const double g = loads.gravity[i], inertia = std::max(loads.inertia[i], 1e-6);
+    if (std::abs(g) > max_effort_[i]) {
+      // The motor gives all it has and the load wins: the joint sinks.
+      overloaded_.push_back(static_cast<int>(i));
+      effort_[i] = std::copysign(max_effort_[i], -g);
+      qd_[i] += (g + effort_[i]) / inertia * dt;
+      qd_[i] = std::clamp(qd_[i], -max_speed_[i], max_speed_[i]);
+      const double q = std::clamp(q_[i] + qd_[i] * dt, lower_[i], upper_[i]);
+      if (q == lower_[i] || q == upper_[i]) qd_[i] = 0;  // resting on its stop
+      q_[i] = q;
+      continue;
+    }
+    // What the effort leaves over after holding the load sets the
+    // acceleration, both ways; the speed toward the target is what still
+    // lets the joint stop on it.
+    const double accel = (max_effort_[i] - std::abs(g)) / inertia;
+    const double error = target_[i] - q_[i];
+    const double stoppable = std::sqrt(2 * accel * std::abs(error));
+    const double wanted = std::copysign(std::min({speed_[i], stoppable, std::abs(error) / dt}), error);
+    const double v = qd_[i] + std::clamp(wanted - qd_[i], -accel * dt, accel * dt);
+    double step = v * dt;
+    // Never past the target within a step.
+    if ((error >= 0 && step > error) || (error <= 0 && step < error)) step = error;
     q_[i] += step;
+    const double previous = qd_[i];
     qd_[i] = step / dt;
+    effort_[i] = -g + inertia * (qd_[i] - previous) / dt;
   }
+}
+
+LoadModel::LoadModel(const robot::Kinematics& k) : kinematics_(k) {
+  const auto& links = k.link_names();
+  const auto& d = k.description();
+  mass_.assign(links.size(), 0.0);
+  radius_.assign(links.size(), 0.0);
+  centre_.assign(links.size(), Eigen::Vector3d::Zero());
+  std::vector<int> parent(links.size(), -1);
+  for (const auto& j : d.joints) {
+    const int c = k.link_index(j.child);
+    parent[static_cast<std::size_t>(c)] = k.link_index(j.parent);
+    mass_[static_cast<std::size_t>(c)] = j.mass;
+    // The centre of the link's shapes, weighted by their volumes.
+    double volume = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& shape : j.shapes) {
+      const double* e = shape.size;
+      double v = 0, r = 0;
+      switch (shape.kind) {
+        case robot::Shape::Kind::kBox: v = e[0] * e[1] * e[2]; r = std::max({e[0], e[1], e[2]}) / 2; break;
+        case robot::Shape::Kind::kCylinder: v = M_PI * e[0] * e[0] * e[2]; r = std::max(e[0], e[2] / 2); break;
+        case robot::Shape::Kind::kSphere: v = 4.0 / 3.0 * M_PI * e[0] * e[0] * e[0]; r = e[0]; break;
+      }
+      volume += v;
+      sum += v * Eigen::Vector3d(shape.xyz[0], shape.xyz[1], shape.xyz[2]);
+      radius_[static_cast<std::size_t>(c)] = std::max(radius_[static_cast<std::size_t>(c)], r);
+    }
+    if (volume > 0) centre_[static_cast<std::size_t>(c)] = sum / volume;
+  }
+  for (const auto& name : k.joint_names()) {
+    const auto& j = d.joint(name);
+    const int c = k.link_index(j.child);
+    child_.push_back(c);
+    prismatic_.push_back(j.type == robot::Joint::Type::kPrismatic);
+    std::vector<bool> moves(links.size(), false);
+    for (std::size_t l = 0; l < links.size(); ++l)
+      for (int a = static_cast<int>(l); a >= 0 && !moves[l]; a = parent[static_cast<std::size_t>(a)])
+        moves[l] = a == c;
+    moves_.push_back(std::move(moves));
+  }
+}
+
+JointLoads LoadModel::loads(const Eigen::VectorXd& q, const Payload& payload) const {
+  const auto poses = kinematics_.link_poses(q);
+  const auto n = static_cast<Eigen::Index>(child_.size());
+  JointLoads out{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+  const Eigen::Vector3d g(0, 0, -9.81);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto ji = static_cast<std::size_t>(i);
+    const Eigen::Isometry3d& joint = poses[static_cast<std::size_t>(child_[ji])];
+    const Eigen::Vector3d axis = joint.linear().col(2), origin = joint.translation();
+    auto add = [&](double m, const Eigen::Vector3d& at, double radius) {
+      if (prismatic_[ji]) {
+        out.gravity[i] += m * g.dot(axis);
+        out.inertia[i] += m;
+      } else {
+        const Eigen::Vector3d r = at - origin;
+        out.gravity[i] += r.cross(m * g).dot(axis);
+        out.inertia[i] += m * axis.cross(r).squaredNorm() + 0.4 * m * radius * radius;
+      }
+    };
+    for (std::size_t l = 0; l < poses.size(); ++l)
+      if (moves_[ji][l]) add(mass_[l], poses[l] * centre_[l], radius_[l]);
+    if (payload.mass > 0 && payload.link >= 0 && moves_[ji][static_cast<std::size_t>(payload.link)])
+      add(payload.mass, payload.at, 0.0);
+  }
+  return out;
 }
 
 void JointServos::hold(int i, double position) {

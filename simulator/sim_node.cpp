@@ -259,7 +259,8 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
   const auto& qd = sim_.joints().velocities();
   js.position(std::vector<double>(q.data(), q.data() + q.size()));
   js.velocity(std::vector<double>(qd.data(), qd.data() + qd.size()));
-  js.effort(std::vector<double>(static_cast<std::size_t>(q.size()), 0.0));
+  const Eigen::VectorXd effort = sim_.joint_efforts();
+  js.effort(std::vector<double>(effort.data(), effort.data() + effort.size()));
   joints_pub_->publish(js);
 
   const auto& fingers = sim_.description().gripper.finger_joints;

@@ -39,6 +39,8 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
       options_(options),
       base_(description.base, world_.robot_start),
       servos_(kinematics_),
+      loads_(kinematics_),
+      overloaded_(kinematics_.joint_names().size(), false),
       physics_(std::make_unique<ObjectPhysics>(world_)),
       scene_(make_world_scene(world_)),
       rng_(options.seed) {
@@ -104,7 +106,7 @@ void Simulation::step(double dt) {
   } else {
     in_contact_ = false;
   }
-  servos_.step(dt);
+  step_joints(dt);
   update_gripper();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
@@ -197,10 +199,47 @@ Eigen::Isometry3d Simulation::base_footprint() const {
   return T;
 }
 
-Eigen::Isometry3d Simulation::frame_in_world(const std::string& name) const {
+Eigen::Isometry3d Simulation::base_link_in_world() const {
   Eigen::Isometry3d base_link = base_footprint();
   base_link.translate(Eigen::Vector3d(0, 0, description().base.base_link_height));
-  return base_link * kinematics_.pose(name, servos_.positions());
+  return base_link;
+}
+
+Eigen::Isometry3d Simulation::frame_in_world(const std::string& name) const {
+  return base_link_in_world() * kinematics_.pose(name, servos_.positions());
+}
+
+void Simulation::step_joints(double dt) {
+  // A held jar weighs on the arm at its centre of mass.
+  Payload payload;
+  if (held_) {
+    const auto& jar = world_.jars[*held_];
+    payload.mass = jar.mass;
+    payload.link = kinematics_.link_index("gripper_link");
+    payload.at = base_link_in_world().inverse() * physics_->pose(*held_) * Eigen::Vector3d(0, 0, jar.height / 2);
+  }
+  const JointLoads loads = loads_.loads(servos_.positions(), payload);
+  servos_.step(dt, loads);
+  std::vector<bool> now(overloaded_.size(), false);
+  for (int i : servos_.overloaded()) {
+    now[static_cast<std::size_t>(i)] = true;
+    if (!overloaded_[static_cast<std::size_t>(i)])
+      log::warn("sim: t = {:.2f} s: {} cannot hold its load ({:.1f} of its {:.1f}): it sinks", time(),
+                kinematics_.joint_names()[static_cast<std::size_t>(i)], std::abs(loads.gravity[i]),
+                description().joint(kinematics_.joint_names()[static_cast<std::size_t>(i)]).effort);
+  }
+  overloaded_ = std::move(now);
+}
+
+Eigen::VectorXd Simulation::joint_efforts() const {
+  Eigen::VectorXd e = servos_.efforts();
+  // A finger pressing on a jar pushes with the gripper's force.
+  const auto& fingers = description().gripper.finger_joints;
+  if (fingers.size() == 2) {
+    if (force_left_ > 0) e[kinematics_.joint_index(fingers[0])] = force_left_;
+    if (force_right_ > 0) e[kinematics_.joint_index(fingers[1])] = force_right_;
+  }
+  return e;
 }
 
 void Simulation::update_scene() {

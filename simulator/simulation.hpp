@@ -60,6 +60,9 @@ class Simulation {
   const Pose2& base_pose() const { return base_.pose(); }
   const DiffDrive& base() const { return base_; }
   const JointServos& joints() const { return servos_; }
+  /// N m (N) at each joint, as joint_states reports it: the servos' efforts,
+  /// the fingers' pressing force while they press on a jar.
+  Eigen::VectorXd joint_efforts() const;
   const robot::Kinematics& kinematics() const { return kinematics_; }
   const robot::RobotDescription& description() const { return kinematics_.description(); }
   const World& world() const { return world_; }
@@ -96,12 +99,16 @@ class Simulation {
   const Fixture* base_collides(const Pose2& p) const;
   void update_scene();
   void update_gripper();
+  void step_joints(double dt);
+  Eigen::Isometry3d base_link_in_world() const;
 
   World world_;
   robot::Kinematics kinematics_;
   SimulationOptions options_;
   DiffDrive base_;
   JointServos servos_;
+  LoadModel loads_;
+  std::vector<bool> overloaded_;  ///< per joint: its load exceeds its effort (logged once)
   std::unique_ptr<ObjectPhysics> physics_;
   WorldScene scene_;
   std::vector<std::pair<int, int>> robot_prims_;  ///< (primitive, link index)

@@ -156,6 +156,30 @@ void jar_between_the_fingers(Simulation& sim, const std::string& pose) {
   sim.physics().place(0, jar, /*wake=*/false);
 }
 
+TEST(Simulation, TheArmHoldsItselfInEveryNamedPoseWithinItsEffortLimits) {
+  auto sim = kitchen_sim();
+  const auto& k = sim.kinematics();
+  for (const auto& [name, joints] : sim.description().poses) {
+    std::vector<std::string> names;
+    std::vector<double> positions;
+    for (const auto& [joint, q] : joints) {
+      names.push_back(joint);
+      positions.push_back(q);
+    }
+    ASSERT_FALSE(sim.command_joints(names, positions, {})) << name;
+    for (int i = 0; i < 500; ++i) sim.step(kDt);
+    const Eigen::VectorXd effort = sim.joint_efforts();
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const int i = k.joint_index(names[j]);
+      EXPECT_NEAR(sim.joints().positions()[i], positions[j], 1e-9) << name << ": " << names[j] << " got there";
+      EXPECT_LT(std::abs(effort[i]), sim.description().joint(names[j]).effort) << name << ": " << names[j];
+    }
+    EXPECT_TRUE(sim.joints().overloaded().empty()) << name;
+  }
+  // Stretched out sideways, the shoulder carries the arm: several N m.
+  EXPECT_GT(std::abs(sim.joint_efforts()[k.joint_index("arm_2_joint")]), 5.0);
+}
+
 TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   auto sim = kitchen_sim();
   sim.teleport({0.5, -0.5, 0.0});  // open floor below the arm
@@ -166,6 +190,8 @@ TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   EXPECT_GE(fl, sim.description().gripper.grasp_force_threshold);
   EXPECT_GE(fr, sim.description().gripper.grasp_force_threshold);
   ASSERT_TRUE(sim.held_jar()) << "both fingers press: the jar is held";
+  const int shoulder = sim.kinematics().joint_index("arm_2_joint");
+  const double holding = std::abs(sim.joint_efforts()[shoulder]);
   const auto& fingers = sim.description().gripper.finger_joints;
   EXPECT_NEAR(sim.joints().positions()[sim.kinematics().joint_index(fingers[0])], sim.world().jars[0].grasp_radius,
               1e-9) << "the finger stopped on the jar";
@@ -174,6 +200,7 @@ TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   const int torso = sim.kinematics().joint_index("torso_lift_joint");
   ASSERT_FALSE(sim.command_joints({"torso_lift_joint"}, {sim.joints().positions()[torso] + 0.2}, {}));
   for (int i = 0; i < 400; ++i) sim.step(kDt);
+  EXPECT_TRUE(sim.joints().overloaded().empty());
   const Eigen::Vector3d lifted = sim.physics().pose(0).translation();
   EXPECT_NEAR(lifted.z() - before.z(), 0.2, 0.005) << "slips less than 5 mm";
   EXPECT_NEAR((lifted - before).head<2>().norm(), 0.0, 0.005);
@@ -182,6 +209,7 @@ TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   for (int i = 0; i < 200; ++i) sim.step(kDt);
   EXPECT_FALSE(sim.held_jar());
   EXPECT_LT(sim.physics().pose(0).translation().z(), 0.01);
+  EXPECT_LT(std::abs(sim.joint_efforts()[shoulder]), holding) << "the jar weighed on the shoulder";
 }
 
 TEST(SimulationGrasp, AJarLetGoJustAboveTheTableStandsUprightOnIt) {
