@@ -77,6 +77,107 @@ Eigen::Isometry3d from_simtk(const SimTK::Transform& X) {
   return T;
 }
 
+/// An object's solid, in its body frame (origin at the centre of its base).
+struct Solid {
+  bool cylinder{true};
+  SimTK::Vec3 half{0};  ///< cylinder: (radius, radius, height / 2); box: half extents
+};
+
+/// The point of the solid nearest to `c` (body frame), the outward normal
+/// there, and how deep a sphere of radius r at c reaches into the solid.
+struct Nearest {
+  SimTK::Vec3 point, normal;
+  double depth;
+};
+Nearest nearest(const Solid& solid, const SimTK::Vec3& c_body, double r) {
+  const SimTK::Vec3 c = c_body - SimTK::Vec3(0, 0, solid.half[2]);  // from the solid's centre
+  const SimTK::Vec3& h = solid.half;
+  SimTK::Vec3 p = c;
+  bool inside = true;
+  if (solid.cylinder) {
+    const double rho = std::hypot(c[0], c[1]);
+    if (rho > h[0]) {
+      p[0] = c[0] * h[0] / rho;
+      p[1] = c[1] * h[0] / rho;
+      inside = false;
+    }
+  } else {
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(c[k]) > h[k]) inside = false;
+      p[k] = std::clamp(c[k], -h[k], h[k]);
+    }
+  }
+  if (std::abs(c[2]) > h[2]) inside = false;
+  p[2] = std::clamp(c[2], -h[2], h[2]);
+  const SimTK::Vec3 lift(0, 0, h[2]);
+  if (!inside) {
+    const SimTK::Vec3 d = c - p;
+    const double dist = d.norm();
+    return {p + lift, d / dist, r - dist};
+  }
+  // The centre is inside: out through the nearest face.
+  double side = 0;
+  SimTK::Vec3 n(0);
+  if (solid.cylinder) {
+    const double rho = std::hypot(c[0], c[1]);
+    side = h[0] - rho;
+    n = rho > 1e-12 ? SimTK::Vec3(c[0] / rho, c[1] / rho, 0) : SimTK::Vec3(1, 0, 0);
+  } else {
+    const int k = h[0] - std::abs(c[0]) < h[1] - std::abs(c[1]) ? 0 : 1;
+    side = h[k] - std::abs(c[k]);
+    n[k] = c[k] >= 0 ? 1 : -1;
+  }
+  const double vertical = h[2] - std::abs(c[2]);
+  if (vertical < side) {
+    side = vertical;
+    n = SimTK::Vec3(0, 0, c[2] >= 0 ? 1 : -1);
+  }
+  return {c + n * side + lift, n, r + side};
+}
+
+/// The robot's spheres pushing the objects: a penalty contact of our own,
+/// as Simbody's contact needs surfaces on bodies it moves itself.
+class PushForce : public SimTK::Force::Custom::Implementation {
+ public:
+  PushForce(const std::vector<SimTK::MobilizedBody::Free>& bodies, const ObjectPhysicsOptions& o)
+      : bodies_(bodies), options_(o) {}
+
+  std::vector<Solid> solids;
+  std::vector<Pusher> from, to;
+  double t0{0}, t1{1};
+  int skip{-1};
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    if (to.empty()) return;
+    const double span = std::max(t1 - t0, 1e-9);
+    const double a = std::clamp((state.getTime() - t0) / span, 0.0, 1.0);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (static_cast<int>(i) == skip) continue;
+      const SimTK::Transform& X = bodies_[i].getBodyTransform(state);
+      for (std::size_t k = 0; k < to.size(); ++k) {
+        const Eigen::Vector3d c = from[k].centre + a * (to[k].centre - from[k].centre);
+        const SimTK::Vec3 c_G(c.x(), c.y(), c.z());
+        const Nearest n = nearest(solids[i], ~X * c_G, to[k].radius);
+        if (n.depth <= 0) continue;
+        const SimTK::Vec3 normal = X.R() * n.normal;
+        const Eigen::Vector3d vp = (to[k].centre - from[k].centre) / span;
+        const SimTK::Vec3 v = bodies_[i].findStationVelocityInGround(state, n.point) - SimTK::Vec3(vp.x(), vp.y(), vp.z());
+        const double vn = ~v * normal;  // < 0: the two approach
+        const double fn = std::max(0.0, options_.push_stiffness * n.depth * (1 - options_.push_dissipation * vn));
+        const SimTK::Vec3 vt = v - vn * normal;
+        const SimTK::Vec3 f = -fn * normal - options_.push_friction * fn / (vt.norm() + options_.push_slip) * vt;
+        bodies_[i].applyForceToBodyPoint(state, n.point, f, body_forces);
+      }
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const std::vector<SimTK::MobilizedBody::Free>& bodies_;
+  ObjectPhysicsOptions options_;
+};
+
 }  // namespace
 
 struct ObjectPhysics::Impl {
@@ -90,6 +191,7 @@ struct ObjectPhysics::Impl {
   std::unique_ptr<SimTK::SemiExplicitEuler2Integrator> integrator;
   std::unique_ptr<SimTK::TimeStepper> stepper;
   double step{0.001};
+  PushForce* push{nullptr};  ///< owned by the force subsystem
 };
 
 ObjectPhysics::ObjectPhysics(const World& world, ObjectPhysicsOptions o)
@@ -151,6 +253,11 @@ ObjectPhysics::ObjectPhysics(const World& world, ObjectPhysicsOptions o)
     }
     s.bodies.push_back(SimTK::MobilizedBody::Free(ground, SimTK::Transform(), body, SimTK::Transform()));
   }
+  auto push = std::make_unique<PushForce>(s.bodies, o);
+  for (const auto& j : world.jars) push->solids.push_back({true, SimTK::Vec3(j.radius, j.radius, j.height / 2)});
+  for (const auto& b : world.boxes) push->solids.push_back({false, SimTK::Vec3(b.size.x(), b.size.y(), b.size.z()) / 2});
+  s.push = push.get();
+  SimTK::Force::Custom(s.forces, push.release());
   s.system.realizeTopology();
   s.state = s.system.getDefaultState();
   auto initial = [](const Eigen::Vector3d& base, double yaw) {
@@ -177,7 +284,11 @@ void ObjectPhysics::advance(double dt) {
   const long steps = std::lround(dt / impl_->step);
   const double span = static_cast<double>(steps) * impl_->step;
   time_ += span;
-  if (!asleep_) integrate(span);
+  if (asleep_) return;
+  // The pushers' move spans this advance, in the integrator's time.
+  impl_->push->t0 = impl_->stepper->getTime();
+  impl_->push->t1 = impl_->push->t0 + span;
+  integrate(span);
 }
 
 void ObjectPhysics::integrate(double span) {
@@ -191,6 +302,24 @@ void ObjectPhysics::integrate(double span) {
   }
   still_for_ = still ? still_for_ + span : 0.0;
   if (options_.sleep && still_for_ >= options_.sleep_after) asleep_ = true;
+}
+
+void ObjectPhysics::set_pushers(const std::vector<Pusher>& pushers, int skip) {
+  auto& push = *impl_->push;
+  push.from = push.to.size() == pushers.size() ? push.to : pushers;
+  push.to = pushers;
+  push.skip = skip;
+  if (!asleep_) return;
+  const auto& st = impl_->integrator->getState();
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
+    const SimTK::Transform& X = impl_->bodies[i].getBodyTransform(st);
+    for (const auto& p : pushers)
+      if (nearest(push.solids[i], ~X * SimTK::Vec3(p.centre.x(), p.centre.y(), p.centre.z()), p.radius).depth > 0) {
+        wake();
+        return;
+      }
+  }
 }
 
 void ObjectPhysics::wake() {

@@ -41,6 +41,18 @@ struct ObjectPhysicsOptions {
   /// into their contacts until they have been still for sleep_after, for at
   /// most this long (s; 0 leaves them exactly where the world file puts them).
   double settle_max{5.0};
+  /// The robot's push on an object: a penalty contact (N/m of depth, s/m of
+  /// approach speed) with Coulomb friction regularised below push_slip.
+  double push_stiffness{5e3};
+  double push_dissipation{1.0};
+  double push_friction{0.5};
+  double push_slip{0.01};  ///< m/s
+};
+
+/// A sphere of the robot's body that pushes the objects.
+struct Pusher {
+  Eigen::Vector3d centre{Eigen::Vector3d::Zero()};  ///< world
+  double radius{0};
 };
 
 class ObjectPhysics {
@@ -64,6 +76,12 @@ class ObjectPhysics {
   /// unless `wake` is false (a jar held in the gripper is moved each step
   /// without disturbing the others).
   void place(std::size_t i, const Eigen::Isometry3d& pose, bool wake = true);
+  /// Where the robot's pushing spheres will be at the end of the next
+  /// advance(): they move there in a straight line from where they were,
+  /// push the objects they overlap and wake sleeping objects they touch.
+  /// The robot is position-controlled and does not give way. Object `skip`
+  /// (the one in the gripper) is not pushed.
+  void set_pushers(const std::vector<Pusher>& pushers, int skip = -1);
   /// Integrates again from the next advance() on.
   void wake();
   bool asleep() const { return asleep_; }

@@ -31,6 +31,28 @@ Eigen::Isometry3d shape_offset(const robot::Shape& s) {
   return robot::from_xyz_rpy(s.xyz, s.rpy);
 }
 
+/// Spheres inside a shape, along its longest axis no farther apart than
+/// their radius (centres in the shape's frame).
+std::vector<std::pair<Eigen::Vector3d, double>> spheres_inside(const robot::Shape& s) {
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  // full extents
+  switch (s.kind) {
+    case robot::Shape::Kind::kSphere: return {{Eigen::Vector3d::Zero(), s.size[0]}};
+    case robot::Shape::Kind::kCylinder: extent = Eigen::Vector3d(2 * s.size[0], 2 * s.size[0], s.size[2]); break;
+    case robot::Shape::Kind::kBox: extent = Eigen::Vector3d(s.size[0], s.size[1], s.size[2]); break;
+  }
+  int axis = 0;
+  extent.maxCoeff(&axis);
+  const double r = extent.minCoeff() / 2, run = extent[axis] - 2 * r;
+  const int n = 1 + static_cast<int>(std::ceil(run / r));
+  std::vector<std::pair<Eigen::Vector3d, double>> out;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    c[axis] = n == 1 ? 0.0 : -run / 2 + run * i / (n - 1);
+    out.emplace_back(c, r);
+  }
+  return out;
+}
+
 }  // namespace
 
 Simulation::Simulation(World world, robot::RobotDescription description, SimulationOptions options)
@@ -72,6 +94,21 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
       robot_shape_offsets_.push_back(shape_offset(s));
     }
   }
+  // The arm and the gripper body push the objects they run into; the
+  // fingers touch a jar through the grasp alone.
+  std::vector<int> parent(kinematics_.link_names().size(), -1);
+  for (const auto& j : d.joints) parent[kinematics_.link_index(j.child)] = kinematics_.link_index(j.parent);
+  const int arm = kinematics_.link_index("arm_1_link");
+  for (const auto& j : d.joints) {
+    const int link = kinematics_.link_index(j.child);
+    bool on_arm = false;
+    for (int a = link; a >= 0 && !on_arm; a = parent[static_cast<std::size_t>(a)]) on_arm = a == arm;
+    const bool finger = std::find(d.gripper.finger_joints.begin(), d.gripper.finger_joints.end(), j.name) !=
+                        d.gripper.finger_joints.end();
+    if (!on_arm || finger) continue;
+    for (const auto& shape : j.shapes)
+      for (const auto& [c, r] : spheres_inside(shape)) push_spheres_.push_back({link, shape_offset(shape) * c, r});
+  }
   update_scene();
   if (!d.gripper.finger_joints.empty()) gripper_force_limit_ = d.joint(d.gripper.finger_joints[0]).effort;
 }
@@ -108,6 +145,7 @@ void Simulation::step(double dt) {
   }
   step_joints(dt);
   update_gripper();
+  push_objects();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
   const Eigen::Vector2d at(base_.pose().x, base_.pose().y);
@@ -229,6 +267,16 @@ void Simulation::step_joints(double dt) {
                 description().joint(kinematics_.joint_names()[static_cast<std::size_t>(i)]).effort);
   }
   overloaded_ = std::move(now);
+}
+
+void Simulation::push_objects() {
+  const auto links = kinematics_.link_poses(servos_.positions());
+  const Eigen::Isometry3d base_link = base_link_in_world();
+  std::vector<Pusher> pushers;
+  pushers.reserve(push_spheres_.size());
+  for (const auto& s : push_spheres_)
+    pushers.push_back({base_link * links[static_cast<std::size_t>(s.link)] * s.centre, s.radius});
+  physics_->set_pushers(pushers, held_ ? static_cast<int>(*held_) : -1);
 }
 
 Eigen::VectorXd Simulation::joint_efforts() const {

@@ -100,6 +100,7 @@ class Simulation {
   void update_scene();
   void update_gripper();
   void step_joints(double dt);
+  void push_objects();
   Eigen::Isometry3d base_link_in_world() const;
 
   World world_;
@@ -109,6 +110,12 @@ class Simulation {
   JointServos servos_;
   LoadModel loads_;
   std::vector<bool> overloaded_;  ///< per joint: its load exceeds its effort (logged once)
+  struct PushSphere {
+    int link;
+    Eigen::Vector3d centre;  ///< in the link
+    double radius;
+  };
+  std::vector<PushSphere> push_spheres_;  ///< the arm's and gripper body's, inside their shapes
   std::unique_ptr<ObjectPhysics> physics_;
   WorldScene scene_;
   std::vector<std::pair<int, int>> robot_prims_;  ///< (primitive, link index)

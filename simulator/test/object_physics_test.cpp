@@ -90,6 +90,36 @@ TEST(ObjectPhysics, RestingObjectsSleepAndPlacingWakesThem) {
   EXPECT_NEAR(physics.time(), 3.0, 1e-9) << "time goes on while asleep";
 }
 
+TEST(ObjectPhysics, ARobotSphereSweptThroughAJarPushesItAndOneThatStopsShortDoesNot) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  ASSERT_TRUE(physics.asleep());
+  const Eigen::Vector3d jar = physics.pose(0).translation();
+  const double r = w.jars[0].radius;
+  // A 3 cm sphere at the jar's mid-height, coming in along +y.
+  auto sweep = [&](double from_y, double to_y) {
+    for (int i = 0; i <= 100; ++i) {
+      const double y = from_y + (to_y - from_y) * i / 100.0;
+      physics.set_pushers({{jar + Eigen::Vector3d(0, y, 0.06), 0.03}});
+      physics.advance(0.01);
+    }
+  };
+  sweep(-0.2, -(r + 0.031));  // stops a millimetre short of the jar
+  EXPECT_TRUE(physics.asleep()) << "nothing touched it";
+  EXPECT_EQ(physics.pose(0).translation(), jar);
+  sweep(-(r + 0.031), 0.05);  // on through where the jar stood
+  const Eigen::Vector3d moved = physics.pose(0).translation() - jar;
+  EXPECT_GT(moved.y(), 0.05) << "pushed along";
+  EXPECT_LT(std::abs(moved.x()), 0.02) << "straight ahead";
+  // A pusher that overlaps only the skipped (held) object pushes nothing.
+  physics.advance(2.0);
+  const Eigen::Isometry3d resting = physics.pose(1);
+  physics.set_pushers({{resting.translation() + Eigen::Vector3d(0, 0, 0.06), 0.03}}, 1);
+  physics.wake();
+  physics.advance(0.5);
+  EXPECT_LT((physics.pose(1).translation() - resting.translation()).norm(), 1e-4);
+}
+
 TEST(ObjectPhysics, ABoxStandingHalfOverTheEdgeTipsOff) {
   const World w = kitchen();
   ObjectPhysics physics(w);

@@ -180,6 +180,34 @@ TEST(Simulation, TheArmHoldsItselfInEveryNamedPoseWithinItsEffortLimits) {
   EXPECT_GT(std::abs(sim.joint_efforts()[k.joint_index("arm_2_joint")]), 5.0);
 }
 
+TEST(Simulation, TheArmSweptThroughAJarOnTheCounterPushesIt) {
+  auto sim = kitchen_sim();
+  sim.teleport({0.5, -0.5, 0.0});  // open floor: stretch the arm out to the side, the gripper at jar height
+  auto q = sim.kinematics().with_pose("reach_side", sim.joints().positions());
+  q[sim.kinematics().joint_index("torso_lift_joint")] = 0.2;
+  ASSERT_FALSE(sim.command_joints(sim.kinematics().joint_names(), std::vector<double>(q.data(), q.data() + q.size()), {}));
+  for (int i = 0; i < 500; ++i) sim.step(kDt);
+  // The gripper body's centre, in the base's frame.
+  const Eigen::Vector3d body = sim.base_footprint().inverse() * sim.frame_in_world("gripper_link") *
+                               Eigen::Vector3d(0.04, 0, 0);
+  const double reach = body.head<2>().norm(), angle = std::atan2(body.y(), body.x());
+  const Eigen::Vector3d jar = sim.physics().pose(0).translation();
+  ASSERT_GT(body.z(), jar.z() + 0.01);
+  ASSERT_LT(body.z(), jar.z() + sim.world().jars[0].height - 0.01);
+  // The base stands so that turning it left sweeps the gripper through the
+  // honey jar; it starts 0.3 rad short of it.
+  sim.teleport({jar.x() - reach, jar.y(), -angle - 0.3});
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  ASSERT_TRUE(sim.physics().asleep());
+  ASSERT_EQ(sim.physics().pose(0).translation(), jar) << "nothing touched it yet";
+  ASSERT_FALSE(sim.command_wheels(-1.0, 1.0));
+  for (int i = 0; i < 300 && sim.base_pose().yaw < -angle + 0.3; ++i) sim.step(kDt);
+  ASSERT_FALSE(sim.command_wheels(0, 0));
+  for (int i = 0; i < 200; ++i) sim.step(kDt);
+  EXPECT_EQ(sim.collisions(), 0u);
+  EXPECT_GT((sim.physics().pose(0).translation() - jar).head<2>().norm(), 0.03) << "the gripper pushed it along";
+}
+
 TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   auto sim = kitchen_sim();
   sim.teleport({0.5, -0.5, 0.0});  // open floor below the arm
