@@ -128,10 +128,8 @@ LoadModel::LoadModel(const robot::Kinematics& k) : kinematics_(k) {
   mass_.assign(links.size(), 0.0);
   radius_.assign(links.size(), 0.0);
   centre_.assign(links.size(), Eigen::Vector3d::Zero());
-  std::vector<int> parent(links.size(), -1);
   for (const auto& j : d.joints) {
     const int c = k.link_index(j.child);
-    parent[static_cast<std::size_t>(c)] = k.link_index(j.parent);
     mass_[static_cast<std::size_t>(c)] = j.mass;
     // The centre of the link's shapes, weighted by their volumes.
     double volume = 0;
@@ -156,9 +154,7 @@ LoadModel::LoadModel(const robot::Kinematics& k) : kinematics_(k) {
     child_.push_back(c);
     prismatic_.push_back(j.type == robot::Joint::Type::kPrismatic);
     std::vector<bool> moves(links.size(), false);
-    for (std::size_t l = 0; l < links.size(); ++l)
-      for (int a = static_cast<int>(l); a >= 0 && !moves[l]; a = parent[static_cast<std::size_t>(a)])
-        moves[l] = a == c;
+    for (std::size_t l = 0; l < links.size(); ++l) moves[l] = k.carries(c, static_cast<int>(l));
     moves_.push_back(std::move(moves));
   }
 }

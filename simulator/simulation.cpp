@@ -96,16 +96,12 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
   }
   // The arm and the gripper body push the objects they run into; the
   // fingers touch a jar through the grasp alone.
-  std::vector<int> parent(kinematics_.link_names().size(), -1);
-  for (const auto& j : d.joints) parent[kinematics_.link_index(j.child)] = kinematics_.link_index(j.parent);
   const int arm = kinematics_.link_index("arm_1_link");
   for (const auto& j : d.joints) {
-    const int link = kinematics_.link_index(j.child);
-    bool on_arm = false;
-    for (int a = link; a >= 0 && !on_arm; a = parent[static_cast<std::size_t>(a)]) on_arm = a == arm;
     const bool finger = std::find(d.gripper.finger_joints.begin(), d.gripper.finger_joints.end(), j.name) !=
                         d.gripper.finger_joints.end();
-    if (!on_arm || finger) continue;
+    const int link = kinematics_.link_index(j.child);
+    if (arm < 0 || !kinematics_.carries(arm, link) || finger) continue;
     for (const auto& shape : j.shapes)
       for (const auto& [c, r] : spheres_inside(shape)) push_spheres_.push_back({link, shape_offset(shape) * c, r});
   }
@@ -253,7 +249,7 @@ void Simulation::step_joints(double dt) {
   if (held_) {
     const auto& jar = world_.jars[*held_];
     payload.mass = jar.mass;
-    payload.link = kinematics_.link_index("gripper_link");
+    payload.link = kinematics_.link_index(description().joint(description().gripper.finger_joints.at(0)).parent);
     payload.at = base_link_in_world().inverse() * physics_->pose(*held_) * Eigen::Vector3d(0, 0, jar.height / 2);
   }
   const JointLoads loads = loads_.loads(servos_.positions(), payload);
@@ -262,7 +258,7 @@ void Simulation::step_joints(double dt) {
   for (int i : servos_.overloaded()) {
     now[static_cast<std::size_t>(i)] = true;
     if (!overloaded_[static_cast<std::size_t>(i)])
-      log::warn("sim: t = {:.2f} s: {} cannot hold its load ({:.1f} of its {:.1f}): it sinks", time(),
+      log::warn("sim: t = {:.2f} s: {} needs {:.1f} to hold its load, more than its effort limit {:.1f}: it sinks", time(),
                 kinematics_.joint_names()[static_cast<std::size_t>(i)], std::abs(loads.gravity[i]),
                 description().joint(kinematics_.joint_names()[static_cast<std::size_t>(i)]).effort);
   }

@@ -43,6 +43,16 @@ int Kinematics::link_index(const std::string& name) const {
   return it == link_names_.end() ? -1 : static_cast<int>(it - link_names_.begin());
 }
 
+bool Kinematics::carries(int ancestor, int link) const {
+  // Each joint's child is the link after its parent in link_names_, so a
+  // link's parent is that of the step that made it (link i, step i - 1).
+  while (link > 0) {
+    if (link == ancestor) return true;
+    link = steps_[static_cast<std::size_t>(link - 1)].parent_link;
+  }
+  return link == ancestor;
+}
+
 std::vector<Eigen::Isometry3d> Kinematics::link_poses(const Eigen::VectorXd& q) const {
   if (q.size() != static_cast<Eigen::Index>(joint_names_.size()))
     throw std::invalid_argument("Kinematics: expected " + std::to_string(joint_names_.size()) + " joint positions");

@@ -28,6 +28,9 @@ class Kinematics {
   /// Links, base_link first; index into link_poses().
   const std::vector<std::string>& link_names() const { return link_names_; }
   int link_index(const std::string& name) const;
+  /// Whether link `link` hangs from link `ancestor` (or is it): whether a
+  /// joint that moves `ancestor` carries `link` along.
+  bool carries(int ancestor, int link) const;
 
   /// Every link's pose in base_link.
   /// @throws std::invalid_argument if q has the wrong size.

@@ -80,6 +80,16 @@ TEST_F(TiagoKinematics, NamedPoseSetsOnlyItsJoints) {
   EXPECT_THROW(k.with_pose("dance", q), std::out_of_range);
 }
 
+TEST_F(TiagoKinematics, TheArmCarriesTheGripperButNotTheHead) {
+  const int arm = k.link_index("arm_1_link"), torso = k.link_index("torso_lift_link");
+  EXPECT_TRUE(k.carries(arm, k.link_index("gripper_left_finger_link")));
+  EXPECT_TRUE(k.carries(arm, arm));
+  EXPECT_FALSE(k.carries(arm, k.link_index("head_2_link")));
+  EXPECT_FALSE(k.carries(arm, torso)) << "a child does not carry its parent";
+  EXPECT_TRUE(k.carries(torso, k.link_index("head_2_link")));
+  EXPECT_TRUE(k.carries(0, arm)) << "base_link carries everything";
+}
+
 TEST(RobotDescription, RejectsBrokenTrees) {
   auto err = [](const std::string& yaml) -> std::string {
     try {
