@@ -163,8 +163,10 @@ class PushForce : public SimTK::Force::Custom::Implementation {
         const SimTK::Vec3 normal = X.R() * n.normal;
         const Eigen::Vector3d vp = (to[k].centre - from[k].centre) / span;
         const SimTK::Vec3 v = bodies_[i].findStationVelocityInGround(state, n.point) - SimTK::Vec3(vp.x(), vp.y(), vp.z());
-        const double vn = ~v * normal;  // < 0: the two approach
-        const double fn = std::max(0.0, options_.push_stiffness * n.depth * (1 - options_.push_dissipation * vn));
+        // The depth grows at vn (> 0 while the two approach): Hunt-Crossley
+        // damping, which takes energy out of the contact both ways.
+        const double vn = ~v * normal;
+        const double fn = std::max(0.0, options_.push_stiffness * n.depth * (1 + options_.push_dissipation * vn));
         const SimTK::Vec3 vt = v - vn * normal;
         const SimTK::Vec3 f = -fn * normal - options_.push_friction * fn / (vt.norm() + options_.push_slip) * vt;
         bodies_[i].applyForceToBodyPoint(state, n.point, f, body_forces);

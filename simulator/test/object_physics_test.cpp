@@ -120,6 +120,28 @@ TEST(ObjectPhysics, ARobotSphereSweptThroughAJarPushesItAndOneThatStopsShortDoes
   EXPECT_LT((physics.pose(1).translation() - resting.translation()).norm(), 1e-4);
 }
 
+TEST(ObjectPhysics, AJarDroppedOntoThreeRobotSpheresComesToRestOnThem) {
+  const World w = kitchen();
+  ObjectPhysics physics(w);
+  // Three 2 cm spheres in mid-air, a tripod under a jar 1 cm above them.
+  const Eigen::Vector3d centre(0.0, -0.5, 0.5);
+  std::vector<Pusher> tripod;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2 * M_PI * k / 3;
+    tripod.push_back({centre + Eigen::Vector3d(0.025 * std::cos(a), 0.025 * std::sin(a), 0), 0.02});
+  }
+  physics.place(0, at(centre.x(), centre.y(), centre.z() + 0.02 + 0.01));
+  double fastest_late = 0;
+  for (int i = 0; i < 300; ++i) {
+    physics.set_pushers(tripod);
+    physics.advance(0.01);
+    if (i >= 200) fastest_late = std::max(fastest_late, physics.speed(0));
+  }
+  EXPECT_LT(fastest_late, 1e-3) << "the contact takes the energy out: it rests";
+  EXPECT_NEAR(physics.pose(0).translation().z(), centre.z() + 0.02, 0.003) << "on top of the spheres";
+  EXPECT_LT(tilt_deg(physics.pose(0)), 1.0);
+}
+
 TEST(ObjectPhysics, ABoxStandingHalfOverTheEdgeTipsOff) {
   const World w = kitchen();
   ObjectPhysics physics(w);
