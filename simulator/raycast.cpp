@@ -167,6 +167,23 @@ int Scene::build_node(int first, int count) {
   return index;
 }
 
+inline int Scene::usable_hint(int hint, int skip) const {
+  return hint == skip || hint < 0 || hint >= static_cast<int>(prims_.size()) ? -1 : hint;
+}
+
+inline void Scene::try_hit(int p, const Eigen::Vector3d& local_origin, const Eigen::Vector3d& dir, double& limit,
+                    std::optional<Hit>& best) const {
+  if (auto h = prims_[p].intersect_local(local_origin, inverse_rotations_[p] * dir, limit)) {
+    limit = h->first;
+    best = Hit{h->first, h->second, p};  // the normal is local until in_world()
+  }
+}
+
+inline std::optional<Hit> Scene::in_world(std::optional<Hit> best) const {
+  if (best) best->normal = (prims_[best->primitive].pose.linear() * best->normal).normalized();
+  return best;
+}
+
 template <class LocalOrigin>
 std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
                                     int skip, int hint, LocalOrigin local_origin) const {
@@ -174,13 +191,8 @@ std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::
   const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
   std::optional<Hit> best;
   double limit = t_max;
-  if (hint == skip || hint < 0 || hint >= static_cast<int>(prims_.size())) hint = -1;
-  if (hint >= 0) {
-    if (auto h = prims_[hint].intersect_local(local_origin(hint), inverse_rotations_[hint] * dir, limit)) {
-      limit = h->first;
-      best = Hit{h->first, h->second, hint};
-    }
-  }
+  hint = usable_hint(hint, skip);
+  if (hint >= 0) try_hit(hint, local_origin(hint), dir, limit, best);
   int stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -192,18 +204,14 @@ std::optional<Hit> Scene::cast_with(const Eigen::Vector3d& origin, const Eigen::
         const int p = order_[i];
         // The primitive's own box first: cheap, and it spares most exact tests.
         if (p == skip || p == hint || !bounds_[p].hit(origin, inv, limit)) continue;
-        if (auto h = prims_[p].intersect_local(local_origin(p), inverse_rotations_[p] * dir, limit)) {
-          limit = h->first;
-          best = Hit{h->first, h->second, p};  // the normal is local until the end
-        }
+        try_hit(p, local_origin(p), dir, limit, best);
       }
     } else {
       stack[top++] = n.left;
       stack[top++] = n.right;
     }
   }
-  if (best) best->normal = (prims_[best->primitive].pose.linear() * best->normal).normalized();
-  return best;
+  return in_world(best);
 }
 
 std::optional<Hit> Scene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max,
@@ -275,23 +283,14 @@ std::optional<Hit> Scene::cast(const Eye& eye, const Bundle& bundle, const Eigen
   const Eigen::Vector3d inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
   std::optional<Hit> best;
   double limit = t_max;
-  if (hint == skip || hint < 0 || hint >= static_cast<int>(prims_.size())) hint = -1;
-  if (hint >= 0) {
-    if (auto h = prims_[hint].intersect_local(eye.local[hint], inverse_rotations_[hint] * dir, limit)) {
-      limit = h->first;
-      best = Hit{h->first, h->second, hint};
-    }
-  }
+  hint = usable_hint(hint, skip);
+  if (hint >= 0) try_hit(hint, eye.local[hint], dir, limit, best);
   for (std::size_t k = 0; k < bundle.primitives.size() && bundle.near[k] <= limit; ++k) {
     const int p = bundle.primitives[k];
     if (p == skip || p == hint || !bounds_[p].hit(eye.origin, inv, limit)) continue;
-    if (auto h = prims_[p].intersect_local(eye.local[p], inverse_rotations_[p] * dir, limit)) {
-      limit = h->first;
-      best = Hit{h->first, h->second, p};
-    }
+    try_hit(p, eye.local[p], dir, limit, best);
   }
-  if (best) best->normal = (prims_[best->primitive].pose.linear() * best->normal).normalized();
-  return best;
+  return in_world(best);
 }
 
 }  // namespace tiago::sim

@@ -116,6 +116,14 @@ class Scene {
     int first{0}, count{0};   ///< leaf: range in order_
   };
   int build_node(int first, int count);
+  /// A hint that may be tried: -1 if it is the skipped primitive or none.
+  int usable_hint(int hint, int skip) const;
+  /// Tests primitive p exactly (origin already in its coordinates); a hit
+  /// nearer than `limit` becomes `best` and the new limit.
+  void try_hit(int p, const Eigen::Vector3d& local_origin, const Eigen::Vector3d& dir, double& limit,
+               std::optional<Hit>& best) const;
+  /// `best` with its normal turned into the world.
+  std::optional<Hit> in_world(std::optional<Hit> best) const;
   template <class LocalOrigin>
   std::optional<Hit> cast_with(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_max, int skip,
                                int hint, LocalOrigin local_origin) const;
