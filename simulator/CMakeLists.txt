@@ -40,6 +40,7 @@ if(TIAGO_BUILD_TESTS)
   target_compile_definitions(simulator_physics_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   tiago_add_gtest(simulator_unit_tests
     SOURCES test/sensors_test.cpp test/simulation_test.cpp test/kinematic_robot_test.cpp
+            test/world_test.cpp
     LIBS tiago::sim_core
     LABELS "unit;simulator" TIMEOUT 60)
   target_compile_definitions(simulator_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

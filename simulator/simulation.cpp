@@ -66,6 +66,10 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
       physics_(std::make_unique<ObjectPhysics>(world_)),
       scene_(make_world_scene(world_)),
       rng_(options.seed) {
+  // A start inside the furniture is a bad world file (exit 2), not a run
+  // that begins in a collision; the body reaches 1.6 m, as base_collides()
+  // models it.
+  validate_robot_start(world_, kinematics_.description().base.footprint_radius, 1.6);
   // The robot's links join the scene so that sensors see the robot itself.
   // The base body is left out of the lidar's scene: the scanner looks out
   // through a slot in it.

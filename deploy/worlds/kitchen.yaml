@@ -89,3 +89,11 @@ boxes:
 
 # Where the jars count as placed: the kitchen table's top surface.
 placement_surface: table_top
+
+# Worktops, where jars may stand (the variant generator puts them there):
+# the east counter first, then the north counter.
+worktops: [counter_top, north_counter_top]
+
+# Seeded sensor noise (the simulator's; the generated variants turn it on
+# from level 2).
+sensor_noise: false
