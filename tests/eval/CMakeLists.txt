@@ -22,3 +22,20 @@ tiago_add_gtest(eval_unit_tests
   LIBS tiago::eval
   LABELS "unit;mapping" TIMEOUT 30)
 target_compile_definitions(eval_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Seeded kitchen variants (tiago_variants): world files derived from the
+# stock kitchen at a level of difficulty.
+add_library(tiago_variants_lib STATIC variants.cpp)
+add_library(tiago::variants ALIAS tiago_variants_lib)
+target_link_libraries(tiago_variants_lib PUBLIC tiago::sim_world tiago::robot PRIVATE yaml-cpp)
+tiago_warnings(tiago_variants_lib)
+
+add_executable(tiago_variants variants_main.cpp)
+target_link_libraries(tiago_variants PRIVATE tiago::variants)
+tiago_warnings(tiago_variants)
+
+tiago_add_gtest(variants_tests
+  SOURCES variants_test.cpp
+  LIBS tiago::variants tiago::eval
+  LABELS "unit;eval" TIMEOUT 120)
+target_compile_definitions(variants_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
