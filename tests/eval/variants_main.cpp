@@ -28,7 +28,13 @@ int main(int argc, char** argv) {
   app.add_option("--level", level, "difficulty, 1 to 3")->required()->check(CLI::Range(1, 3));
   app.add_option("--seed", seed, "the draw's seed (a non-negative integer)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
+                       ? std::string()
+                       : "expected a non-negative integer, got '" + text + "'";
+          },
+          ""));
   app.add_option("--out", out, "world file to write (YAML)")->required();
   app.add_option("--base", base_file, "world the variant is made from (default deploy/worlds/kitchen.yaml)")
       ->check(CLI::ExistingFile);
@@ -52,7 +58,7 @@ int main(int argc, char** argv) {
     {
       std::ofstream file(partial, std::ios::binary);
       file << variant.yaml;
-      if (!file.flush()) throw std::runtime_error(fmt::format("cannot write {}", partial.string()));
+      if (!file.flush()) throw tiago::config::ConfigError(out, "--out", "cannot write the file (does its folder exist?)");
     }
     std::filesystem::rename(partial, target);
     fmt::print("tiago_variants: level {} seed {}: {} after {} attempt(s)\n", level, seed, out, variant.attempts);
