@@ -7,7 +7,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,9 +32,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::Validator(
           [](std::string& text) {
-            return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
-                       ? std::string()
-                       : "expected a non-negative integer, got '" + text + "'";
+            // CLI11 saturates a number too large for 64 bits: refuse it instead.
+            errno = 0;
+            const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+            if (digits) (void)std::strtoull(text.c_str(), nullptr, 10);
+            return digits && errno != ERANGE ? std::string()
+                                             : "expected an integer in [0, 2^64), got '" + text + "'";
           },
           ""));
   app.add_option("--out", out, "world file to write (YAML)")->required();
