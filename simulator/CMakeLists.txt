@@ -2,6 +2,7 @@
 # geometry on Eigen: no Simbody, no DDS.
 add_library(tiago_sim_world STATIC
   kinematic_robot.cpp
+  contact.cpp
   raycast.cpp
   sensors.cpp
   world.cpp)
@@ -39,7 +40,7 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;simulator" TIMEOUT 120)
   target_compile_definitions(simulator_physics_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   tiago_add_gtest(simulator_unit_tests
-    SOURCES test/sensors_test.cpp test/simulation_test.cpp test/kinematic_robot_test.cpp
+    SOURCES test/sensors_test.cpp test/simulation_test.cpp test/kinematic_robot_test.cpp test/contact_test.cpp
             test/world_test.cpp
     LIBS tiago::sim_core
     LABELS "unit;simulator" TIMEOUT 60)

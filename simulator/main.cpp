@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for", wait_for, "lockstep: synchronous participants to wait for before time starts")
       ->check(CLI::Range(0, 64));
   app.add_flag("--no-camera", no_camera, "do not render the head camera");
+  std::string noise;
+  app.add_option("--sensor-noise", noise, "world | on | off: seeded sensor noise (default: as sim.yaml, world)")
+      ->check(CLI::IsMember({"world", "on", "off"}));
   app.add_flag("--stop-on-leave", stop_on_leave,
                "lockstep: stop when a synchronous participant leaves (a run's driver that is done)");
   app.add_option("--snapshots", snapshots,
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
     if (duration >= 0) cfg.duration = duration;
     if (wait_for >= 0) cfg.wait_for = wait_for;
     if (no_camera) cfg.camera = false;
+    if (!noise.empty()) cfg.sensor_noise = noise;
     if (stop_on_leave) cfg.stop_on_leave = true;
     if (!snapshots.empty()) cfg.snapshot_dir = snapshots;
     tiago::dds::Node node("tiago_sim");
@@ -48,7 +52,8 @@ int main(int argc, char** argv) {
     tiago::log::info("tiago_sim: world '{}' ({} fixtures, {} jars, {} boxes) from {}", w.name, w.fixtures.size(),
                      w.jars.size(), w.boxes.size(), w.file);
     tiago::log::info("tiago_sim: {} mode, {} s steps, domain {}, profile {}; publishing on rt/clock, rt/scan, "
-                     "rt/gps, rt/compass, rt/joint_states, rt/gripper/state, rt/head_camera/*, rt/sim/ground_truth",
+                     "rt/gps, rt/compass, rt/joint_states, rt/gripper/state, rt/head_camera/*, rt/sim/ground_truth, "
+                     "rt/sim/contacts",
                      cfg.mode, cfg.control_period, node.domain(), node.profile());
     sim.run();
     const auto& s = sim.stats();

@@ -60,6 +60,8 @@ std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, cons
     last = hit ? hit->primitive : -1;
     double r = hit ? hit->distance : std::numeric_limits<double>::infinity();
     if (hit && spec.noise_sigma > 0) r = std::max(0.0, r + noise(rng));
+    if (hit && spec.dropout > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < spec.dropout)
+      r = std::numeric_limits<double>::infinity();
     ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
   }
   return ranges;

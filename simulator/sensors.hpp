@@ -27,7 +27,8 @@ WorldScene make_world_scene(const World& world);
 
 /// One lidar sweep, counter-clockwise from -fov/2 (ROS LaserScan order).
 /// Beams that hit nothing within range_max read +infinity. With noise_sigma
-/// > 0, Gaussian noise from `rng` is added to each hit. Primitive `skip`
+/// > 0, Gaussian noise from `rng` is added to each hit; with dropout > 0
+/// that share of the hits reads +infinity. Primitive `skip`
 /// (the body the scanner sits in) is transparent.
 std::vector<float> scan_lidar(const Scene& scene, const robot::Lidar& spec, const Eigen::Isometry3d& sensor_in_world,
                               std::mt19937& rng, int skip = -1);

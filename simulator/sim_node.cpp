@@ -33,7 +33,18 @@ geometry_msgs::msg::Pose to_pose(const Eigen::Isometry3d& T) {
   return p;
 }
 
+World load_world_of(const SimNodeConfig& config) {
+  return load_world(config.world.empty() ? default_world_file() : std::filesystem::path(config.world));
+}
+
 }  // namespace
+
+SimulationOptions options_of(const SimNodeConfig& config) {
+  // "world": as the world file says (the variants turn it on from level 2).
+  const bool noise = config.sensor_noise == "on" ||
+                     (config.sensor_noise == "world" && load_world_of(config).sensor_noise);
+  return SimulationOptions{noise, config.lidar_noise, config.seed};
+}
 
 template <class V> void SimNodeConfig::visit(V& v) {
   v("world", world);
@@ -46,7 +57,8 @@ template <class V> void SimNodeConfig::visit(V& v) {
   v("wait_for", wait_for, config::Range{0, 64});
   v("wait_timeout", wait_timeout, config::Range{0, 3600});
   v("camera", camera);
-  v("lidar_noise", lidar_noise, config::AtLeast{0});
+  v("sensor_noise", sensor_noise, config::OneOf{{"world", "on", "off"}});
+  v("lidar_noise", lidar_noise, config::Range{0, 1});
   v("seed", seed);
   v("snapshot_dir", snapshot_dir);
   v("stop_on_leave", stop_on_leave);
@@ -57,10 +69,19 @@ SimNodeConfig load_sim_config(const std::string& path) { return config::load<Sim
 SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
     : node_(node),
       config_(config),
-      sim_(load_world(config.world.empty() ? default_world_file() : std::filesystem::path(config.world)),
+      sim_(load_world_of(config),
            robot::load_robot(config.robot.empty() ? robot::default_robot_file() : std::filesystem::path(config.robot)),
-           SimulationOptions{config.lidar_noise, config.seed}) {
+           options_of(config)) {
   using dds::Qos;
+  const auto& d = sim_.description();
+  if (sim_.options().sensor_noise)
+    log::info("sim: sensor noise on (seed {}): gps {} m, compass {} rad, lidar {} m with {} % dropouts, depth "
+              "{} + {} (z - {})^2 m",
+              config.seed, d.localisation.gps_sigma, d.localisation.compass_sigma,
+              config.lidar_noise > 0 ? config.lidar_noise : d.lidar.noise_sigma, 100 * d.lidar.dropout,
+              d.camera.depth_noise_base, d.camera.depth_noise_quadratic, d.camera.depth_noise_offset);
+  else
+    log::info("sim: sensor noise off{}", config.lidar_noise > 0 ? fmt::format(" (lidar {} m)", config.lidar_noise) : "");
   clock_pub_ = node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::reliable());
   scan_pub_ = node.publisher<sensor_msgs::msg::LaserScan>("scan", Qos::sensor());
   gps_pub_ = node.publisher<geometry_msgs::msg::PointStamped>("gps", Qos::sensor());
@@ -71,6 +92,7 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
   depth_pub_ = node.publisher<sensor_msgs::msg::Image>("head_camera/depth", Qos::sensor(1));
   info_pub_ = node.publisher<sensor_msgs::msg::CameraInfo>("head_camera/info", Qos::sensor(1));
   truth_pub_ = node.publisher<tiago_msgs::msg::GroundTruth>("sim/ground_truth", Qos::reliable(5));
+  contacts_pub_ = node.publisher<tiago_msgs::msg::Contacts>("sim/contacts", Qos::reliable(100));
 
   wheels_sub_ = node.subscribe<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", Qos::reliable(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
@@ -179,7 +201,6 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
   const auto start = Steady::now();
   const double casting_before = stats_.lidar_s + stats_.camera_s;
   const Nanos t = sim_.time_ns();
-  const auto& pose = sim_.base_pose();
   if (lidar_due) {
     const auto t0 = Steady::now();
     const auto& spec = sim_.description().lidar;
@@ -205,6 +226,7 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
       truth.objects().push_back(op);
     }
     truth.collisions(sim_.collisions());
+    truth.held(sim_.held_jar() ? sim_.world().jars[*sim_.held_jar()].name : std::string());
     truth_pub_->publish(truth);
   }
   if (camera_due) {
@@ -242,14 +264,32 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
     info.p({p.fx, 0, p.cx, 0, 0, p.fy, p.cy, 0, 0, 0, 1, 0});
     info_pub_->publish(info);
   }
+  if (const auto& events = sim_.contacts(); events.size() > contacts_published_) {
+    tiago_msgs::msg::Contacts m;
+    m.header(header(t, "world"));
+    for (std::size_t i = contacts_published_; i < events.size(); ++i) {
+      tiago_msgs::msg::Contact c;
+      c.stamp(dds::to_msg(Nanos{std::llround(events[i].time_s * 1e9)}));
+      c.robot_part(events[i].robot_part);
+      c.other(events[i].other);
+      c.position().x(events[i].where.x());
+      c.position().y(events[i].where.y());
+      c.position().z(events[i].where.z());
+      m.contacts().push_back(c);
+    }
+    m.total(static_cast<std::uint32_t>(events.size()));
+    contacts_pub_->publish(m);
+    contacts_published_ = events.size();
+  }
+  const Pose2 measured = sim_.measured_pose();
   geometry_msgs::msg::PointStamped gps;
   gps.header(header(t, "world"));
-  gps.point().x(pose.x);
-  gps.point().y(pose.y);
+  gps.point().x(measured.x);
+  gps.point().y(measured.y);
   gps_pub_->publish(gps);
   tiago_msgs::msg::Compass compass;
   compass.header(header(t, "world"));
-  compass.yaw(pose.yaw);
+  compass.yaw(measured.yaw);
   compass_pub_->publish(compass);
 
   sensor_msgs::msg::JointState js;
@@ -290,7 +330,7 @@ void SimNode::write_snapshots(const std::string& when) {
     planned = planned_;
   }
   write_png((dir / ("top_down_" + when + ".png")).string(), sim_.top_down_image(planned));
-  write_png((dir / ("head_camera_" + when + ".png")).string(), sim_.camera_image());
+  write_png((dir / ("head_camera_" + when + ".png")).string(), sim_.camera_image(/*noisy=*/false));
   log::info("sim: wrote {}/top_down_{}.png and head_camera_{}.png", config_.snapshot_dir, when, when);
 }
 

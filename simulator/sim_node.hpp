@@ -40,7 +40,8 @@ struct SimNodeConfig {
   int wait_for{0};                   ///< lockstep: synchronous participants to wait for before time starts
   double wait_timeout{30.0};         ///< s of wall time to wait for them
   bool camera{true};                 ///< render and publish the head camera
-  double lidar_noise{0.0};           ///< m, Gaussian; 0 keeps the robot file's value
+  std::string sensor_noise{"world"};  ///< world | on | off: seeded sensor noise (the robot file's figures)
+  double lidar_noise{0.0};           ///< m, Gaussian; when > 0 the lidar's noise, whatever sensor_noise says
   unsigned seed{1};
   std::string snapshot_dir;          ///< write spectator and camera PNGs at start and end here
   bool stop_on_leave{false};         ///< lockstep: stop as soon as a participant leaves (the run's driver
@@ -94,6 +95,8 @@ class SimNode {
   std::unique_ptr<dds::Publisher<sensor_msgs::msg::Image>> rgb_pub_, depth_pub_;
   std::unique_ptr<dds::Publisher<sensor_msgs::msg::CameraInfo>> info_pub_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::GroundTruth>> truth_pub_;
+  std::unique_ptr<dds::Publisher<tiago_msgs::msg::Contacts>> contacts_pub_;
+  std::size_t contacts_published_{0};
 
   mutable std::mutex mutex_;  ///< guards the pending commands and the participants
   bool stop_{false};          ///< a participant left with stop_on_leave set (under mutex_)
@@ -121,5 +124,8 @@ class SimNode {
 /// Loads a SimNodeConfig from YAML (empty path: the defaults).
 /// @throws tiago::config::ConfigError
 SimNodeConfig load_sim_config(const std::string& path);
+/// The simulation's options from the settings: sensor noise from the world
+/// file unless the settings say on or off.
+SimulationOptions options_of(const SimNodeConfig& config);
 
 }  // namespace tiago::sim

@@ -70,6 +70,8 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
   // that begins in a collision; the body reaches 1.6 m, as base_collides()
   // models it.
   validate_robot_start(world_, kinematics_.description().base.footprint_radius, 1.6);
+  if (!description.start_pose.empty())
+    servos_.set_positions(kinematics_.with_pose(description.start_pose, servos_.positions()));
   // The robot's links join the scene so that sensors see the robot itself.
   // The base body is left out of the lidar's scene: the scanner looks out
   // through a slot in it.
@@ -109,6 +111,15 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
     for (const auto& shape : j.shapes)
       for (const auto& [c, r] : spheres_inside(shape)) push_spheres_.push_back({link, shape_offset(shape) * c, r});
   }
+  // The gripper is the link the fingers hang from and all it carries.
+  gripper_link_.assign(kinematics_.link_names().size(), false);
+  if (!d.gripper.finger_joints.empty()) {
+    const int hand = kinematics_.link_index(d.joint(d.gripper.finger_joints[0]).parent);
+    for (std::size_t l = 0; l < gripper_link_.size(); ++l)
+      gripper_link_[l] = hand >= 0 && (static_cast<int>(l) == hand || kinematics_.carries(hand, static_cast<int>(l)));
+  }
+  for (const auto& f : world_.fixtures)
+    fixture_bodies_.push_back({f.name, Primitive{Primitive::Shape::kBox, f.pose, f.size / 2, 0}});
   update_scene();
   if (!d.gripper.finger_joints.empty()) gripper_force_limit_ = d.joint(d.gripper.finger_joints[0]).effort;
 }
@@ -135,8 +146,8 @@ void Simulation::step(double dt) {
     base_.set_pose(before);
     base_.halt();
     if (!in_contact_) {
-      ++collisions_;
-      log::warn("sim: t = {:.2f} s: the robot touches {} at ({:.3f}, {:.3f}, {:.3f})", time(), f->name, before.x,
+      contacts_.record({time(), "base", f->name, Eigen::Vector3d(before.x, before.y, 0)});
+      log::warn("sim: t = {:.2f} s: the base touches {} at ({:.3f}, {:.3f}, {:.3f})", time(), f->name, before.x,
                 before.y, before.yaw);
     }
     in_contact_ = true;
@@ -148,6 +159,7 @@ void Simulation::step(double dt) {
   push_objects();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
+  detect_contacts();
   const Eigen::Vector2d at(base_.pose().x, base_.pose().y);
   if (trail_.empty() || (at - trail_.back()).norm() >= 0.05 || time_ - trail_time_ >= Nanos{500'000'000}) {
     trail_.push_back(at);
@@ -196,6 +208,7 @@ void Simulation::update_gripper() {
     offset = -radial.dot(closing);
     break;
   }
+  between_ = between;
   // A position-controlled finger with a force limit stalls on the object
   // and presses with that limit.
   Eigen::VectorXd q = servos_.positions();
@@ -279,6 +292,80 @@ void Simulation::push_objects() {
   physics_->set_pushers(pushers, held_ ? static_cast<int>(*held_) : -1);
 }
 
+void Simulation::detect_contacts() {
+  // How deep two shapes must meet to count: resting face to face is not a
+  // contact, and the physics lets objects sink a fraction of a millimetre.
+  constexpr double kMargin = 0.002;
+  // A carried jar may rest on a surface at its base (picked up, set down):
+  // its lowest centimetre is left out of its shape.
+  constexpr double kCarriedBase = 0.01;
+  const auto& d = description();
+  const Eigen::Isometry3d base_link = base_link_in_world();
+  const auto links = kinematics_.link_poses(servos_.positions());
+  const auto& prims = scene_.scene.primitives();
+
+  std::vector<ContactLog::Body> robot;
+  std::vector<int> robot_link;  // per robot body: its link, or -1 (the base, a carried jar)
+  {
+    Eigen::Isometry3d body = base_footprint();
+    body.translate(Eigen::Vector3d(0, 0, d.base.height / 2));
+    robot.push_back({"base", Primitive{Primitive::Shape::kCylinder, body,
+                                       Eigen::Vector3d(d.base.footprint_radius, d.base.footprint_radius,
+                                                       d.base.height / 2),
+                                       0}});
+    robot_link.push_back(-1);
+  }
+  for (std::size_t i = 0; i < robot_prims_.size(); ++i) {
+    const auto [prim, link] = robot_prims_[i];
+    Primitive p = prims[static_cast<std::size_t>(prim)];
+    p.pose = base_link * links[static_cast<std::size_t>(link)] * robot_shape_offsets_[i];
+    robot.push_back({kinematics_.link_names()[static_cast<std::size_t>(link)], p});
+    robot_link.push_back(link);
+  }
+  if (held_) {
+    const auto& jar = world_.jars[*held_];
+    Eigen::Isometry3d T = physics_->pose(*held_);
+    T.translate(Eigen::Vector3d(0, 0, (jar.height + kCarriedBase) / 2));
+    robot.push_back({"carried " + jar.name,
+                     Primitive{Primitive::Shape::kCylinder, T,
+                               Eigen::Vector3d(jar.radius, jar.radius, (jar.height - kCarriedBase) / 2), 0}});
+    robot_link.push_back(-1);
+  }
+
+  std::vector<ContactLog::Body> world = fixture_bodies_;
+  const std::size_t first_object = world.size();
+  for (std::size_t i = 0; i < world_.jars.size(); ++i) {
+    const auto& jar = world_.jars[i];
+    Eigen::Isometry3d T = physics_->pose(i);
+    T.translate(Eigen::Vector3d(0, 0, jar.height / 2));
+    world.push_back(
+        {jar.name, Primitive{Primitive::Shape::kCylinder, T, Eigen::Vector3d(jar.radius, jar.radius, jar.height / 2), 0}});
+  }
+  for (std::size_t i = 0; i < world_.boxes.size(); ++i) {
+    const auto& box = world_.boxes[i];
+    Eigen::Isometry3d T = physics_->pose(world_.jars.size() + i);
+    T.translate(Eigen::Vector3d(0, 0, box.size.z() / 2));
+    world.push_back({box.name, Primitive{Primitive::Shape::kBox, T, box.size / 2, 0}});
+  }
+
+  // The gripper may touch the jar it grasps or holds; a carried jar is not
+  // in contact with itself.
+  const std::optional<std::size_t> grasped = held_ ? held_ : between_;
+  auto allowed = [&](std::size_t r, std::size_t w) {
+    if (w < first_object) return false;
+    const std::size_t object = w - first_object;
+    if (held_ && r == robot.size() - 1 && object == *held_) return true;
+    const int link = robot_link[r];
+    return grasped && object == *grasped && link >= 0 && gripper_link_[static_cast<std::size_t>(link)];
+  };
+  // The base is stopped before it meets a fixture, and that contact is
+  // recorded in step(); here it meets objects (a box on the floor) and
+  // whatever moves into it.
+  for (const auto& e : contacts_.update(time(), robot, world, allowed, kMargin))
+    log::warn("sim: t = {:.2f} s: {} touches {} at ({:.3f}, {:.3f}, {:.3f})", e.time_s, e.robot_part, e.other,
+              e.where.x(), e.where.y(), e.where.z());
+}
+
 Eigen::VectorXd Simulation::joint_efforts() const {
   Eigen::VectorXd e = servos_.efforts();
   // A finger pressing on a jar pushes with the gripper's force.
@@ -316,16 +403,38 @@ void Simulation::update_scene() {
   scene_.scene.build();
 }
 
+Pose2 Simulation::measured_pose() {
+  Pose2 p = base_.pose();
+  if (!options_.sensor_noise) return p;
+  const auto& n = description().localisation;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  p.x += n.gps_sigma * unit(rng_);
+  p.y += n.gps_sigma * unit(rng_);
+  p.yaw = std::remainder(p.yaw + n.compass_sigma * unit(rng_), 2 * std::numbers::pi);
+  return p;
+}
+
 std::vector<float> Simulation::lidar_scan() {
   update_scene();
   auto spec = description().lidar;
+  if (!options_.sensor_noise) spec.noise_sigma = spec.dropout = 0;
   if (options_.lidar_noise_sigma > 0) spec.noise_sigma = options_.lidar_noise_sigma;
   return scan_lidar(scene_.scene, spec, frame_in_world(spec.frame), rng_, base_prim_);
 }
 
-RgbdImage Simulation::camera_image() {
+RgbdImage Simulation::camera_image(bool noisy) {
   update_scene();
-  return render_rgbd(scene_, description().camera, frame_in_world(description().camera.frame), camera_prim_);
+  const auto& spec = description().camera;
+  auto img = render_rgbd(scene_, spec, frame_in_world(spec.frame), camera_prim_);
+  if (noisy && options_.sensor_noise) {
+    std::normal_distribution<float> unit(0.0f, 1.0f);
+    for (auto& z : img.depth) {
+      if (!std::isfinite(z) || z <= 0) continue;
+      const double off = z - spec.depth_noise_offset;
+      z += static_cast<float>(spec.depth_noise_base + spec.depth_noise_quadratic * off * off) * unit(rng_);
+    }
+  }
+  return img;
 }
 
 RgbdImage Simulation::top_down_image(const std::vector<std::vector<Eigen::Vector2d>>& planned) {

@@ -11,11 +11,14 @@
 /// RGB-D camera by ray casting against the world, the jars and the robot's
 /// own links, and the grasp: fingers that stall on a jar press with their
 /// force limit, and the jar is attached while both press above the
-/// threshold. Not yet: other contact between the robot and the objects (an
-/// arm cannot push a jar or a box).
+/// threshold. The arm and the gripper body push jars and boxes
+/// (ObjectPhysics' pushers); the arm passes through fixtures. Every contact
+/// of a robot part or a carried jar with anything but the jar being grasped
+/// is detected (contact.hpp) and kept for the judge (contacts()).
 
 #include "common/clock.hpp"
 #include "common/robot/kinematics.hpp"
+#include "simulator/contact.hpp"
 #include "simulator/kinematic_robot.hpp"
 #include "simulator/object_physics.hpp"
 #include "simulator/sensors.hpp"
@@ -26,7 +29,10 @@
 namespace tiago::sim {
 
 struct SimulationOptions {
-  double lidar_noise_sigma{0.0};  ///< m; overrides the description's when > 0
+  /// Seeded noise on the gps, the compass, the lidar (with dropouts) and
+  /// the depth image, with the robot description's figures; off: exact.
+  bool sensor_noise{false};
+  double lidar_noise_sigma{0.0};  ///< m; when > 0, the lidar's noise, whether or not sensor_noise is on
   unsigned seed{1};               ///< for every random generator of the simulation
 };
 
@@ -58,6 +64,10 @@ class Simulation {
   std::optional<std::string> command_gripper(double position, double max_force);
 
   const Pose2& base_pose() const { return base_.pose(); }
+  /// The base's pose as the gps and the compass read it: base_pose() with
+  /// their noise when sensor noise is on (yaw in [-pi, pi]).
+  Pose2 measured_pose();
+  const SimulationOptions& options() const { return options_; }
   const DiffDrive& base() const { return base_; }
   const JointServos& joints() const { return servos_; }
   /// N m (N) at each joint, as joint_states reports it: the servos' efforts,
@@ -73,7 +83,9 @@ class Simulation {
   Eigen::Isometry3d frame_in_world(const std::string& name) const;
 
   std::vector<float> lidar_scan();
-  RgbdImage camera_image();
+  /// What the head camera sees; `noisy`: with the depth noise when sensor
+  /// noise is on (pictures for people pass false and draw no random number).
+  RgbdImage camera_image(bool noisy = true);
   /// The whole room from above, 1 cm a pixel: robot, furniture, jars, the
   /// path the base drove so far (green, 3 px), the `planned` paths over it
   /// (blue, 1 px; world x, y) and rings where the jars stood at the start.
@@ -91,8 +103,12 @@ class Simulation {
 
   std::vector<ObjectState> objects() const;
   ObjectPhysics& physics() { return *physics_; }
-  /// Base contacts with fixed geometry so far (each contact counted once).
-  unsigned collisions() const { return collisions_; }
+  /// Every contact so far of a robot part or a carried jar with a fixture
+  /// or an object, other than the gripper on the jar it grasps (a pair is
+  /// counted when it starts to touch). The base is stopped by fixtures; the
+  /// arm is not.
+  const std::vector<ContactEvent>& contacts() const { return contacts_.events(); }
+  unsigned collisions() const { return static_cast<unsigned>(contacts_.events().size()); }
 
  private:
   /// The fixture the robot's body overlaps at `p`, if any.
@@ -101,6 +117,7 @@ class Simulation {
   void update_gripper();
   void step_joints(double dt);
   void push_objects();
+  void detect_contacts();
   Eigen::Isometry3d base_link_in_world() const;
 
   World world_;
@@ -124,7 +141,9 @@ class Simulation {
   int camera_prim_{-1};  ///< the shape of the link the camera sits in
   std::mt19937 rng_;
   Nanos time_{0};
-  unsigned collisions_{0};
+  ContactLog contacts_;
+  std::vector<ContactLog::Body> fixture_bodies_;  ///< the fixtures as contact shapes
+  std::vector<bool> gripper_link_;                ///< per link: part of the gripper (may touch the grasped jar)
   bool in_contact_{false};
   std::vector<Eigen::Vector2d> trail_;
   Nanos trail_time_{-1};
@@ -132,6 +151,7 @@ class Simulation {
   double gripper_force_command_{0.0};
   double force_left_{0}, force_right_{0};
   std::optional<std::size_t> held_;
+  std::optional<std::size_t> between_;  ///< the jar between the finger pads, if any
   Eigen::Isometry3d held_in_grasp_{Eigen::Isometry3d::Identity()};
 };
 

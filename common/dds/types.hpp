@@ -39,6 +39,7 @@ TIAGO_DDS_TYPE(tiago_msgs::msg, GripperState);
 TIAGO_DDS_TYPE(tiago_msgs::msg, Compass);
 TIAGO_DDS_TYPE(tiago_msgs::msg, ClockAck);
 TIAGO_DDS_TYPE(tiago_msgs::msg, GroundTruth);
+TIAGO_DDS_TYPE(tiago_msgs::msg, Contacts);
 TIAGO_DDS_TYPE(tiago_msgs::msg, Blob);
 TIAGO_DDS_TYPE(tiago_msgs::msg, GoalCancel);
 TIAGO_DDS_TYPE(tiago_msgs::msg, GoalStatus);

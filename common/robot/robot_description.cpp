@@ -86,7 +86,15 @@ struct LidarConfig : Lidar {
     v("range_min", range_min, config::AtLeast{0});
     v("range_max", range_max, config::GreaterThan{0});
     v("rate", rate, config::GreaterThan{0});
-    v("noise_sigma", noise_sigma, config::AtLeast{0});
+    v("noise_sigma", noise_sigma, config::Range{0, 1});
+    v("dropout", dropout, config::Range{0, 1});
+  }
+};
+
+struct LocalisationConfig : Localisation {
+  template <class V> void visit(V& v) {
+    v("gps_sigma", gps_sigma, config::Range{0, 10});
+    v("compass_sigma", compass_sigma, config::Range{0, 3.2});
   }
 };
 
@@ -99,6 +107,9 @@ struct CameraConfig : Camera {
     v("depth_min", depth_min, config::AtLeast{0});
     v("depth_max", depth_max, config::GreaterThan{0});
     v("rate", rate, config::GreaterThan{0});
+    v("depth_noise_base", depth_noise_base, config::Range{0, 1});
+    v("depth_noise_quadratic", depth_noise_quadratic, config::Range{0, 1});
+    v("depth_noise_offset", depth_noise_offset, config::Range{0, 10});
   }
 };
 
@@ -116,8 +127,10 @@ struct RobotConfig {
   std::vector<FrameConfig> frames;
   LidarConfig lidar;
   CameraConfig camera;
+  LocalisationConfig localisation;
   GripperConfig gripper;
   std::map<std::string, std::map<std::string, double>> poses;
+  std::string start_pose;
   template <class V> void visit(V& v) {
     v("name", name);
     v("base", base);
@@ -125,8 +138,10 @@ struct RobotConfig {
     v("frames", frames);
     v("lidar", lidar);
     v("camera", camera);
+    v("localisation", localisation);
     v("gripper", gripper);
     v("poses", poses);
+    v("start_pose", start_pose);
   }
 };
 
@@ -212,6 +227,7 @@ RobotDescription build(const RobotConfig& c, const std::string& file) {
   if (!known_frame(d.lidar.frame)) throw ConfigError(file, "lidar.frame", "unknown frame '" + d.lidar.frame + "'");
   if (d.lidar.range_min >= d.lidar.range_max) throw ConfigError(file, "lidar", "expected range_min < range_max");
   d.camera = c.camera;
+  d.localisation = c.localisation;
   if (!known_frame(d.camera.frame)) throw ConfigError(file, "camera.frame", "unknown frame '" + d.camera.frame + "'");
   d.gripper = c.gripper;
   for (const auto& f : d.gripper.finger_joints)
@@ -228,6 +244,9 @@ RobotDescription build(const RobotConfig& c, const std::string& file) {
     }
   }
   d.poses = c.poses;
+  if (!c.start_pose.empty() && !d.poses.count(c.start_pose))
+    throw ConfigError(file, "start_pose", fmt::format("no pose named '{}' under poses", c.start_pose));
+  d.start_pose = c.start_pose;
   return d;
 }
 

@@ -47,16 +47,29 @@ struct Base {
   double base_link_height{0.0985};
 };
 
+/// The noise figures below are what the simulator adds when its sensor
+/// noise is on (seeded); with it off every reading is exact.
 struct Lidar {
   std::string frame;
   int beams{667};
-  double field_of_view{4.18879}, range_min{0.2}, range_max{5.6}, rate{10}, noise_sigma{0};
+  double field_of_view{4.18879}, range_min{0.2}, range_max{5.6}, rate{10};
+  double noise_sigma{0};  ///< m, Gaussian on each return
+  double dropout{0};      ///< probability that a beam returns nothing (+inf)
 };
 
 struct Camera {
   std::string frame;
   int width{320}, height{240};
   double horizontal_fov{1.04}, depth_min{0.3}, depth_max{8.0}, rate{5};
+  /// Depth noise, Gaussian along the optical axis with sigma(z) =
+  /// depth_noise_base + depth_noise_quadratic (z - depth_noise_offset)^2 (m).
+  double depth_noise_base{0}, depth_noise_quadratic{0}, depth_noise_offset{0};
+};
+
+/// Where the base is, as a real robot's localisation reports it.
+struct Localisation {
+  double gps_sigma{0};      ///< m, Gaussian on x and y each
+  double compass_sigma{0};  ///< rad, Gaussian on the heading
 };
 
 struct Gripper {
@@ -72,9 +85,13 @@ struct RobotDescription {
   std::vector<Frame> frames;
   Lidar lidar;
   Camera camera;
+  Localisation localisation;
   Gripper gripper;
   /// Named poses: joint name -> position.
   std::map<std::string, std::map<std::string, double>> poses;
+  /// The named pose the joints are in when a run begins ("": every joint
+  /// at 0, clamped to its range).
+  std::string start_pose;
 
   /// @throws std::out_of_range for an unknown joint.
   const Joint& joint(const std::string& name) const;

@@ -10,7 +10,9 @@ duration: 0.0             # s of simulation time to run, 0 = until stopped
 wait_for: 0               # lockstep: synchronous participants to wait for before time starts
 wait_timeout: 30.0        # s of wall time to wait for them
 camera: true              # render and publish the head camera
-lidar_noise: 0.0          # m, Gaussian; 0 keeps the robot file's value
+sensor_noise: world       # world | on | off: seeded noise on gps, compass, lidar (with dropouts) and depth, with
+                          # the robot file's figures; world: as the world file's `sensor_noise` says (off by default)
+lidar_noise: 0.0          # m, Gaussian; > 0: the lidar's noise whatever sensor_noise says
 seed: 1                   # seeds every random generator of the simulation
 snapshot_dir: ""          # write top-down and head-camera PNGs at start and end here
 stop_on_leave: false      # lockstep: stop when a synchronous participant leaves (the run's driver is done)

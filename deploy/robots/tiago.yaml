@@ -87,7 +87,11 @@ lidar:
   range_min: 0.2                # m
   range_max: 5.6                # m
   rate: 10                      # Hz
-  noise_sigma: 0.0              # m, Gaussian, seeded
+  # Noise, when the simulator's sensor noise is on (seeded; off: exact).
+  # The URG-04LX's datasheet gives +-30 mm below 1 m and 3 % beyond; 1 cm
+  # sigma and 1 % of beams lost (dark or glancing surfaces) are our choice.
+  noise_sigma: 0.01             # m, Gaussian on each return
+  dropout: 0.01                 # probability that a beam returns nothing
 
 camera:
   frame: head_camera_link
@@ -97,10 +101,29 @@ camera:
   depth_min: 0.3                # m
   depth_max: 8.0                # m
   rate: 5                       # Hz
+  # Depth noise when the simulator's noise is on: Gaussian along the optical
+  # axis, sigma(z) = base + quadratic (z - offset)^2, the axial model that
+  # Nguyen, Izadi and Lovell measured for a structured-light RGB-D camera
+  # ("Modeling Kinect Sensor Noise for Improved 3D Reconstruction and
+  # Tracking", 3DIMPVT 2012: 0.0012 + 0.0019 (z - 0.4)^2 m); Tiago's
+  # Astra works on the same principle. 1.5 mm at 0.8 m, 8.6 mm at 2.2 m.
+  depth_noise_base: 0.0012      # m
+  depth_noise_quadratic: 0.0019 # 1/m
+  depth_noise_offset: 0.4       # m
+
+# Where the base is, from the simulator's gps and compass topics. Noise
+# when the simulator's sensor noise is on: 1 cm and 0.005 rad (0.3 deg),
+# about what a laser localisation on a good map reports.
+localisation:
+  gps_sigma: 0.01               # m, Gaussian on x and y each
+  compass_sigma: 0.005          # rad, Gaussian on the heading
 
 gripper:
   finger_joints: [gripper_left_finger_joint, gripper_right_finger_joint]
   grasp_force_threshold: 10.0   # N per finger: a grasp holds above this
+
+# A run begins with the robot parked as a real one is: arm tucked in.
+start_pose: tucked
 
 # Named poses: torso lift, arm_1..arm_7 (and head), from course solutions;
 # starting points tuned later (facts/tiago.md).

@@ -153,6 +153,7 @@ TEST(Lidar, ScanAtTheStartMatchesTheKnownWalls) {
   const World w = kitchen();
   auto ws = make_world_scene(w);
   auto spec = tiago().lidar;
+  spec.noise_sigma = spec.dropout = 0;  // exact
   // The lidar of a robot at the start pose (0, 0, yaw 0): 0.202 m ahead of
   // the base centre, 0.0945 m above the floor.
   const auto pose = at(0.202, 0, 0.0945, 0);
@@ -177,7 +178,11 @@ TEST(Lidar, ScanAtTheStartMatchesTheKnownWalls) {
 TEST(Lidar, NoiseIsSeededAndSmall) {
   auto ws = make_world_scene(kitchen());
   auto spec = tiago().lidar;
+  ASSERT_EQ(spec.noise_sigma, 0.01) << "the robot file's figure";
+  const double dropout = spec.dropout;
+  ASSERT_GT(dropout, 0.0);
   const auto pose = at(0.202, 0, 0.0945, 0);
+  spec.noise_sigma = spec.dropout = 0;
   std::mt19937 clean_rng(1);
   const auto clean = scan_lidar(ws.scene, spec, pose, clean_rng);
   spec.noise_sigma = 0.01;
@@ -188,6 +193,15 @@ TEST(Lidar, NoiseIsSeededAndSmall) {
   double sum2 = 0;
   for (std::size_t i = 0; i < clean.size(); ++i) sum2 += (n1[i] - clean[i]) * (n1[i] - clean[i]);
   EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(clean.size())), 0.01, 0.002);
+  // Dropouts: about that share of the beams, over 30 scans, read nothing.
+  spec.dropout = dropout;
+  std::size_t lost = 0, beams = 0;
+  for (int k = 0; k < 30; ++k)
+    for (float x : scan_lidar(ws.scene, spec, pose, a)) {
+      lost += std::isinf(x) ? 1 : 0;
+      ++beams;
+    }
+  EXPECT_NEAR(static_cast<double>(lost) / static_cast<double>(beams), dropout, 0.004);
 }
 
 TEST(Camera, JarShowsItsColourAtTheExpectedPixel) {

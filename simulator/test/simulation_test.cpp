@@ -95,7 +95,11 @@ TEST(Simulation, FurnitureStopsTheBase) {
   // The counter's plinth starts at x = 1.45; the base's radius is 0.265.
   EXPECT_LT(sim.base_pose().x, 1.45 - 0.265 + 1e-9);
   EXPECT_GT(sim.base_pose().x, 1.45 - 0.265 - 0.12);
-  EXPECT_EQ(sim.collisions(), 1u) << "pressing on counts one collision";
+  EXPECT_EQ(std::count_if(sim.contacts().begin(), sim.contacts().end(),
+                          [](const ContactEvent& c) { return c.robot_part == "base"; }),
+            1)
+      << "pressing on counts one contact of the base";
+  EXPECT_EQ(sim.contacts().back().other, "counter_plinth");
   EXPECT_EQ(sim.base().left_speed(), 0.0);
 }
 
@@ -119,9 +123,11 @@ TEST(Simulation, BadCommandsAreRejectedAndChangeNothing) {
 TEST(Simulation, JointsMoveAtTheirSpeedLimit) {
   auto sim = kitchen_sim();
   const int i = sim.kinematics().joint_index("torso_lift_joint");
+  const double start = sim.joints().positions()[i];
+  EXPECT_EQ(start, sim.description().poses.at("tucked").at("torso_lift_joint")) << "a run starts tucked";
   ASSERT_FALSE(sim.command_joints({"torso_lift_joint"}, {0.35}, {}));
   sim.step(1.0);
-  EXPECT_NEAR(sim.joints().positions()[i], 0.07, 1e-9) << "0.07 m/s";
+  EXPECT_NEAR(sim.joints().positions()[i], start + 0.07, 1e-9) << "0.07 m/s";
   for (int k = 0; k < 10; ++k) sim.step(1.0);
   EXPECT_NEAR(sim.joints().positions()[i], 0.35, 1e-12);
 }
@@ -204,8 +210,47 @@ TEST(Simulation, TheArmSweptThroughAJarOnTheCounterPushesIt) {
   for (int i = 0; i < 300 && sim.base_pose().yaw < -angle + 0.3; ++i) sim.step(kDt);
   ASSERT_FALSE(sim.command_wheels(0, 0));
   for (int i = 0; i < 200; ++i) sim.step(kDt);
-  EXPECT_EQ(sim.collisions(), 0u);
   EXPECT_GT((sim.physics().pose(0).translation() - jar).head<2>().norm(), 0.03) << "the gripper pushed it along";
+  // The judge hears of it: the gripper touched a jar it was not grasping,
+  // once however often it met the jar again as it pushed.
+  const auto n = std::count_if(sim.contacts().begin(), sim.contacts().end(), [](const ContactEvent& c) {
+    return c.other == "honey_jar" && c.robot_part == "gripper_link";
+  });
+  EXPECT_EQ(n, 1);
+}
+
+TEST(SimulationContacts, TheArmSweptThroughAWorktopIsReported) {
+  auto sim = kitchen_sim();
+  auto q = sim.kinematics().with_pose("reach_side", sim.joints().positions());
+  q[sim.kinematics().joint_index("torso_lift_joint")] = 0.0;
+  const std::vector<double> reach(q.data(), q.data() + q.size());
+  // Stretched out on open floor the arm touches nothing.
+  sim.teleport({0.5, -0.5, 0.0});
+  ASSERT_FALSE(sim.command_joints(sim.kinematics().joint_names(), reach, {}));
+  for (int i = 0; i < 500; ++i) sim.step(kDt);
+  ASSERT_TRUE(sim.contacts().empty()) << sim.contacts()[0].robot_part << " touched " << sim.contacts()[0].other;
+  // The arm reaches out to the robot's right, below the worktop's top.
+  // The base stands west of the east counter so that turning it left
+  // sweeps the hand from the open floor into the counter at (1.8, -0.3);
+  // it starts 0.8 rad short of that.
+  const Eigen::Vector3d hand = sim.base_footprint().inverse() * sim.frame_in_world("gripper_link").translation();
+  ASSERT_LT(hand.y(), -0.6) << "to the right";
+  ASSERT_LT(hand.z(), 0.83) << "below the worktop";
+  const double out = hand.head<2>().norm(), angle = std::atan2(hand.y(), hand.x());
+  sim.teleport({1.8 - out, -0.3, -angle - 0.8});
+  for (int i = 0; i < 10; ++i) sim.step(kDt);
+  ASSERT_TRUE(sim.contacts().empty()) << sim.contacts()[0].robot_part << " touched " << sim.contacts()[0].other;
+  ASSERT_FALSE(sim.command_wheels(-1.0, 1.0));
+  for (int i = 0; i < 300 && sim.base_pose().yaw < -angle; ++i) sim.step(kDt);
+  ASSERT_FALSE(sim.command_wheels(0, 0));
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  ASSERT_FALSE(sim.contacts().empty());
+  const auto& c = sim.contacts()[0];
+  EXPECT_TRUE(c.other == "counter_top" || c.other == "counter_cabinet") << c.other;
+  EXPECT_TRUE(c.robot_part.find("arm") != std::string::npos || c.robot_part.find("gripper") != std::string::npos)
+      << c.robot_part;
+  EXPECT_GT(c.where.x(), 1.4) << "at the counter";
+  EXPECT_EQ(sim.collisions(), sim.contacts().size());
 }
 
 TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {

@@ -647,6 +647,7 @@ objects:  # 3 items, the first 1 shown
         z: 0.25
         w: 0.9682458365518543
 collisions: 9
+held: ''
 )"},
       {"TreeStatus", formatted(tree_status_of(3), 2), R"(header:
   stamp:
