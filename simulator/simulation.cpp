@@ -120,6 +120,16 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
   }
   for (const auto& f : world_.fixtures)
     fixture_bodies_.push_back({f.name, Primitive{Primitive::Shape::kBox, f.pose, f.size / 2, 0}});
+  for (std::size_t n = 0; n < world_.motions.size(); ++n) {
+    const auto& m = world_.motions[n];
+    MovingFixtures moving{n, {}, {}};
+    for (std::size_t i = 0; i < world_.fixtures.size(); ++i)
+      if (world_.fixtures[i].name.rfind(m.object + "_", 0) == 0) {
+        moving.fixtures.push_back(i);
+        moving.start.push_back(world_.fixtures[i].pose);
+      }
+    moving_.push_back(std::move(moving));
+  }
   update_scene();
   if (!d.gripper.finger_joints.empty()) gripper_force_limit_ = d.joint(d.gripper.finger_joints[0]).effort;
 }
@@ -159,6 +169,7 @@ void Simulation::step(double dt) {
   push_objects();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
+  play_motions();
   detect_contacts();
   const Eigen::Vector2d at(base_.pose().x, base_.pose().y);
   if (trail_.empty() || (at - trail_.back()).norm() >= 0.05 || time_ - trail_time_ >= Nanos{500'000'000}) {
@@ -290,6 +301,32 @@ void Simulation::push_objects() {
   for (const auto& s : push_spheres_)
     pushers.push_back({base_link * links[static_cast<std::size_t>(s.link)] * s.centre, s.radius});
   physics_->set_pushers(pushers, held_ ? static_cast<int>(*held_) : -1);
+}
+
+void Simulation::play_motions() {
+  for (const auto& m : moving_) {
+    const auto& motion = world_.motions[m.motion];
+    const auto& path = motion.path;
+    double s = std::max(0.0, time() - motion.start_s) * motion.speed_mps;
+    Eigen::Vector2d at = path.back();
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+      const double leg = (path[k + 1] - path[k]).norm();
+      if (s <= leg) {
+        at = path[k] + (leg > 0 ? s / leg : 0.0) * (path[k + 1] - path[k]);
+        break;
+      }
+      s -= leg;
+    }
+    const Eigen::Vector2d shift = at - path.front();
+    for (std::size_t k = 0; k < m.fixtures.size(); ++k) {
+      const std::size_t i = m.fixtures[k];
+      Eigen::Isometry3d T = m.start[k];
+      T.pretranslate(Eigen::Vector3d(shift.x(), shift.y(), 0));
+      world_.fixtures[i].pose = T;
+      fixture_bodies_[i].shape.pose = T;
+      scene_.scene.set_pose(scene_.first_fixture + static_cast<int>(i), T);
+    }
+  }
 }
 
 void Simulation::detect_contacts() {

@@ -14,7 +14,9 @@
 /// threshold. The arm and the gripper body push jars and boxes
 /// (ObjectPhysics' pushers); the arm passes through fixtures. Every contact
 /// of a robot part or a carried jar with anything but the jar being grasped
-/// is detected (contact.hpp) and kept for the judge (contacts()).
+/// is detected (contact.hpp) and kept for the judge (contacts()). Chairs
+/// that the world file's `motions:` push slide along their paths; they
+/// stop the base and are seen by the sensors, but push no object.
 
 #include "common/clock.hpp"
 #include "common/robot/kinematics.hpp"
@@ -118,6 +120,9 @@ class Simulation {
   void step_joints(double dt);
   void push_objects();
   void detect_contacts();
+  /// Moves the chairs that the world file's `motions:` push, to where they
+  /// are at the current time.
+  void play_motions();
   Eigen::Isometry3d base_link_in_world() const;
 
   World world_;
@@ -143,6 +148,12 @@ class Simulation {
   Nanos time_{0};
   ContactLog contacts_;
   std::vector<ContactLog::Body> fixture_bodies_;  ///< the fixtures as contact shapes
+  struct MovingFixtures {
+    std::size_t motion;                    ///< index into world_.motions
+    std::vector<std::size_t> fixtures;     ///< the chair's boxes, indices into world_.fixtures
+    std::vector<Eigen::Isometry3d> start;  ///< their poses before the push
+  };
+  std::vector<MovingFixtures> moving_;
   std::vector<bool> gripper_link_;                ///< per link: part of the gripper (may touch the grasped jar)
   bool in_contact_{false};
   std::vector<Eigen::Vector2d> trail_;

@@ -328,3 +328,36 @@ TEST(SimulationGrasp, AWeakGripPressesButDoesNotHold) {
 
 }  // namespace
 }  // namespace tiago::sim
+
+namespace tiago::sim {
+namespace {
+
+TEST(SimulationMotions, AChairIsPushedAlongItsPathAtItsTimeAndStopsTheBase) {
+  auto world = load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
+  const auto& chair = std::find_if(world.chairs.begin(), world.chairs.end(),
+                                   [](const auto& c) { return c.name == "chair_5"; })->place;
+  // From its place 1 m east along open floor at 0.5 m/s, from t = 1 s.
+  world.motions.push_back({"chair_5", 1.0, 0.5, {{chair.x, chair.y}, {chair.x + 1.0, chair.y}}});
+  Simulation sim(world, robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"));
+  auto seat = [&] { return sim.world().fixture("chair_5_seat").pose.translation(); };
+  const Eigen::Vector3d before = seat();
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  EXPECT_NEAR((seat() - before).norm(), 0.0, 1e-12) << "not before its time";
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  EXPECT_NEAR(seat().x() - before.x(), 0.5, 1e-9) << "1 s at 0.5 m/s";
+  EXPECT_NEAR(seat().y(), before.y(), 1e-12);
+  for (int i = 0; i < 300; ++i) sim.step(kDt);
+  EXPECT_NEAR(seat().x() - before.x(), 1.0, 1e-9) << "stops at the path's end";
+  // The lidar sees it where it now is, and the base stops on it.
+  sim.teleport({before.x() + 1.0, before.y() + 0.7, -M_PI / 2});
+  ASSERT_FALSE(sim.command_wheels(3, 3));
+  for (int i = 0; i < 300; ++i) sim.step(kDt);
+  EXPECT_GT(sim.base_pose().y, before.y() + 0.21 + 0.1) << "stopped by the moved chair's legs";
+  EXPECT_LT(sim.base_pose().y, before.y() + 0.6);
+  EXPECT_TRUE(std::any_of(sim.contacts().begin(), sim.contacts().end(), [](const ContactEvent& c) {
+    return c.robot_part == "base" && c.other.rfind("chair_5_", 0) == 0;
+  }));
+}
+
+}  // namespace
+}  // namespace tiago::sim
