@@ -23,6 +23,23 @@ tiago_add_gtest(eval_unit_tests
   LABELS "unit;mapping" TIMEOUT 30)
 target_compile_definitions(eval_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The figures of a batch evaluation (deploy/evaluate.sh) from its run folders.
+add_library(tiago_batch_summary_lib STATIC batch_summary.cpp)
+add_library(tiago::batch_summary ALIAS tiago_batch_summary_lib)
+target_include_directories(tiago_batch_summary_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_compile_features(tiago_batch_summary_lib PUBLIC cxx_std_20)
+target_link_libraries(tiago_batch_summary_lib PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+tiago_warnings(tiago_batch_summary_lib)
+
+add_executable(tiago_batch_summary batch_summary_main.cpp)
+target_link_libraries(tiago_batch_summary PRIVATE tiago::batch_summary tiago::common)
+tiago_warnings(tiago_batch_summary)
+
+tiago_add_gtest(batch_summary_tests
+  SOURCES batch_summary_test.cpp
+  LIBS tiago::batch_summary
+  LABELS "unit;eval" TIMEOUT 30)
+
 # Seeded kitchen variants (tiago_variants): world files derived from the
 # stock kitchen at a level of difficulty.
 add_library(tiago_variants_lib STATIC variants.cpp)
