@@ -8,6 +8,7 @@ add_library(tiago_bt_lib STATIC
   factory.cpp
   node.cpp
   ports.cpp
+  target_tally.cpp
   tree.cpp)
 add_library(tiago::bt ALIAS tiago_bt_lib)
 target_include_directories(tiago_bt_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
@@ -24,6 +25,7 @@ if(TIAGO_BUILD_TESTS)
       test/factory_test.cpp
       test/node_test.cpp
       test/ports_test.cpp
+      test/target_tally_test.cpp
       test/tree_test.cpp
     LIBS tiago::bt
     LABELS "unit;bt" TIMEOUT 60)

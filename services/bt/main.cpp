@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tiago_bt: runs a behaviour tree (BehaviorTree.CPP v4 XML, e.g. services/bt/trees/three_jars.xml) whose\n"
       "nodes call rt/navigate and rt/manipulate and read rt/detections, one tick per simulation tick.\n"
-      "Exit code 0 if the tree succeeds, 1 if it fails, 2 on a bad tree or arguments.\n"
+      "Exit code 0 if the tree succeeds and gave up no target (TargetGivenUp), 1 if it fails, gave up a\n"
+      "target, ran past --limit or was stopped, 2 on a bad tree or arguments. The last line says how many\n"
+      "targets were carried: 'tiago_bt: carried 2 of 3 targets (gave up: jam_purple)'.\n"
       "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string tree_file;
   double limit = 1200;
@@ -29,65 +31,86 @@ int main(int argc, char** argv) {
     using tiago::Nanos;
     using tiago::to_seconds;
     namespace shutdown = tiago::shutdown;
-    dds::Node node("tiago_bt");
-    std::atomic<bool> ready{false};
-    std::mutex mutex;
-    std::condition_variable cv;
-    std::optional<bt::Status> outcome;
-    std::unique_ptr<bt::Tree> tree;
-    bt::MissionContext context;
-    auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
-    auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
-    auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
-    std::unique_ptr<dds::NavigateClient> navigate;
-    std::unique_ptr<dds::ManipulateClient> manipulate;
-    std::unique_ptr<dds::LockstepParticipant> lockstep;
-    lockstep = std::make_unique<dds::LockstepParticipant>(
-        node, node.name(),
-        [&](Nanos t) {
-          if (!ready) return;
-          std::lock_guard lock(mutex);
-          if (outcome) return;
-          context.now = t;
-          bt::Status s;
-          try {
-            s = to_seconds(t) > limit ? bt::Status::kFailure : tree->tick_once();
-            if (to_seconds(t) > limit) log::error("tiago_bt: the tree ran past {} s of simulation time", limit);
-          } catch (const std::exception& e) {
-            log::error("tiago_bt: {}", e.what());
-            s = bt::Status::kFailure;
-          }
-          if (s == bt::Status::kRunning) return;
-          tree->halt();
-          outcome = s;
-          lockstep->hold();  // time stops here until this participant leaves
-          cv.notify_all();
-        },
-        !free_running, [&] { return ready && navigate->servers() > 0 && manipulate->servers() > 0; });
-    navigate = std::make_unique<dds::NavigateClient>(node, "navigate", *lockstep);
-    manipulate = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
-    context = {lockstep.get(), navigate.get(), manipulate.get(), detections.get(), gps.get(), map.get(), Nanos{0}};
-    bt::Factory factory;
-    bt::register_mission_nodes(factory, context);
-    bt::TreeOptions options;
-    options.clock = [&] { return to_seconds(context.now); };
-    try {
-      tree = std::make_unique<bt::Tree>(factory.load_file(tree_file, options));
-    } catch (const bt::LoadError& e) {
-      log::error("tiago_bt: {}", e.what());
-      return 2;
-    }
-    log::info("tiago_bt: running {}", tree_file);
-    ready = true;
-    std::unique_lock lock(mutex);
-    while (!outcome && !shutdown::requested()) cv.wait_for(lock, std::chrono::milliseconds(100));
-    if (!outcome) {
-      tree->halt();
-      log::warn("tiago_bt: stopped by a signal");
-      return 1;
-    }
-    log::info("tiago_bt: the tree ends with {} at t = {:.1f} s", bt::to_string(*outcome), to_seconds(context.now));
-    lockstep->stop();
-    return *outcome == bt::Status::kSuccess ? 0 : 1;
+    // Said once every DDS entity is gone, so that it is the log's last line.
+    std::string last_line;
+    const int code = [&] {
+      dds::Node node("tiago_bt");
+      std::atomic<bool> ready{false};
+      std::mutex mutex;
+      std::condition_variable cv;
+      std::optional<bt::Status> outcome;
+      std::unique_ptr<bt::Tree> tree;
+      bt::MissionContext context;
+      auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
+      auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
+      auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
+      std::unique_ptr<dds::NavigateClient> navigate;
+      std::unique_ptr<dds::ManipulateClient> manipulate;
+      std::unique_ptr<dds::LockstepParticipant> lockstep;
+      lockstep = std::make_unique<dds::LockstepParticipant>(
+          node, node.name(),
+          [&](Nanos t) {
+            if (!ready) return;
+            std::lock_guard lock(mutex);
+            if (outcome) return;
+            context.now = t;
+            bt::Status s;
+            try {
+              s = to_seconds(t) > limit ? bt::Status::kFailure : tree->tick_once();
+              if (to_seconds(t) > limit) log::error("tiago_bt: the tree ran past {} s of simulation time", limit);
+            } catch (const std::exception& e) {
+              log::error("tiago_bt: {}", e.what());
+              s = bt::Status::kFailure;
+            }
+            if (s == bt::Status::kRunning) return;
+            tree->halt();
+            outcome = s;
+            lockstep->hold();  // time stops here until this participant leaves
+            cv.notify_all();
+          },
+          !free_running, [&] { return ready && navigate->servers() > 0 && manipulate->servers() > 0; });
+      navigate = std::make_unique<dds::NavigateClient>(node, "navigate", *lockstep);
+      manipulate = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
+      context.lockstep = lockstep.get();
+      context.navigate = navigate.get();
+      context.manipulate = manipulate.get();
+      context.detections = detections.get();
+      context.gps = gps.get();
+      context.map = map.get();
+      bt::Factory factory;
+      bt::register_mission_nodes(factory, context);
+      bt::TreeOptions options;
+      options.clock = [&] { return to_seconds(context.now); };
+      try {
+        tree = std::make_unique<bt::Tree>(factory.load_file(tree_file, options));
+      } catch (const bt::LoadError& e) {
+        log::error("tiago_bt: {}", e.what());
+        return 2;
+      }
+      const auto targets = bt::count_targets(*tree);
+      log::info("tiago_bt: running {} ({} targets)", tree_file, targets);
+      ready = true;
+      std::unique_lock lock(mutex);
+      while (!outcome && !shutdown::requested()) cv.wait_for(lock, std::chrono::milliseconds(100));
+      if (!outcome) {
+        tree->halt();
+        log::warn("tiago_bt: stopped by a signal");
+        last_line = context.targets.summary(targets);
+        return 1;
+      }
+      log::info("tiago_bt: the tree ends with {} at t = {:.1f} s", bt::to_string(*outcome), to_seconds(context.now));
+      lockstep->stop();
+      last_line = context.targets.summary(targets);
+      if (*outcome != bt::Status::kSuccess) return 1;
+      if (!context.targets.complete(targets)) {
+        // The give-up path lets the tree go on to the next jar and succeed:
+        // the mission fell short all the same.
+        log::warn("tiago_bt: the tree succeeded without carrying every target");
+        return 1;
+      }
+      return 0;
+    }();
+    if (!last_line.empty()) log::info("tiago_bt: {}", last_line);
+    return code;
   });
 }

@@ -298,6 +298,7 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
        input_port<std::string>("what", std::string(), "appended to it: a {key}, say")});
   f.register_node<Wait>("Wait");
   f.register_node<MapKnown>("MapKnown", std::ref(m));
+  register_target_nodes(f, m.targets);
 }
 
 }  // namespace tiago::bt

@@ -16,6 +16,8 @@
 /// - ApproachPose [jar, distance, from; out pose: x;y;yaw]: `distance` short
 ///   of the jar on the line from `from` (default: the robot), facing it.
 /// - Wait [seconds] (simulation time), Say [message]: a progress line.
+/// - TargetCarried [target], TargetGivenUp [target] (target_tally.hpp): record
+///   in the context's tally what became of each jar; tiago_bt reports it.
 /// - MapKnown [min_known=0.5, wait=0.5 s]: after `wait`, succeeds if that
 ///   fraction of the newest map's cells is known, as when the mapping service
 ///   loaded a saved map; the trees map the room if not. A map saved after
@@ -25,6 +27,7 @@
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "services/bt/factory.hpp"
+#include "services/bt/target_tally.hpp"
 
 namespace tiago::bt {
 
@@ -37,6 +40,7 @@ struct MissionContext {
   dds::Latest<geometry_msgs::msg::PointStamped>* gps{nullptr};
   dds::Latest<nav_msgs::msg::OccupancyGrid>* map{nullptr};
   Nanos now{0};  ///< the tick being served
+  TargetTally targets;  ///< the jars carried and given up, for the end of the run
 };
 
 /// The fraction of the map's cells that are known (free or occupied).

@@ -94,7 +94,8 @@ TEST(Mission, ThreeJarsEndUprightOnTheTableWithoutTouchingAnything) {
 
 // The purple jar is not on the counter. On a saved map the tree skips
 // mapping, looks for the purple jar in vain, says it gives up on it, and
-// carries the red jar after it all the same.
+// carries the red jar after it all the same; tiago_bt then exits non-zero
+// (a target given up) and says so on its last line.
 TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   const auto run = fs::temp_directory_path() / ("mission_give_up_" + std::to_string(::getpid()));
   fs::remove_all(run);
@@ -120,8 +121,14 @@ TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   EXPECT_NE(red, std::string::npos) << tree;
   EXPECT_GT(red, tree.find("gave up on jam_purple")) << "the red jar comes after the purple one";
   EXPECT_NE(tree.find("released honey"), std::string::npos) << tree;
+  auto last_line = tree.substr(0, tree.find_last_not_of('\n') + 1);
+  last_line = last_line.substr(last_line.rfind('\n') + 1);
+  EXPECT_NE(last_line.find("tiago_bt: carried 2 of 3 targets (gave up: jam_purple)"), std::string::npos) << tree;
+  // The tree gave a jar up: compose says the tree failed, and exits 1.
+  EXPECT_EQ(mission.exit_code, std::optional<int>(1)) << mission.log;
+  const auto compose = nlohmann::json::parse(test::read_file((run / "out" / "compose.json").string()), nullptr, false);
+  EXPECT_EQ(compose.is_object() ? compose.value("reason", "") : "no compose.json", "tree_failed") << compose.dump(2);
   // Both jars that are there stand on the table.
-  EXPECT_EQ(mission.exit_code, std::optional<int>(0)) << mission.log;
   ASSERT_FALSE(mission.result.is_null()) << "no result.json\n" << mission.log;
   EXPECT_EQ(mission.result["jars_placed"].get<int>(), 2) << mission.result.dump(2);
   EXPECT_EQ(mission.result["collisions"].get<int>(), 0) << mission.result.dump(2);

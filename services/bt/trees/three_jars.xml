@@ -42,10 +42,12 @@
     </Sequence>
   </BehaviorTree>
 
-  <!-- After a jar failed for good: say so, and get ready for the next one. -->
+  <!-- After a jar failed for good: say so, and get ready for the next one.
+       TargetGivenUp tells tiago_bt, which then exits non-zero. -->
   <BehaviorTree ID="GiveUp">
     <Sequence name="give up">
       <Say message="gave up on" what="{label}"/>
+      <TargetGivenUp target="{label}"/>
       <Release name="let go of anything held"/>
       <ArmPose name="tuck" pose="tucked"/>
     </Sequence>
@@ -53,7 +55,8 @@
 
   <!-- One jar from the counter to `spot` on the table (fails if it cannot).
        The camera saw the counter from the start pose: the jar's track is
-       there from the first second on, wherever the robot is now. -->
+       there from the first second on, wherever the robot is now. Each
+       instance's TargetCarried is one of the mission's targets. -->
   <BehaviorTree ID="CarryJar">
     <Sequence name="carry a jar">
       <FindJar label="{label}" jar="{jar}" timeout="5"/>
@@ -76,6 +79,7 @@
       <Say message="released" what="{label}"/>
       <ArmPose name="tuck" pose="tucked"/>
       <DriveStraight name="back off" distance="-0.2"/>
+      <TargetCarried target="{label}"/>
     </Sequence>
   </BehaviorTree>
 </root>
