@@ -2,25 +2,34 @@
 # Starts the stack's services, each in its own process with its log in a
 # run folder, runs a driver command against them, watches them all and
 # stops them all (also on Ctrl-C). A service that dies stops the run.
-# Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"]
-#                          [--timeout S] [--sim-args "ARGS"] -- DRIVER [ARGS...]
+# Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"] [--timeout S]
+#                          [--world FILE] [--time-limit S] [--sim-args "ARGS"] [--sim-arg ARG] -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
-#        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--map MAP.yaml] [--timeout S]
-#        deploy/compose.sh up [--run DIR] [--services "..."] [--sim-args "ARGS"] [--map MAP.yaml]
+#        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--map MAP.yaml] [--time-limit S] [--timeout S]
+#        deploy/compose.sh up [--run DIR] [--services "..."] [--world FILE] [--sim-args "ARGS"] [--map MAP.yaml]
 #        deploy/compose.sh down [--run DIR]
 # `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
-# DIR/result.json says how it went; exit 0 only if every jar was placed.
+# DIR/result.json says how it went; exit 0 only if the judge passed the run and the tree exited 0.
 # --map starts the mapping service from a saved map (a run's map.yaml): the trees then skip mapping.
+# --time-limit S: the simulator stops at S s of simulated time (--duration) and the judge fails the run
+#   at S (its --time-limit); the wall-clock --timeout then defaults to max(600, 4 S + 120) s.
+# --world FILE goes to the simulator and the judge whatever --sim-args says; --sim-args "ARGS" is split
+#   on blanks (a default of `up` is --mode realtime); --sim-arg ARG adds one argument as it is.
+# The run folder gets compose.json, how the run ended: {"exit": code, "reason": R, "service": name, ...},
+#   R one of ok (every process ended as it should: the judge's verdict is result.json's), tree_failed
+#   (the driver exited non-zero), crash (a process ended early: service, its code), time_limit (the
+#   simulator reached --time-limit first), wall_timeout (--timeout), interrupted (Ctrl-C, SIGTERM).
 # `up` starts the services (default: all six, the simulator in real time)
 # and returns, for working by hand; `down` stops them (the last `up`'s by default).
 set -euo pipefail
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
 services="sim mapping planning navigation"
-timeout=600
-sim_args=""
+timeout=
+time_limit=
+sim_args=()
 command=run
 run_given=
 case "${1:-}" in up|down|mission) command=$1; shift ;; esac
@@ -35,21 +44,38 @@ if [[ $command == mission ]]; then
 fi
 if [[ $command == up ]]; then
   services="sim mapping planning navigation perception manipulation"
-  sim_args="--mode realtime"
+  sim_args=(--mode realtime)
 fi
+is_number() { [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]]; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
     --run|--out) run=$2; run_given=1; shift 2 ;;
-    --world) world=$(readlink -f "$2"); sim_args="$sim_args --world $world"; shift 2 ;;
+    --world) [[ -f "${2:-}" ]] || { echo "compose: no world file '${2:-}'" >&2; exit 2; }
+             world=$(readlink -f "$2"); shift 2 ;;
     --map) map=$(readlink -f "$2"); [[ -f "$map" ]] || { echo "compose: no map file $2" >&2; exit 2; }; shift 2 ;;
     --services) services=$2; shift 2 ;;
-    --timeout) timeout=$2; shift 2 ;;
-    --sim-args) sim_args=$2; shift 2 ;;
+    --timeout) is_number "${2:-}" || { echo "compose: --timeout needs seconds, got '${2:-}'" >&2; exit 2; }
+               timeout=$(awk -v t="$2" 'BEGIN { printf "%d", t }'); shift 2 ;;
+    --time-limit) { is_number "${2:-}" && [[ ! "$2" =~ ^0*([.]0*)?$ ]]; } ||
+                    { echo "compose: --time-limit needs seconds of simulated time > 0, got '${2:-}'" >&2; exit 2; }
+                  time_limit=$(awk -v t="$2" 'BEGIN { print t + 0 }'); shift 2 ;;
+    --sim-args) read -r -a sim_args <<< "$2"; shift 2 ;;
+    --sim-arg) sim_args+=("$2"); shift 2 ;;
     --) shift; break ;;
     *) echo "compose: unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
 done
+# The wall-clock limit: generous beside the simulated one, which is what judges.
+if [[ -z "$timeout" ]]; then
+  timeout=600
+  [[ -n "$time_limit" ]] && timeout=$(awk -v t="$time_limit" 'BEGIN { w = 4 * t + 120; if (w < 600) w = 600; printf "%d", w + 0.999 }')
+fi
+# What the simulator is given: the world and the time limit are kept apart
+# from --sim-args, so that neither can drop the other.
+sim_fixed_args=()
+[[ -n "$world" ]] && sim_fixed_args+=(--world "$world")
+[[ -n "$time_limit" ]] && sim_fixed_args+=(--duration "$time_limit")
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-42}
 current=$top/runs/compose-current  # the last `up`'s run folder
 
@@ -101,8 +127,7 @@ if [[ $command == up ]]; then
   ln -sfn "$run" "$current"
   for s in $services; do
     args=()
-    # shellcheck disable=SC2206
-    [[ "$s" == sim && -n "$sim_args" ]] && args=($sim_args)
+    [[ "$s" == sim ]] && args=("${sim_args[@]}" "${sim_fixed_args[@]}")
     [[ "$s" == mapping ]] && args=(--save "$run/map.yaml" ${map:+--load "$map"})
     setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
     echo "$s $!" >> "$run/pids"
@@ -120,6 +145,18 @@ forget() {
   for o in "${order[@]}"; do [[ "$o" == "$1" ]] || rest+=("$o"); done
   order=("${rest[@]}")
 }
+# The exit code of the ended child $1, into $reaped. A trapped signal (a
+# second Ctrl-C, a SIGTERM) ends a wait early with 128 + its number: then
+# wait again (127 then means the first wait had the real code).
+reap() {
+  local c=0 again=0
+  wait "$1" 2>/dev/null || c=$?
+  if (( c > 128 )); then
+    wait "$1" 2>/dev/null || again=$?
+    (( again == 127 )) || c=$again
+  fi
+  reaped=$c
+}
 # One SIGINT, 5 s to stop, then SIGKILL; says so unless it stopped cleanly.
 stop_one() {
   local name=$1 p=$2 code=0
@@ -128,7 +165,7 @@ stop_one() {
     for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in 5 s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
   fi
-  wait "$p" 2>/dev/null || code=$?
+  reap "$p"; code=$reaped
   # The driver may fail when stopped early; a service must stop cleanly.
   [[ $code -eq 0 || $name == driver ]] || echo "compose: $name ended with code $code while stopping (log $run/$name.log)" >&2
 }
@@ -139,12 +176,54 @@ stop_all() {
   driver_pid=
   for ((i = ${#order[@]} - 1; i >= 0; i--)); do stop_one "${order[$i]}" "${pid[${order[$i]}]}"; done
   order=()
-  # The judge last: it writes the result once the simulator has stopped.
+  # The judge last: it writes the result once the simulator has stopped; one
+  # that hangs must not hang the run.
   if [[ -n "${judge_pid:-}" ]]; then
     kill -INT "$judge_pid" 2>/dev/null || true
-    set +e; wait "$judge_pid"; judge_rc=$?; set -e
+    for _ in $(seq 300); do kill -0 "$judge_pid" 2>/dev/null || break; sleep 0.1; done
+    kill -0 "$judge_pid" 2>/dev/null && { echo "compose: the judge did not stop in 30 s: killed" >&2; kill -KILL "$judge_pid" 2>/dev/null || true; }
+    reap "$judge_pid"; judge_rc=$reaped
     judge_pid=
   fi
+}
+# A JSON string of $1.
+json_str() {
+  local s=$1
+  s=${s//\\/\\\\}; s=${s//\"/\\\"}; s=${s//$'\n'/\\n}; s=${s//$'\t'/\\t}; s=${s//$'\r'/\\r}
+  s=$(printf '%s' "$s" | tr -d '\000-\037')
+  printf '"%s"' "$s"
+}
+json_or_null() { if [[ -n "$1" ]]; then printf '%s' "$1"; else printf null; fi; }
+# finish CODE REASON [SERVICE SERVICE_EXIT DETAIL]: stops everything, writes
+# the run's compose.json (how the run ended) and exits with CODE.
+finish() {
+  local code=$1 reason=$2 service=${3:-} service_exit=${4:-} detail=${5:-}
+  stop_all
+  local wall
+  wall=$(awk -v a="$start_ns" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
+  {
+    printf '{\n  "exit": %d,\n  "reason": %s,\n' "$code" "$(json_str "$reason")"
+    printf '  "service": %s,\n' "$(if [[ -n "$service" ]]; then json_str "$service"; else printf null; fi)"
+    printf '  "service_exit": %s,\n  "detail": %s,\n' "$(json_or_null "$service_exit")" "$(json_str "$detail")"
+    printf '  "driver_exit": %s,\n  "judge_exit": %s,\n' "$(json_or_null "${rc:-}")" "$(json_or_null "${judge_rc:-}")"
+    printf '  "wall_time_s": %s,\n  "time_limit_s": %s,\n  "timeout_s": %s,\n' "$wall" "$(json_or_null "$time_limit")" "$timeout"
+    printf '  "command": %s,\n  "driver": %s,\n' "$(json_str "$command")" "$(json_str "$driver_line")"
+    printf '  "world": %s,\n  "domain": %s\n}\n' "$(json_str "${world:-}")" "$TIAGO_DOMAIN_ID"
+  } > "$run/compose.json.tmp" && mv "$run/compose.json.tmp" "$run/compose.json"
+  if [[ $command == mission && -f "$run/result.json" ]]; then
+    echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
+    grep -E '"(success|jars_placed|sim_time_s|wall_time_s|distance_driven_m|collisions)"' "$run/result.json" | sed 's/^ */  /' || true
+    echo "compose: pictures: $run/top_down_{start,end}.png, $run/head_camera_{start,end}.png; map: $run/map.yaml"
+  fi
+  [[ "$reason" == ok ]] || echo "compose: the run ended with '$reason'${detail:+: $detail}; $run/compose.json" >&2
+  exit "$code"
+}
+# Whether the simulator stopped at the time limit (its --duration).
+sim_reached_limit() {
+  [[ -n "$time_limit" ]] || return 1
+  local t
+  t=$(sed -n 's/.*tiago_sim: stopped at t = \([0-9.]*\) s.*/\1/p' "$run/sim.log" | tail -n 1)
+  [[ -n "$t" ]] && awk -v t="$t" -v l="$time_limit" 'BEGIN { exit !(t + 0.01 >= l) }'
 }
 # Every process below runs in a session of its own (setsid), so that a
 # Ctrl-C in the terminal reaches this script alone, which stops them in
@@ -153,20 +232,23 @@ interrupted=
 trap 'interrupted=1' INT TERM
 trap 'stop_all' EXIT
 
+start_ns=$(date +%s%N)
 judge_rc=
+rc=
 if [[ $command == mission ]]; then
   judge=$build/tests/eval/tiago_evaluate
   [[ -x "$judge" ]] || { echo "compose: $judge is missing: run deploy/build.sh first" >&2; exit 1; }
-  setsid "$judge" --out "$run/result.json" ${world:+--world "$world"} > "$run/evaluate.log" 2>&1 < /dev/null &
+  judge_args=(--out "$run/result.json")
+  [[ -n "$world" ]] && judge_args+=(--world "$world")
+  [[ -n "$time_limit" ]] && judge_args+=(--time-limit "$time_limit")
+  setsid "$judge" "${judge_args[@]}" > "$run/evaluate.log" 2>&1 < /dev/null &
   judge_pid=$!
   echo "compose: started the judge tiago_evaluate (pid $judge_pid, log $run/evaluate.log)"
 fi
 for s in $services; do
   args=()
   case "$s" in
-    sim) args=(--wait-for "$participants" --stop-on-leave --snapshots "$run")
-         # shellcheck disable=SC2206
-         [[ -n "$sim_args" ]] && args+=($sim_args) ;;
+    sim) args=(--wait-for "$participants" --stop-on-leave --snapshots "$run" "${sim_args[@]}" "${sim_fixed_args[@]}") ;;
     mapping) args=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
     perception) args=(--snapshots "$run/detections") ;;
   esac
@@ -176,20 +258,18 @@ for s in $services; do
   echo "compose: started $s (pid ${pid[$s]}, log $run/$s.log)"
 done
 
+driver_line="$*"
 setsid "$@" > "$run/driver.log" 2>&1 < /dev/null &
 driver_pid=$!
-echo "compose: driver '$*' (pid $driver_pid, log $run/driver.log); $participants lockstep participants, domain $TIAGO_DOMAIN_ID"
+echo "compose: driver '$*' (pid $driver_pid, log $run/driver.log); $participants lockstep participants, domain $TIAGO_DOMAIN_ID${time_limit:+, time limit $time_limit s}, timeout $timeout s"
 start=$SECONDS
-rc=
 while true; do
   if [[ -n "$interrupted" ]]; then
     echo "compose: interrupted: stopping everything" >&2
-    stop_all
-    echo "compose: stopped; logs in $run" >&2
-    exit 130
+    finish 130 interrupted "" "" "stopped by SIGINT or SIGTERM"
   fi
   if ! kill -0 "$driver_pid" 2>/dev/null; then
-    set +e; wait "$driver_pid"; rc=$?; set -e
+    reap "$driver_pid"; rc=$reaped
     driver_pid=
     break
   fi
@@ -198,8 +278,13 @@ while true; do
   for ((i = ${#order[@]} - 1; i >= 0; i--)); do
     s=${order[$i]}
     if ! kill -0 "${pid[$s]}" 2>/dev/null; then
-      set +e; wait "${pid[$s]}"; src=$?; set -e
+      reap "${pid[$s]}"; src=$reaped
       if [[ "$s" == sim && $src -eq 0 ]]; then
+        if sim_reached_limit; then
+          forget sim
+          kill -0 "$driver_pid" 2>/dev/null || continue 2  # the driver ended on the last tick
+          finish 1 time_limit sim 0 "the simulator reached the time limit of $time_limit s of simulated time before the driver finished"
+        fi
         # The simulator stops by itself once the driver leaves; the driver
         # may take a moment more to exit.
         for _ in $(seq 100); do kill -0 "$driver_pid" 2>/dev/null || break; sleep 0.1; done
@@ -211,25 +296,35 @@ while true; do
       echo "compose: $s exited early with code $src; the end of its log:" >&2
       tail -n 15 "$run/$s.log" >&2
       forget "$s"
-      stop_all
-      exit 1
+      finish 1 crash "$s" "$src" "$s exited early with code $src (log $s.log)"
     fi
   done
+  if [[ -n "${judge_pid:-}" ]] && ! kill -0 "$judge_pid" 2>/dev/null; then
+    reap "$judge_pid"; judge_rc=$reaped
+    judge_pid=
+    echo "compose: the judge tiago_evaluate exited early with code $judge_rc; the end of its log:" >&2
+    tail -n 15 "$run/evaluate.log" >&2
+    finish 1 crash evaluate "$judge_rc" "the judge tiago_evaluate exited early with code $judge_rc (log evaluate.log)"
+  fi
   if (( SECONDS - start > timeout )); then
     echo "compose: the driver did not finish in $timeout s: stopping everything" >&2
-    stop_all
-    exit 1
+    finish 1 wall_timeout "" "" "the driver did not finish in $timeout s of wall-clock time"
   fi
-  sleep 0.2
+  sleep 0.2 || true  # a signal that ends the sleep is handled above
 done
 stop_all
 echo "compose: driver exited with code $rc after $((SECONDS - start)) s; logs in $run"
-if [[ $command == mission ]]; then
-  echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
-  grep -E '"(success|jars_placed|sim_time_s|wall_time_s|distance_driven_m|collisions)"' "$run/result.json" | sed 's/^ */  /' || true
-  echo "compose: pictures: $run/top_down_{start,end}.png, $run/head_camera_{start,end}.png; map: $run/map.yaml"
-  [[ "$rc" -eq 0 && "${judge_rc:-1}" -eq 0 ]] && exit 0
-  echo "compose: the mission did not succeed (tree exit $rc, judge exit ${judge_rc:-none})" >&2
-  exit 1
+reason=ok
+service=
+detail=
+if (( rc > 128 )); then
+  reason=crash service=driver detail="the driver was ended by signal $((rc - 128))"
+elif (( rc != 0 )); then
+  reason=tree_failed service=driver detail="the driver exited with code $rc (log driver.log)"
 fi
-exit "$rc"
+if [[ $command == mission ]]; then
+  [[ "$rc" -eq 0 && "${judge_rc:-1}" -eq 0 ]] && finish 0 ok
+  echo "compose: the mission did not succeed (tree exit $rc, judge exit ${judge_rc:-none})" >&2
+  finish 1 "$reason" "$service" "${service:+$rc}" "$detail"
+fi
+finish "$rc" "$reason" "$service" "${service:+$rc}" "$detail"
