@@ -252,6 +252,7 @@ std::string progress_line(const RunOutcome& r) {
   std::string line = fmt::format("seed {}: {}", r.seed, r.success ? "ok" : "FAIL");
   if (!r.reasons.empty()) line += " (" + joined(r.reasons, ", ") + ")";
   if (r.judged) line += fmt::format(", {} of {} jars", r.jars_placed, r.jars_total);
+  if (!r.compose_reason.empty() && r.compose_reason != "ok") line += ", run ended: " + r.compose_reason;
   line += fmt::format(", sim {} s, wall {} s", cell(r.sim_time_s), cell(r.wall_time_s));
   return line;
 }
@@ -298,11 +299,13 @@ std::string to_markdown(const BatchSummary& s) {
   }
 
   md += "## Runs\n\nSimulated time from the judge (result.json); wall time of compose's whole run, start-up "
-        "included.\n\n| seed | result | reasons | jars placed | contacts | sim time (s) | lower bound (s) | "
-        "wall time (s) | run folder |\n|---|---|---|---|---|---|---|---|---|\n";
+        "included; run ended: how compose ended (compose.json).\n\n| seed | result | reasons | run ended | jars placed "
+        "| contacts | sim time (s) | lower bound (s) | wall time (s) | run folder |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : s.per_run)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.seed, r.success ? "ok" : "FAIL",
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.seed, r.success ? "ok" : "FAIL",
                       escaped(r.reasons.empty() ? "-" : joined(r.reasons, ", ")),
+                      escaped(r.compose_reason.empty() ? "-" : r.compose_reason),
                       r.judged ? fmt::format("{} of {}", r.jars_placed, r.jars_total) : std::string("-"),
                       r.judged ? std::to_string(r.contacts) : std::string("-"), cell(r.sim_time_s),
                       cell(r.lower_bound_s), cell(r.wall_time_s), escaped(r.run_dir));

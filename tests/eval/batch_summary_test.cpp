@@ -197,12 +197,15 @@ TEST(BatchSummary, TheHistogramCountsACrashedRunAndEachReasonOncePerRun) {
   EXPECT_EQ(successes, j["successes"].get<int>());
 
   const auto md = to_markdown(s);
-  EXPECT_NE(md.find("| 2 | FAIL | crash | - | - | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | FAIL | crash | crash | - | - | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 4 | FAIL | contact, jar_not_placed | tree_failed | 2 of 3 | 5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("counts once for each"), std::string::npos) << md;
   EXPECT_NE(md.find("| crash | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("r/seed-4"), std::string::npos) << md;
   EXPECT_NE(headline(s).find("2 of 4 runs succeeded (50 %"), std::string::npos) << headline(s);
-  EXPECT_EQ(progress_line(s.per_run[1]), "seed 2: FAIL (crash), sim - s, wall 10.0 s");
+  EXPECT_EQ(progress_line(s.per_run[1]), "seed 2: FAIL (crash), run ended: crash, sim - s, wall 10.0 s");
+  EXPECT_EQ(progress_line(s.per_run[3]),
+            "seed 4: FAIL (contact, jar_not_placed), 2 of 3 jars, run ended: tree_failed, sim 200.0 s, wall 80.0 s");
   EXPECT_EQ(progress_line(s.per_run[0]), "seed 1: ok, 3 of 3 jars, sim 100.0 s, wall 40.0 s");
 }
 
