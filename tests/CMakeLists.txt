@@ -104,3 +104,14 @@ target_compile_definitions(mission_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT
   TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(mission_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
   tiago_manipulation tiago_bt tiago_evaluate)
+
+# End to end: deploy/evaluate.sh on two seeds of level 1, two jobs at once,
+# and the summary of its runs.
+tiago_add_gtest(evaluate_e2e_tests
+  SOURCES e2e/evaluate_test.cpp
+  LIBS tiago::test_support nlohmann_json::nlohmann_json
+  LABELS "e2e;mission" TIMEOUT 900)
+target_compile_definitions(evaluate_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(evaluate_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
+  tiago_manipulation tiago_bt tiago_evaluate tiago_variants tiago_batch_summary)
