@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace tiago::eval {
@@ -173,8 +175,45 @@ RunOutcome make_outcome(int seed, std::string run_dir, const std::optional<json>
   return o;
 }
 
+std::string last_tree_failure(const std::string& driver_log) {
+  std::string last;
+  std::istringstream in(driver_log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("[warning]") == std::string::npos) continue;
+    // "[time] [tiago_bt] [warning] bt: t = 51.9 s: Place failed: ..."
+    auto at = line.find("[warning]") + 9;
+    if (const auto t = line.find(" s: ", at); line.find("t = ", at) != std::string::npos && t != std::string::npos)
+      at = t + 4;
+    std::string message = line.substr(at);
+    message.erase(0, message.find_first_not_of(' '));
+    if (message.rfind("tiago_bt:", 0) == 0) continue;  // its own summary, not a cause
+    last = message;
+  }
+  std::string out;
+  for (std::size_t i = 0; i < last.size(); ++i) {
+    const bool digit = std::isdigit(static_cast<unsigned char>(last[i]));
+    if (!digit) {
+      out += last[i];
+      continue;
+    }
+    // A number (with its sign, point and digits) becomes one '#'.
+    if (!out.empty() && out.back() == '-') out.pop_back();
+    while (i + 1 < last.size() && (std::isdigit(static_cast<unsigned char>(last[i + 1])) || last[i + 1] == '.' ||
+                                   last[i + 1] == 'e'))
+      ++i;
+    out += '#';
+  }
+  return out.size() > 120 ? out.substr(0, 117) + "..." : out;
+}
+
 RunOutcome read_run(int seed, const std::filesystem::path& dir) {
-  return make_outcome(seed, dir.string(), read_json(dir / "result.json"), read_json(dir / "compose.json"));
+  auto o = make_outcome(seed, dir.string(), read_json(dir / "result.json"), read_json(dir / "compose.json"));
+  if (std::ifstream f(dir / "driver.log"); f) {
+    std::stringstream text;
+    text << f.rdbuf();
+    o.tree_failure = last_tree_failure(text.str());
+  }
+  return o;
 }
 
 BatchSummary summarise(std::vector<RunOutcome> runs, BatchInfo info) {
@@ -183,7 +222,7 @@ BatchSummary summarise(std::vector<RunOutcome> runs, BatchInfo info) {
   s.info = std::move(info);
   s.runs = static_cast<int>(runs.size());
   std::vector<double> sim, wall, ratio;
-  std::map<std::string, int> failures;
+  std::map<std::string, int> failures, tree_failures;
   for (const auto& r : runs) {
     s.successes += r.success;
     s.jars_placed_total += r.jars_placed;
@@ -193,17 +232,23 @@ BatchSummary summarise(std::vector<RunOutcome> runs, BatchInfo info) {
     if (r.sim_time_s) sim.push_back(*r.sim_time_s);
     if (r.wall_time_s) wall.push_back(*r.wall_time_s);
     if (r.sim_time_s && r.lower_bound_s && *r.lower_bound_s > 0) ratio.push_back(*r.sim_time_s / *r.lower_bound_s);
-    if (!r.success)
+    if (!r.success) {
       for (const auto& reason : r.reasons) ++failures[reason];
+      if (!r.tree_failure.empty()) ++tree_failures[r.tree_failure];
+    }
   }
   s.success_rate = s.runs > 0 ? static_cast<double>(s.successes) / s.runs : 0.0;
   s.success_rate_ci95 = wilson_interval(s.successes, s.runs);
   s.sim_time_s = spread(sim);
   s.wall_time_s = spread(wall);
   s.sim_over_lower_bound = spread(ratio);
-  s.failures.assign(failures.begin(), failures.end());
-  std::stable_sort(s.failures.begin(), s.failures.end(),
-                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  auto by_count = [](const std::map<std::string, int>& counts) {
+    std::vector<std::pair<std::string, int>> v(counts.begin(), counts.end());
+    std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+    return v;
+  };
+  s.failures = by_count(failures);
+  s.tree_failures = by_count(tree_failures);
   if (s.info.wall_time_s && *s.info.wall_time_s > 0) s.runs_per_hour = s.runs * 3600.0 / *s.info.wall_time_s;
   s.per_run = std::move(runs);
   return s;
@@ -228,6 +273,8 @@ json to_json(const BatchSummary& s) {
   j["sim_over_lower_bound"] = to_json(s.sim_over_lower_bound);
   j["failures"] = json::object();
   for (const auto& [reason, n] : s.failures) j["failures"][reason] = n;
+  j["tree_failures"] = json::object();
+  for (const auto& [message, n] : s.tree_failures) j["tree_failures"][message] = n;
   j["runs_per_hour"] = to_json(s.runs_per_hour);
   j["batch_wall_time_s"] = to_json(s.info.wall_time_s);
   j["per_run"] = json::array();
@@ -244,6 +291,7 @@ json to_json(const BatchSummary& s) {
                             {"lower_bound_s", to_json(r.lower_bound_s)},
                             {"time_limit_s", to_json(r.time_limit_s)},
                             {"compose_reason", r.compose_reason},
+                            {"tree_failure", r.tree_failure},
                             {"run_dir", r.run_dir}});
   return j;
 }
@@ -295,6 +343,13 @@ std::string to_markdown(const BatchSummary& s) {
     md += "A failed run counts once for each distinct reason it has, so the counts can add up to more than the "
           "failed runs.\n\n| reason | runs |\n|---|---|\n";
     for (const auto& [reason, n] : s.failures) md += fmt::format("| {} | {} |\n", reason, n);
+    md += "\n";
+  }
+
+  if (!s.tree_failures.empty()) {
+    md += "## What the tree said last in the failed runs\n\nThe cause behind the outcome: tiago_bt's last "
+          "warning (driver.log), numbers as #.\n\n| the tree's last failure | runs |\n|---|---|\n";
+    for (const auto& [message, n] : s.tree_failures) md += fmt::format("| {} | {} |\n", message, n);
     md += "\n";
   }
 

@@ -58,7 +58,17 @@ struct RunOutcome {
   std::optional<double> lower_bound_s;   ///< the judge's lower_bound_s.total
   std::optional<double> time_limit_s;    ///< the limit compose ran with
   std::string compose_reason;            ///< compose.json's reason; "" if none
+  /// The tree's last complaint (driver.log), numbers as '#': the cause
+  /// behind the judge's outcome, such as "to the jar failed: planning
+  /// failed: goal occupied: ..."; "" if it said none.
+  std::string tree_failure;
 };
+
+/// The last failure tiago_bt's log `driver_log` reports (its last warning
+/// before the tree ended, without the time stamps), with every number
+/// replaced by '#' so that runs with the same cause count together, and
+/// cut to 120 characters; "" if there is none.
+std::string last_tree_failure(const std::string& driver_log);
 
 /// The outcome of a run from its result.json and compose.json (either may
 /// be missing: nullopt). The run succeeds only if the judge says so and
@@ -107,6 +117,8 @@ struct BatchSummary {
   Spread sim_over_lower_bound;
   /// Reason -> the number of runs with it (a run counts once per reason).
   std::vector<std::pair<std::string, int>> failures;
+  /// The tree's last complaint -> the number of failed runs that ended on it.
+  std::vector<std::pair<std::string, int>> tree_failures;
   std::optional<double> runs_per_hour;
   std::vector<RunOutcome> per_run;  ///< by seed
 };

@@ -220,3 +220,34 @@ TEST(BatchSummary, AnEmptyBatchHasNoFigures) {
 
 }  // namespace
 }  // namespace tiago::eval
+
+namespace tiago::eval {
+namespace {
+
+TEST(BatchSummary, TheTreesLastComplaintIsTheCauseAndRunsWithTheSameCauseCountTogether) {
+  const std::string log =
+      "[07:24:00.443] [tiago_bt] [info] bt: t = 20.1 s: map made\n"
+      "[07:24:00.443] [tiago_bt] [warning] bt: t = 26.9 s: to the jar failed: planning failed: goal occupied: no free "
+      "cell within 0.3 m of the goal\n"
+      "[07:24:16.794] [tiago_bt] [warning] bt: t = 51.9 s: Place failed: the retreat at (0.555, -0.119, 0.729) in "
+      "base_link: no IK\n"
+      "[07:24:36.394] [tiago_bt] [warning] tiago_bt: the tree succeeded without carrying every target\n"
+      "[07:24:36.481] [tiago_bt] [info] tiago_bt: carried 1 of 3 targets (gave up: honey, jam_purple)\n";
+  EXPECT_EQ(last_tree_failure(log), "Place failed: the retreat at (#, #, #) in base_link: no IK");
+  EXPECT_EQ(last_tree_failure("[x] [tiago_bt] [info] tiago_bt: carried 3 of 3 targets\n"), "");
+  RunOutcome a, b, c;
+  a.seed = 1;
+  b.seed = 2;
+  c.seed = 3;
+  a.reasons = b.reasons = {"jar_not_placed"};
+  a.tree_failure = b.tree_failure = "Navigate failed: did not arrive in time";
+  c.success = true;
+  c.tree_failure = "no jam_red in sight";  // a success's complaints are not failures
+  const auto s = summarise({a, b, c}, {});
+  ASSERT_EQ(s.tree_failures.size(), 1u);
+  EXPECT_EQ(s.tree_failures[0], (std::pair<std::string, int>{"Navigate failed: did not arrive in time", 2}));
+  EXPECT_EQ(to_json(s)["tree_failures"]["Navigate failed: did not arrive in time"], 2);
+}
+
+}  // namespace
+}  // namespace tiago::eval
