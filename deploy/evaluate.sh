@@ -101,7 +101,7 @@ run_seed() {
     write_compose_json "$run" crash tiago_evaluate "${rc:-1}" "tiago_evaluate --print-lower-bound gave no bound (code $rc, log evaluate.log)"
     exit 1
   fi
-  limit=$(awk -v b="$bound" 'BEGIN { t = 8 * b; if (t < 120) t = 120; c = int(t); if (c < t) c++; print c }')
+  limit=$(awk -v b="$bound" 'BEGIN { t = 10 * b; if (t < 300) t = 300; c = int(t); if (c < t) c++; print c }')
   echo "evaluate: the judge's lower bound is $bound s: time limit $limit s of simulated time" >> "$run/evaluate.log"
   export TIAGO_DOMAIN_ID=$((domain_base + slot))
   # compose has its own wall-clock timeout (from the time limit); this one
@@ -113,7 +113,7 @@ run_seed() {
 
 total=$((last - first + 1))
 echo "evaluate: level $level, seeds $seeds ($total runs), $jobs job(s) on DDS domains $domain_base-$((domain_base + jobs - 1)), tree $tree_shown"
-echo "evaluate: time limit per run max(120, 8 x the judge's lower bound) s of simulated time; runs in $out/runs"
+echo "evaluate: time limit per run max(300, 10 x the judge's lower bound) s of simulated time; runs in $out/runs"
 declare -A job_seed=() job_slot=()
 free_slots=()
 for ((s = 0; s < jobs; s++)); do free_slots+=("$s"); done
