@@ -196,7 +196,7 @@ void SimNode::apply_commands() {
   if (gripper) report("cmd/gripper", sim_.command_gripper(gripper->position(), gripper->max_force()));
 }
 
-void SimNode::publish_tick(bool lidar_due, bool camera_due) {
+void SimNode::publish_tick(bool lidar_due, bool camera_due, bool truth_due) {
   // Publishing's share is all of this but the ray casting.
   const auto start = Steady::now();
   const double casting_before = stats_.lidar_s + stats_.camera_s;
@@ -215,7 +215,8 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due) {
     scan.ranges(sim_.lidar_scan());
     stats_.lidar_s += seconds_since(t0);
     scan_pub_->publish(scan);
-
+  }
+  if (lidar_due || truth_due) {
     tiago_msgs::msg::GroundTruth truth;
     truth.header(header(t, "world"));
     truth.robot(to_pose(sim_.base_footprint()));
@@ -383,9 +384,12 @@ void SimNode::run() {
     }
     if (config_.duration > 0 && sim_.time() >= config_.duration - 1e-9) break;
   }
-  publish_tick(false, false);
+  // The judge sees the world as the run ends, at the very last time.
+  publish_tick(false, false, /*truth_due=*/true);
   // The last time must reach every reader before the participant goes.
   clock_pub_->wait_for_acknowledgments(std::chrono::seconds(1));
+  truth_pub_->wait_for_acknowledgments(std::chrono::seconds(1));
+  contacts_pub_->wait_for_acknowledgments(std::chrono::seconds(1));
   write_snapshots("end");
 }
 

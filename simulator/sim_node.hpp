@@ -74,7 +74,9 @@ class SimNode {
   bool stopping() const;
 
  private:
-  void publish_tick(bool lidar_due, bool camera_due);
+  /// Publishes what is due at this tick: the scan (and with it the ground
+  /// truth) when `lidar_due`, the ground truth also when `truth_due`.
+  void publish_tick(bool lidar_due, bool camera_due, bool truth_due = false);
   bool wait_for_acks(Nanos stamp);
   void apply_commands();
   void on_ack(const tiago_msgs::msg::ClockAck& ack);

@@ -166,6 +166,21 @@ TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   if (!HasFailure()) fs::remove_all(run);
 }
 
+// A run given too little time ends at its limit, and both compose and the
+// judge say that this is why it failed.
+TEST(Mission, ARunThatReachesItsTimeLimitFailsWithThatReason) {
+  const auto run = fs::temp_directory_path() / ("mission_time_limit_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  const auto mission = run_mission(64, run, {"--time-limit", "8"});
+  EXPECT_EQ(mission.exit_code, std::optional<int>(1)) << mission.log;
+  ASSERT_FALSE(mission.result.is_null()) << "no result.json\n" << mission.log;
+  EXPECT_DOUBLE_EQ(mission.result["sim_time_s"].get<double>(), 8.0) << "the judge saw the very end";
+  EXPECT_EQ(failure_reasons(mission.result).count("time_limit"), 1u) << mission.result.dump(2);
+  const auto compose = nlohmann::json::parse(test::read_file((run / "compose.json").string()), nullptr, false);
+  EXPECT_EQ(compose.is_object() ? compose.value("reason", "") : "no compose.json", "time_limit") << compose.dump(2);
+  if (!HasFailure()) fs::remove_all(run);
+}
+
 // The services started one by one by hand, the tree first and the simulator
 // last, give the very run that compose.sh gives: lockstep time starts once
 // every participant is there, and from then on the run repeats bit for bit.
