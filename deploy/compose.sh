@@ -213,6 +213,8 @@ finish() {
   if [[ $command == mission && -f "$run/result.json" ]]; then
     echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
     grep -E '"(success|jars_placed|sim_time_s|wall_time_s|distance_driven_m|collisions)"' "$run/result.json" | sed 's/^ */  /' || true
+    # Why the judge failed it, one line a reason (its log has them).
+    grep -E 'tiago_evaluate:   ' "$run/evaluate.log" 2>/dev/null | sed 's/.*tiago_evaluate:   /  failed: /' || true
     echo "compose: pictures: $run/top_down_{start,end}.png, $run/head_camera_{start,end}.png; map: $run/map.yaml"
   fi
   [[ "$reason" == ok ]] || echo "compose: the run ended with '$reason'${detail:+: $detail}; $run/compose.json" >&2

@@ -121,7 +121,7 @@ std::vector<Failure> failures(const MissionVerdict& verdict, const sim::World& w
   if (contacts > 0) {
     std::string detail = fmt::format("{} contact(s)", contacts);
     for (std::size_t i = 0; i < reported.size() && i < 3; ++i)
-      detail += fmt::format("{} {} touched {} at t = {:.1f} s", i == 0 ? ": " : "; ", reported[i].robot_part,
+      detail += fmt::format("{}{} touched {} at t = {:.1f} s", i == 0 ? ": " : "; ", reported[i].robot_part,
                             reported[i].other, reported[i].time_s);
     if (reported.size() > 3) detail += "; ...";
     out.push_back({"contact", detail});
