@@ -35,6 +35,13 @@ target_link_libraries(tiago_robot PUBLIC tiago::common Eigen3::Eigen)
 target_compile_definitions(tiago_robot PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(tiago_robot)
 
+# tiago::places — the room's surfaces a deployment names (deploy/places).
+add_library(tiago_places STATIC places/places.cpp)
+add_library(tiago::places ALIAS tiago_places)
+target_link_libraries(tiago_places PUBLIC tiago::common Eigen3::Eigen)
+target_compile_definitions(tiago_places PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(tiago_places)
+
 add_subdirectory(topic)
 
 if(TIAGO_BUILD_TESTS)
@@ -46,6 +53,10 @@ if(TIAGO_BUILD_TESTS)
     SOURCES robot/test/kinematics_test.cpp
     LIBS tiago::robot
     LABELS "unit;common;simulator" TIMEOUT 30)
+  tiago_add_gtest(places_unit_tests
+    SOURCES places/test/places_test.cpp
+    LIBS tiago::places
+    LABELS "unit;common" TIMEOUT 30)
   tiago_add_gtest(dds_unit_tests
     SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp dds/test/lockstep_test.cpp
     LIBS tiago::dds tiago::test_support
