@@ -1,16 +1,23 @@
 # tiago::manipulation — inverse kinematics of the torso and arm, grasp
-# targets, and the steps of each request, on the robot description. No DDS.
+# targets, the scene the arm knows and the checks and plans of its motions
+# against it, and the steps of each request, on the robot description. No DDS.
+find_package(ompl REQUIRED)
 add_library(tiago_manipulation_lib STATIC
+  arm_scene.cpp
   ik.cpp
+  joint_planner.cpp
+  motion_check.cpp
   task.cpp)
 add_library(tiago::manipulation ALIAS tiago_manipulation_lib)
-target_link_libraries(tiago_manipulation_lib PUBLIC tiago::robot tiago::common Eigen3::Eigen)
+target_link_libraries(tiago_manipulation_lib PUBLIC tiago::robot tiago::places tiago::common Eigen3::Eigen
+  PRIVATE ${OMPL_LIBRARIES})
+target_include_directories(tiago_manipulation_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_compile_features(tiago_manipulation_lib PUBLIC cxx_std_20)
 tiago_warnings(tiago_manipulation_lib)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(manipulation_unit_tests
-    SOURCES test/ik_test.cpp
+    SOURCES test/ik_test.cpp test/arm_scene_test.cpp test/motion_check_test.cpp test/joint_planner_test.cpp
     LIBS tiago::manipulation
     LABELS "unit;manipulation" TIMEOUT 60)
   # The tasks against the simulator's own robot and jars, in-process.

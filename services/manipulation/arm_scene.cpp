@@ -1,0 +1,146 @@
+#include "services/manipulation/arm_scene.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace tiago::manipulation {
+
+namespace {
+
+/// Max (dilate) or min (erode) over a square of half-width k, separably.
+std::vector<std::uint8_t> square_filter(const std::vector<std::uint8_t>& in, int w, int h, int k, bool dilate) {
+  std::vector<std::uint8_t> rows(in.size()), out(in.size());
+  const std::uint8_t outside = dilate ? 0 : 1;  // beyond the grid: free for a dilation, kept for an erosion
+  auto pick = [&](std::uint8_t a, std::uint8_t b) { return dilate ? std::max(a, b) : std::min(a, b); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t v = dilate ? 0 : 1;
+      for (int d = -k; d <= k; ++d) {
+        const int xx = x + d;
+        v = pick(v, xx < 0 || xx >= w ? outside : in[static_cast<std::size_t>(y * w + xx)]);
+      }
+      rows[static_cast<std::size_t>(y * w + x)] = v;
+    }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t v = dilate ? 0 : 1;
+      for (int d = -k; d <= k; ++d) {
+        const int yy = y + d;
+        v = pick(v, yy < 0 || yy >= h ? outside : rows[static_cast<std::size_t>(yy * w + x)]);
+      }
+      out[static_cast<std::size_t>(y * w + x)] = v;
+    }
+  return out;
+}
+
+bool on_a_surface(const places::Places& places, const Eigen::Vector2d& p) {
+  return std::any_of(places.surfaces.begin(), places.surfaces.end(),
+                     [&](const places::Surface& s) { return s.contains(p); });
+}
+
+}  // namespace
+
+ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
+                   const std::vector<std::int8_t>& map_cells, const std::vector<SceneObject>& objects,
+                   const SceneConfig& config)
+    : config_(config) {
+  if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
+      !(config.padding >= 0))
+    throw std::invalid_argument("scene: resolution and unknown_height must be positive, margin, close_gaps and padding not negative");
+  const bool with_map = map_info.size() > 0;
+  if (with_map && map_cells.size() != map_info.size())
+    throw std::invalid_argument(fmt::format("scene: the map has {} cells, its info says {}", map_cells.size(),
+                                            map_info.size()));
+  if (with_map && !(map_info.resolution > 0)) throw std::invalid_argument("scene: the map's resolution is not positive");
+
+  // The grid covers everything the scene holds.
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  auto include = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    lo = lo.cwiseMin(a);
+    hi = hi.cwiseMax(b);
+  };
+  if (with_map) include(map_info.origin, map_info.max());
+  for (const auto& s : places.surfaces) include(s.lo(), s.hi());
+  for (const auto& o : objects)
+    include(o.centre - Eigen::Vector2d::Constant(o.radius), o.centre + Eigen::Vector2d::Constant(o.radius));
+  if (!(hi.x() > lo.x() && hi.y() > lo.y())) return;  // nothing: an empty scene
+  const Eigen::Vector2d pad = Eigen::Vector2d::Constant(config.padding + config.resolution);
+  info_ = grid::covering(lo - pad, hi + pad, config.resolution);
+  tops_.assign(info_.size(), kNothing);
+  kinds_.assign(info_.size(), SourceKind::kNone);
+  sources_.assign(info_.size(), 0);
+
+  for (std::size_t i = 0; i < places.surfaces.size(); ++i) {
+    const auto& s = places.surfaces[i];
+    names_.push_back(s.name);
+    const auto a = info_.cell_of(s.lo()), b = info_.cell_of(s.hi());
+    for (int y = a.y; y <= b.y; ++y)
+      for (int x = a.x; x <= b.x; ++x)
+        if (s.contains(info_.centre({x, y})))
+          raise({x, y}, static_cast<float>(s.height), SourceKind::kSurface, static_cast<std::uint16_t>(i));
+  }
+
+  if (with_map) {
+    // The lidar's obstacles off every surface (under a surface the surface
+    // already stands for them), with the gaps between them closed.
+    const int w = map_info.width, h = map_info.height;
+    std::vector<std::uint8_t> occ(map_info.size(), 0);
+    for (std::size_t i = 0; i < occ.size(); ++i)
+      occ[i] = map_cells[i] >= config.occupied_threshold &&
+               !on_a_surface(places, map_info.centre(map_info.cell(static_cast<int>(i))));
+    const int k = static_cast<int>(std::lround(config.close_gaps / map_info.resolution));
+    if (k > 0) occ = square_filter(square_filter(occ, w, h, k, true), w, h, k, false);
+    const double eps = 1e-6;
+    for (std::size_t i = 0; i < occ.size(); ++i) {
+      if (!occ[i]) continue;
+      const auto c = map_info.cell(static_cast<int>(i));
+      const Eigen::Vector2d corner = map_info.origin + map_info.resolution * Eigen::Vector2d(c.x, c.y);
+      if (on_a_surface(places, corner + Eigen::Vector2d::Constant(map_info.resolution / 2))) continue;
+      const auto a = info_.cell_of(corner + Eigen::Vector2d::Constant(eps));
+      const auto b = info_.cell_of(corner + Eigen::Vector2d::Constant(map_info.resolution - eps));
+      for (int y = a.y; y <= b.y; ++y)
+        for (int x = a.x; x <= b.x; ++x)
+          raise({x, y}, static_cast<float>(config.unknown_height), SourceKind::kMapObstacle, 0);
+    }
+  }
+
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const auto& o = objects[i];
+    const auto index = static_cast<std::uint16_t>(names_.size());
+    names_.push_back(o.name);
+    const Eigen::Vector2d r = Eigen::Vector2d::Constant(o.radius);
+    const auto a = info_.cell_of(o.centre - r), b = info_.cell_of(o.centre + r);
+    for (int y = a.y; y <= b.y; ++y)
+      for (int x = a.x; x <= b.x; ++x)
+        if ((info_.centre({x, y}) - o.centre).norm() <= o.radius)
+          raise({x, y}, static_cast<float>(o.top), SourceKind::kObject, index);
+  }
+}
+
+void ArmScene::raise(grid::Cell c, float top, SourceKind kind, std::uint16_t source) {
+  if (!info_.contains(c)) return;
+  const auto i = static_cast<std::size_t>(info_.index(c));
+  if (top <= tops_[i]) return;
+  tops_[i] = top;
+  kinds_[i] = kind;
+  sources_[i] = source;
+}
+
+SourceKind ArmScene::kind(grid::Cell c) const {
+  return info_.contains(c) ? kinds_[static_cast<std::size_t>(info_.index(c))] : SourceKind::kNone;
+}
+
+std::string ArmScene::what(grid::Cell c) const {
+  switch (kind(c)) {
+    case SourceKind::kNone: return "";
+    case SourceKind::kMapObstacle: return "an obstacle of the map";
+    case SourceKind::kSurface:
+    case SourceKind::kObject: return names_[sources_[static_cast<std::size_t>(info_.index(c))]];
+  }
+  return "";
+}
+
+}  // namespace tiago::manipulation

@@ -1,0 +1,88 @@
+#pragma once
+/// @file
+/// The scene the arm knows, in the world frame, as a 2.5-D height map: a
+/// grid over the floor whose cells hold the height of the top of whatever
+/// stands there (solid from the floor up), or nothing. Built from what the
+/// robot may know (DESIGN.md, "Honesty of the robot"): the surfaces of the
+/// places file, the occupied cells of the lidar map that lie outside every
+/// surface (obstacles of unknown height), and the objects perception
+/// detected. Knows nothing of DDS.
+
+#include "common/grid/grid.hpp"
+#include "common/places/places.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace tiago::manipulation {
+
+/// A detected object as a vertical column: a disc of `radius` round
+/// `centre` (world, m; only x and y are used) from the floor up to `top`.
+struct SceneObject {
+  std::string name;                         ///< for messages: "jam_red", "cereal_blue"
+  Eigen::Vector2d centre{0, 0};             ///< world, m
+  double radius{0.05};                      ///< m
+  double top{1.0};                          ///< world z of its top, m
+};
+
+struct SceneConfig {
+  double resolution{0.025};        ///< m per cell (the map's)
+  int occupied_threshold{65};      ///< map values at or above this are obstacles (0..100; -1 unknown is free)
+  /// The lidar sees only its scan plane (z = 0.095 m): an occupied cell
+  /// outside every surface is taken to be this high, m.
+  double unknown_height{2.0};
+  /// Gaps narrower than twice this between occupied map cells are filled
+  /// (a morphological closing with a square of this half-width): a chair's
+  /// legs become one block, for its seat and back are above the scan plane, m.
+  double close_gaps{0.2};
+  /// Every obstacle is grown by this in every direction when the arm is
+  /// checked against it, m.
+  double margin{0.02};
+  double padding{0.5};             ///< m of grid round everything the scene holds
+};
+
+/// Where a cell's top comes from.
+enum class SourceKind : std::uint8_t { kNone, kSurface, kMapObstacle, kObject };
+
+class ArmScene {
+ public:
+  /// An empty scene (nothing anywhere).
+  ArmScene() = default;
+
+  /// The scene from the places file, the lidar map (`map_info` and
+  /// `map_cells` in nav_msgs/OccupancyGrid's layout; both may be empty) and
+  /// the detected objects.
+  /// @throws std::invalid_argument if map_cells does not match map_info, or
+  /// a resolution, margin or height is not positive.
+  ArmScene(const places::Places& places, const grid::GridInfo& map_info, const std::vector<std::int8_t>& map_cells,
+           const std::vector<SceneObject>& objects, const SceneConfig& config = {});
+
+  static constexpr float kNothing = -std::numeric_limits<float>::infinity();
+
+  const grid::GridInfo& info() const { return info_; }
+  /// The top of a cell (world z, m), kNothing if there is nothing or the
+  /// cell is outside the grid.
+  float top(grid::Cell c) const { return info_.contains(c) ? tops_[static_cast<std::size_t>(info_.index(c))] : kNothing; }
+  /// What the top of a cell is: a surface's name, "an obstacle of the map",
+  /// an object's name; "" for nothing.
+  std::string what(grid::Cell c) const;
+  SourceKind kind(grid::Cell c) const;
+  double margin() const { return config_.margin; }
+  const SceneConfig& config() const { return config_; }
+  bool empty() const { return tops_.empty(); }
+
+ private:
+  void raise(grid::Cell c, float top, SourceKind kind, std::uint16_t source);
+  grid::GridInfo info_;
+  SceneConfig config_;
+  std::vector<float> tops_;
+  std::vector<SourceKind> kinds_;
+  std::vector<std::uint16_t> sources_;  ///< index into names_ (surfaces, then objects)
+  std::vector<std::string> names_;
+};
+
+}  // namespace tiago::manipulation

@@ -1,0 +1,81 @@
+// The height map the arm is checked against: surfaces, lidar obstacles of
+// unknown height with their gaps closed, detected objects.
+#include "services/manipulation/arm_scene.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::manipulation {
+namespace {
+
+places::Places two_surfaces() {
+  return places::parse_places(R"(
+surfaces:
+  - {name: counter, role: worktop, min: [1.0, -1.0], max: [1.6, 1.0], height: 0.89}
+  - {name: table, role: placement, min: [-2.0, -1.0], max: [-1.0, 0.0], height: 0.74}
+)");
+}
+
+/// A 4 m x 4 m map centred on the origin, all free.
+grid::GridInfo map_info() { return grid::covering({-2.5, -2.0}, {2.5, 2.0}, 0.025); }
+
+void occupy(std::vector<std::int8_t>& cells, const grid::GridInfo& info, const Eigen::Vector2d& p) {
+  cells[static_cast<std::size_t>(info.index(info.cell_of(p)))] = 100;
+}
+
+TEST(ArmScene, SurfacesAreSolidUpToTheirHeightAndNamed) {
+  const ArmScene scene(two_surfaces(), {}, {}, {});
+  const auto& i = scene.info();
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.3, 0.0})), 0.89f);
+  EXPECT_EQ(scene.what(i.cell_of({1.3, 0.0})), "counter");
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({-1.5, -0.5})), 0.74f);
+  EXPECT_EQ(scene.top(i.cell_of({0.0, 0.0})), ArmScene::kNothing);
+  EXPECT_EQ(scene.what(i.cell_of({0.0, 0.0})), "");
+  EXPECT_EQ(scene.top(i.cell_of({0.96, 0.0})), ArmScene::kNothing) << "just off the counter's front edge";
+  EXPECT_EQ(scene.top({-100, -100}), ArmScene::kNothing) << "outside the grid";
+}
+
+TEST(ArmScene, MapObstaclesOffTheSurfacesHaveTheUnknownHeightAndGapsAreClosed) {
+  const auto info = map_info();
+  std::vector<std::int8_t> cells(info.size(), 0);
+  // (Points inside cells, not on their edges, where rounding decides.)
+  // Two chair legs 0.38 m apart, a lone post, a return under the counter, unknown space.
+  occupy(cells, info, {0.01, -0.99});
+  occupy(cells, info, {0.01, -0.61});
+  occupy(cells, info, {-0.49, 1.51});
+  occupy(cells, info, {1.31, 0.51});
+  cells[static_cast<std::size_t>(info.index(info.cell_of({0.51, 1.51})))] = -1;
+  SceneConfig config;
+  config.unknown_height = 1.8;
+  const ArmScene scene(two_surfaces(), info, cells, {}, config);
+  const auto& i = scene.info();
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({0.01, -0.99})), 1.8f);
+  EXPECT_EQ(scene.kind(i.cell_of({0.01, -0.99})), SourceKind::kMapObstacle);
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({0.01, -0.80})), 1.8f) << "between the legs: the seat and the back";
+  EXPECT_EQ(scene.top(i.cell_of({0.31, -0.80})), ArmScene::kNothing) << "beside the chair";
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({-0.49, 1.51})), 1.8f);
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.31, 0.51})), 0.89f) << "under a surface the surface stands for it";
+  EXPECT_EQ(scene.top(i.cell_of({0.51, 1.51})), ArmScene::kNothing) << "unknown is not an obstacle";
+
+  config.close_gaps = 0;
+  const ArmScene open(two_surfaces(), info, cells, {}, config);
+  EXPECT_EQ(open.top(open.info().cell_of({0.01, -0.80})), ArmScene::kNothing);
+}
+
+TEST(ArmScene, ObjectsAreColumnsUpToTheirTop) {
+  const ArmScene scene(two_surfaces(), {}, {}, {{"jam_red", {1.3, 0.3}, 0.045, 1.0}});
+  const auto& i = scene.info();
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.3, 0.3})), 1.0f);
+  EXPECT_EQ(scene.what(i.cell_of({1.3, 0.3})), "jam_red");
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.3, 0.4})), 0.89f);
+}
+
+TEST(ArmScene, AMapOfTheWrongSizeIsRefused) {
+  EXPECT_THROW(ArmScene(two_surfaces(), map_info(), std::vector<std::int8_t>(10, 0), {}), std::invalid_argument);
+  SceneConfig bad;
+  bad.resolution = 0;
+  EXPECT_THROW(ArmScene(two_surfaces(), {}, {}, {}, bad), std::invalid_argument);
+  EXPECT_TRUE(ArmScene(places::Places{}, {}, {}, {}).empty());
+}
+
+}  // namespace
+}  // namespace tiago::manipulation
