@@ -47,9 +47,9 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
                    const std::vector<std::int8_t>& map_cells, const std::vector<SceneObject>& objects,
                    const SceneConfig& config)
     : config_(config) {
-  if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
+  if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.surface_margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
       !(config.padding >= 0))
-    throw std::invalid_argument("scene: resolution and unknown_height must be positive, margin, close_gaps and padding not negative");
+    throw std::invalid_argument("scene: resolution and unknown_height must be positive, margins, close_gaps and padding not negative");
   const bool with_map = map_info.size() > 0;
   if (with_map && map_cells.size() != map_info.size())
     throw std::invalid_argument(fmt::format("scene: the map has {} cells, its info says {}", map_cells.size(),

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -39,9 +40,14 @@ struct SceneConfig {
   /// (a morphological closing with a square of this half-width): a chair's
   /// legs become one block, for its seat and back are above the scan plane, m.
   double close_gaps{0.2};
-  /// Every obstacle is grown by this in every direction when the arm is
-  /// checked against it, m.
-  double margin{0.02};
+  /// The lidar's obstacles and the detected objects are grown by this in
+  /// every direction when the arm is checked against them, m: they are
+  /// known to a few centimetres (the map's cells, perception's sigma).
+  double margin{0.03};
+  /// The same for the places file's surfaces, m: known to the millimetre,
+  /// and a horizontal grasp of a jar on a worktop holds the forearm 1.6 cm
+  /// above it (the gripper's body 2.7 cm).
+  double surface_margin{0.01};
   double padding{0.5};             ///< m of grid round everything the scene holds
 };
 
@@ -71,7 +77,10 @@ class ArmScene {
   /// an object's name; "" for nothing.
   std::string what(grid::Cell c) const;
   SourceKind kind(grid::Cell c) const;
-  double margin() const { return config_.margin; }
+  /// The margin of a cell of this kind, m.
+  double margin(SourceKind kind) const { return kind == SourceKind::kSurface ? config_.surface_margin : config_.margin; }
+  /// The largest margin, m.
+  double max_margin() const { return std::max(config_.margin, config_.surface_margin); }
   const SceneConfig& config() const { return config_; }
   bool empty() const { return tops_.empty(); }
 

@@ -93,13 +93,13 @@ std::optional<Collision> ArmChecker::check(const Eigen::VectorXd& q) const {
   if (scene_->empty()) return std::nullopt;
   const auto poses = model_->kinematics().link_poses(q);
   const auto& info = scene_->info();
-  const double margin = scene_->margin();
+  const double max_margin = scene_->max_margin();
   auto test = [&](const ArmSphere& s, bool held) -> std::optional<Collision> {
     const Eigen::Vector3d c = base_in_world_ * (poses[static_cast<std::size_t>(s.link)] * s.centre);
-    const double R = s.radius + margin;
-    const double lowest = c.z() - R;
-    const auto a = info.cell_of(c.head<2>() - Eigen::Vector2d::Constant(R));
-    const auto b = info.cell_of(c.head<2>() + Eigen::Vector2d::Constant(R));
+    const double R_max = s.radius + max_margin;
+    const double lowest = c.z() - R_max;
+    const auto a = info.cell_of(c.head<2>() - Eigen::Vector2d::Constant(R_max));
+    const auto b = info.cell_of(c.head<2>() + Eigen::Vector2d::Constant(R_max));
     for (int y = a.y; y <= b.y; ++y)
       for (int x = a.x; x <= b.x; ++x) {
         const float top = scene_->top({x, y});
@@ -109,6 +109,7 @@ std::optional<Collision> ArmChecker::check(const Eigen::VectorXd& q) const {
         const Eigen::Vector2d hi = lo + Eigen::Vector2d::Constant(info.resolution);
         const Eigen::Vector2d d = (lo - c.head<2>()).cwiseMax(c.head<2>() - hi).cwiseMax(0.0);
         const double dz = std::max(0.0, c.z() - top);
+        const double R = s.radius + scene_->margin(scene_->kind({x, y}));
         if (d.squaredNorm() + dz * dz < R * R)
           return Collision{held ? "the held jar" : model_->kinematics().link_names()[static_cast<std::size_t>(s.link)],
                            c, {x, y}, scene_->what({x, y}), top};

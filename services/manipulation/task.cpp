@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -147,19 +149,10 @@ ArmCommand Task::update(const ArmState& s, double t) {
   return cmd;
 }
 
-Plan plan_named_pose(const robot::Kinematics& k, const std::string& pose, const Eigen::VectorXd& start,
-                     const TaskConfig& c) {
-  Plan p;
-  try {
-    p.steps.push_back(move(pose, k.with_pose(pose, start), c.speed_scale));
-  } catch (const std::out_of_range&) {
-    p.error = TaskError::kUnknownPose;
-    p.message = fmt::format("no pose '{}' in the robot description", pose);
-  }
-  return p;
-}
-
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Solves `target` from `seed` into `q`; false with the plan's error set.
 bool solve(const IkSolver& ik, const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal,
@@ -176,58 +169,246 @@ bool solve(const IkSolver& ik, const Eigen::Isometry3d& target, const Eigen::Vec
   return false;
 }
 
+bool unreachable(Plan& p, std::string message) {
+  p.error = TaskError::kUnreachable;
+  p.message = std::move(message);
+  p.steps.clear();
+  return false;
+}
+
+/// The joint travel of a move over the joints a move drives.
+double travel(const robot::Kinematics& k, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double sum = 0;
+  for (Eigen::Index i : arm_joints(k)) sum += (b[i] - a[i]) * (b[i] - a[i]);
+  return std::sqrt(sum);
+}
+
+Eigen::VectorXd with_fingers(const robot::Kinematics& k, Eigen::VectorXd q, double position) {
+  for (const auto& f : k.description().gripper.finger_joints) q[k.joint_index(f)] = position;
+  return q;
+}
+
+/// Appends the move from `from` to `to`, straight if it touches nothing,
+/// else along a planned path (one move per waypoint, all named `name`).
+bool add_move(Plan& p, const robot::Kinematics& k, const std::string& name, const Eigen::VectorXd& from,
+              const Eigen::VectorXd& to, double scale, const MotionChecks* checks, const ArmChecker* checker) {
+  if (!checks) {
+    p.steps.push_back(move(name, to, scale));
+    p.cost += travel(k, from, to);
+    return true;
+  }
+  const double step = checks->planner.max_step;
+  Eigen::VectorXd a = from;
+  if (const auto hit = checker->check(from)) {
+    // Already within the margin of something (a jar just let go, a pose
+    // reached within the joint tolerance): leave along the straight move
+    // until the first configuration that touches nothing.
+    const int n = std::max(1, static_cast<int>(std::ceil((to - from).cwiseAbs().maxCoeff() / step)));
+    int i = 1;
+    while (i <= n && !checker->free(from + (to - from) * (double(i) / n))) ++i;
+    if (i > n)
+      return unreachable(p, fmt::format("{}: the arm is within the margin all the way there: {}", name, describe(*hit)));
+    a = from + (to - from) * (double(i) / n);
+    p.steps.push_back(move(name, a, scale));
+    p.cost += travel(k, from, a);
+  }
+  const auto straight = checker->check_motion(a, to, step, false);
+  if (straight.free) {
+    p.steps.push_back(move(name, to, scale));
+    p.cost += travel(k, a, to);
+    return true;
+  }
+  const auto path = plan_joint_path(*checker, a, to, checks->planner);
+  if (path.error != JointPlanError::kOk)
+    return unreachable(p, fmt::format("{}: on the straight move {}, and no path round it: {}: {}", name,
+                                      describe(*straight.collision), to_string(path.error), path.message));
+  Eigen::VectorXd prev = a;
+  for (const auto& q : path.waypoints) {
+    p.steps.push_back(move(name, q, scale));
+    p.cost += travel(k, prev, q);
+    prev = q;
+  }
+  p.replanned.push_back(fmt::format("{} replanned round {}: {} waypoints, {:.3f} s", name,
+                                    straight.collision->obstacle, path.waypoints.size(), path.seconds));
+  return true;
+}
+
+/// Whether the configurations touch nothing; the first that does, named.
+std::optional<std::string> pose_collision(const ArmChecker& checker,
+                                          std::initializer_list<std::pair<const char*, const Eigen::VectorXd*>> poses) {
+  for (const auto& [what, q] : poses)
+    if (const auto hit = checker.check(*q)) return fmt::format("{}: {}", what, describe(*hit));
+  return std::nullopt;
+}
+
+/// Whether a slow straight move (kept straight, never replanned) touches nothing.
+std::optional<std::string> straight_collision(const ArmChecker& checker, const char* what, const Eigen::VectorXd& a,
+                                              const Eigen::VectorXd& b, double step) {
+  const auto m = checker.check_motion(a, b, step, false);
+  if (m.free) return std::nullopt;
+  return fmt::format("{}: {}", what, describe(*m.collision));
+}
+
+/// The IK seeds to try: the start, then seeded random configurations.
+std::vector<Eigen::VectorXd> ik_seeds(const IkSolver& ik, const Eigen::VectorXd& start, const MotionChecks* checks) {
+  std::vector<Eigen::VectorXd> seeds{start};
+  if (!checks) return seeds;
+  std::mt19937 rng(checks->seed);
+  for (int i = 1; i < checks->ik_candidates; ++i) seeds.push_back(ik.random_configuration(rng, start));
+  return seeds;
+}
+
+Plan none_free(std::optional<std::string> first, std::size_t tried) {
+  Plan p;
+  p.error = TaskError::kUnreachable;
+  p.message = fmt::format("{} ({} IK solutions tried)", first.value_or("no IK solution"), tried);
+  return p;
+}
+
 }  // namespace
+
+Plan plan_named_pose(const robot::Kinematics& k, const std::string& pose, const Eigen::VectorXd& start,
+                     const TaskConfig& c, const MotionChecks* checks) {
+  const auto t0 = Clock::now();
+  Plan p;
+  Eigen::VectorXd target;
+  try {
+    target = k.with_pose(pose, start);
+  } catch (const std::out_of_range&) {
+    p.error = TaskError::kUnknownPose;
+    p.message = fmt::format("no pose '{}' in the robot description", pose);
+    return p;
+  }
+  if (checks) {
+    if (const auto hit = checks->checker.check(target)) {
+      p.error = TaskError::kUnreachable;
+      p.message = fmt::format("the pose '{}': {}", pose, describe(*hit));
+      return p;
+    }
+  }
+  add_move(p, k, pose, start, target, c.speed_scale, checks, checks ? &checks->checker : nullptr);
+  p.planning_seconds = since(t0);
+  return p;
+}
 
 Plan plan_reach(const IkSolver& ik, const Eigen::Vector3d& target, const Eigen::VectorXd& start, const TaskConfig& c) {
   Plan p;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = target;
   Eigen::VectorXd q;
-  if (solve(ik, T, start, IkGoal::kPosition, "reach", q, p)) p.steps.push_back(move("reach", q, c.speed_scale));
+  if (solve(ik, T, start, IkGoal::kPosition, "reach", q, p)) {
+    p.steps.push_back(move("reach", q, c.speed_scale));
+    p.cost = travel(ik.kinematics(), start, q);
+  }
   return p;
 }
 
 Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start,
-                const TaskConfig& c) {
-  Plan p;
+                const TaskConfig& c, const MotionChecks* checks) {
+  const auto t0 = Clock::now();
+  const auto& k = ik.kinematics();
   JarGraspConfig g;
   g.pre_grasp_distance_m = c.pre_grasp_distance;
   const auto targets = jar_grasp(jar_centre, g);
   Eigen::Isometry3d lifted = targets.grasp;
   lifted.translation().z() += c.lift;
-  Eigen::VectorXd pre, at, up;
-  if (!solve(ik, targets.pre_grasp, start, IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-      !solve(ik, targets.grasp, pre, IkGoal::kPose, "the grasp pose", at, p) ||
-      !solve(ik, lifted, at, IkGoal::kPose, "the lift", up, p))
+  std::optional<ArmChecker> empty_hand;
+  if (checks) empty_hand.emplace(checks->checker.holding(std::nullopt));
+  const auto seeds = ik_seeds(ik, start, checks);
+  std::optional<std::string> first_collision;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    Plan p;
+    Eigen::VectorXd pre, at, up;
+    if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
+        !solve(ik, targets.grasp, pre, IkGoal::kPose, "the grasp pose", at, p) ||
+        !solve(ik, lifted, at, IkGoal::kPose, "the lift", up, p)) {
+      if (i == 0) return p;  // out of reach from the start: not a matter of collisions
+      continue;
+    }
+    Eigen::VectorXd from = start;
+    if (checks) {
+      // The fingers open before the arm moves and stay so round the jar.
+      from = with_fingers(k, from, c.open_position);
+      pre = with_fingers(k, pre, c.open_position);
+      at = with_fingers(k, at, c.open_position);
+      up = with_fingers(k, up, c.open_position);
+      const double step = checks->planner.max_step;
+      auto why = pose_collision(*empty_hand, {{"the pre-grasp pose", &pre}, {"the grasp pose", &at}, {"the lift", &up}});
+      if (!why) why = straight_collision(*empty_hand, "the approach onto the jar", pre, at, step);
+      if (!why) why = straight_collision(*empty_hand, "the lift", at, up, step);
+      if (why) {
+        if (!first_collision) first_collision = why;
+        continue;
+      }
+    }
+    p.steps = {gripper("open", c.open_position, 0.5)};
+    if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, empty_hand ? &*empty_hand : nullptr)) {
+      if (!first_collision) first_collision = p.message;
+      continue;
+    }
+    p.steps.push_back(move("approach", at, c.slow_scale));
+    p.steps.push_back(gripper("close", 0.0, c.close_time));
+    p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
+    p.steps.push_back(move("lift", up, c.slow_scale));
+    p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
+    p.cost += travel(k, pre, at) + travel(k, at, up);
+    p.planning_seconds = since(t0);
     return p;
-  p.steps = {gripper("open", c.open_position, 0.5),
-             move("pre-grasp", pre, c.speed_scale),
-             move("approach", at, c.slow_scale),
-             gripper("close", 0.0, c.close_time),
-             check(Step::Kind::kCheckGrasp, "check the grasp"),
-             move("lift", up, c.slow_scale),
-             check(Step::Kind::kCheckHeld, "check the jar is held")};
+  }
+  auto p = none_free(first_collision, seeds.size());
+  p.planning_seconds = since(t0);
   return p;
 }
 
 Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double held_jar_centre_height,
-                const Eigen::VectorXd& start, const TaskConfig& c) {
-  Plan p;
+                const Eigen::VectorXd& start, const TaskConfig& c, const MotionChecks* checks) {
+  const auto t0 = Clock::now();
+  const auto& k = ik.kinematics();
   JarGraspConfig g;
   g.pre_grasp_distance_m = c.pre_grasp_distance;
   const auto targets =
       jar_grasp(surface_point + Eigen::Vector3d(0, 0, held_jar_centre_height + c.place_above), g);
   Eigen::Isometry3d above = targets.grasp;
   above.translation().z() += c.lift;
-  Eigen::VectorXd over, down, back;
-  if (!solve(ik, above, start, IkGoal::kPose, "above the place", over, p) ||
-      !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
-      !solve(ik, targets.pre_grasp, down, IkGoal::kPose, "the retreat", back, p))
+  std::optional<ArmChecker> let_go;
+  if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
+  const auto seeds = ik_seeds(ik, start, checks);
+  std::optional<std::string> first_collision;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    Plan p;
+    Eigen::VectorXd over, down, back;
+    if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
+        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
+        !solve(ik, targets.pre_grasp, down, IkGoal::kPose, "the retreat", back, p)) {
+      if (i == 0) return p;
+      continue;
+    }
+    if (checks) {
+      const double step = checks->planner.max_step;
+      const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
+      back = with_fingers(k, back, c.open_position);
+      auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
+      if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
+      if (!why) why = straight_collision(checks->checker, "lowering onto the place", over, down, step);
+      if (!why) why = straight_collision(*let_go, "the retreat", open_down, back, step);
+      if (why) {
+        if (!first_collision) first_collision = why;
+        continue;
+      }
+    }
+    if (!add_move(p, k, "above the place", start, over, c.speed_scale, checks, checks ? &checks->checker : nullptr)) {
+      if (!first_collision) first_collision = p.message;
+      continue;
+    }
+    p.steps.push_back(move("lower", down, c.slow_scale));
+    p.steps.push_back(gripper("open", c.open_position, 0.5));
+    p.steps.push_back(move("retreat", back, c.slow_scale));
+    p.cost += travel(k, over, down) + travel(k, down, back);
+    p.planning_seconds = since(t0);
     return p;
-  p.steps = {move("above the place", over, c.speed_scale),
-             move("lower", down, c.slow_scale),
-             gripper("open", c.open_position, 0.5),
-             move("retreat", back, c.slow_scale)};
+  }
+  auto p = none_free(first_collision, seeds.size());
+  p.planning_seconds = since(t0);
   return p;
 }
 

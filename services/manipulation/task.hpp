@@ -4,9 +4,16 @@
 /// moves (every joint timed to arrive together, within its speed limit),
 /// gripper moves with a force limit, and checks on the fingers' forces.
 /// The builders turn a request (a named pose, a reach, a grasp, a place, a
-/// release) into such a sequence with the IK. Knows nothing of DDS.
+/// release) into such a sequence with the IK; given the scene the robot
+/// knows, they keep every move off it (configurations checked, straight
+/// moves that would touch something replaced by a planned path). Cheap
+/// enough (a few ms when the straight moves are free) for the behaviour
+/// tree to ask "would this grasp work from here, at what cost" of
+/// candidate base poses. Knows nothing of DDS.
 
 #include "services/manipulation/ik.hpp"
+#include "services/manipulation/joint_planner.hpp"
+#include "services/manipulation/motion_check.hpp"
 
 #include <optional>
 #include <string>
@@ -83,25 +90,56 @@ class Task {
   std::string message_;
 };
 
+/// What the moves of a plan are checked against: the arm in the scene
+/// from the base pose (the checker; its held object, if any, is what the
+/// arm carries when the plan starts), and how to plan round a straight
+/// move that would touch something.
+struct MotionChecks {
+  const ArmChecker& checker;
+  JointPlannerConfig planner{};
+  /// IK solutions tried for the poses of a grasp or a place: from the
+  /// start, then from seeded random configurations; the first whose poses
+  /// and slow straight moves are all free is kept.
+  int ik_candidates{8};
+  std::uint32_t seed{1};  ///< of the random IK seeds
+};
+
 /// The steps of each request, or why there are none. `start` is the
 /// robot's joints now; targets are in base_link.
 struct Plan {
   std::vector<Step> steps;
   TaskError error{TaskError::kOk};
   std::string message;
+  /// The joint travel of every move, summed (Euclidean over the moving
+  /// joints but the fingers, rad and m): the arm's cost of the plan.
+  double cost{0};
+  /// One line per straight move replaced by a planned path: "pre-grasp
+  /// replanned round east_counter: 5 waypoints, 0.12 s".
+  std::vector<std::string> replanned;
+  double planning_seconds{0};  ///< wall time of the whole plan, s
 };
+/// Without `checks` the moves are straight and unchecked (as before the
+/// scene existed); with them, see MotionChecks. A pose that touches the
+/// scene, a slow straight move (onto the jar, the lift, down onto the
+/// table, the retreat) that would, or a move that cannot be planned round
+/// what it would touch, is kUnreachable with a message naming the link,
+/// the obstacle and where.
 Plan plan_named_pose(const robot::Kinematics& k, const std::string& pose, const Eigen::VectorXd& start,
-                     const TaskConfig& c);
+                     const TaskConfig& c, const MotionChecks* checks = nullptr);
 Plan plan_reach(const IkSolver& ik, const Eigen::Vector3d& target, const Eigen::VectorXd& start, const TaskConfig& c);
 /// Open, to the pre-grasp pose, in slowly, close with the force limit,
-/// check the forces, lift, check it is still held.
+/// check the forces, lift, check it is still held. With checks the jar
+/// being grasped must not be in the checker's scene, and the checker's
+/// held object is ignored (the hand is empty until the close; during the
+/// lift the jar leaves the surface it stands on).
 Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start,
-                const TaskConfig& c);
+                const TaskConfig& c, const MotionChecks* checks = nullptr);
 /// Above the spot, down until the held jar's base is just above
 /// `surface_point` (the jar's base centre when placed), open, back off.
-/// `held_jar_centre_height`: the jar's centre above its base, m.
+/// `held_jar_centre_height`: the jar's centre above its base, m. With
+/// checks, the checker's held object is carried down and left there.
 Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double held_jar_centre_height,
-                const Eigen::VectorXd& start, const TaskConfig& c);
+                const Eigen::VectorXd& start, const TaskConfig& c, const MotionChecks* checks = nullptr);
 Plan plan_release(const TaskConfig& c);
 
 }  // namespace tiago::manipulation

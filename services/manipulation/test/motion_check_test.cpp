@@ -77,9 +77,9 @@ TEST(ArmChecker, AHeldJarHangsBelowTheGripper) {
   Arm arm;
   const auto reach = arm.pose("reach_side");
   const Eigen::Vector3d g = arm.grasp_point(reach);
-  // 7 cm under grasp_frame: the gripper (3 cm below it, and the 2 cm
-  // margin) clears it, a jar of 11.5 cm does not.
-  const ArmScene under = block(g.head<2>(), 0.1, g.z() - 0.07);
+  // 6 cm under grasp_frame: the gripper (3 cm below it, and a surface's
+  // 1 cm margin) clears it, a jar of 11.5 cm does not.
+  const ArmScene under = block(g.head<2>(), 0.1, g.z() - 0.06);
   const ArmChecker empty(arm.model, under, {});
   EXPECT_FALSE(empty.check(reach).has_value()) << describe(*empty.check(reach));
   const auto hit = empty.holding(HeldObject{}).check(reach);

@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <chrono>
+
 namespace tiago::manipulation {
 namespace {
 
@@ -129,6 +133,112 @@ TEST(ManipulationTask, ANamedPoseIsReachedWithinTheJointTolerance) {
   const auto target = k.with_pose("tucked", k.neutral());
   for (const char* j : {"torso_lift_joint", "arm_1_joint", "arm_4_joint"})
     EXPECT_NEAR(b.state().q[k.joint_index(j)], target[k.joint_index(j)], b.config.joint_tolerance) << j;
+}
+
+/// What the lidar of a real robot would have mapped: every fixture that
+/// crosses the scan plane (z = 0.095 m), walls, plinths, table and chair
+/// legs, as occupied cells of a 2.5 cm grid over the room.
+struct LidarMap {
+  explicit LidarMap(const sim::World& w)
+      : info(grid::covering(w.min, w.max, 0.025)),
+        cells(info.size(), 0) {
+    for (const auto& f : w.fixtures) {
+      const double z = f.pose.translation().z();
+      if (std::abs(z - 0.095) > f.size.z() / 2) continue;
+      const Eigen::Isometry3d inv = f.pose.inverse();
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        const Eigen::Vector2d c = info.centre(info.cell(static_cast<int>(i)));
+        const Eigen::Vector3d local = inv * Eigen::Vector3d(c.x(), c.y(), 0.095);
+        if (std::abs(local.x()) <= f.size.x() / 2 && std::abs(local.y()) <= f.size.y() / 2) cells[i] = 100;
+      }
+    }
+  }
+  grid::GridInfo info;
+  std::vector<std::int8_t> cells;
+};
+
+/// The contacts of robot links with anything but `except`, for messages.
+std::vector<std::string> touches(const sim::Simulation& sim, std::size_t from, const std::string& except) {
+  std::vector<std::string> out;
+  for (std::size_t i = from; i < sim.contacts().size(); ++i) {
+    const auto& c = sim.contacts()[i];
+    if (c.other == except) continue;
+    out.push_back(fmt::format("{} touched {} at ({:.2f}, {:.2f}, {:.2f}) at {:.1f} s", c.robot_part, c.other,
+                              c.where.x(), c.where.y(), c.where.z(), c.time_s));
+  }
+  return out;
+}
+
+TEST(ManipulationTask, TheStockGraspPlannedInTheKnownSceneTouchesNothingButTheJar) {
+  Bench b;
+  const auto& world = b.sim.world();
+  const auto& honey = world.jars[0];
+  const LidarMap map(world);
+  // What the robot knows: the places file, the lidar map, the other jars
+  // and the boxes (as perception would report them) but not the target.
+  std::vector<SceneObject> objects;
+  for (std::size_t i = 1; i < world.jars.size(); ++i)
+    objects.push_back({world.jars[i].label, world.jars[i].base.head<2>(), world.jars[i].radius,
+                       world.jars[i].base.z() + world.jars[i].height});
+  for (const auto& box : world.boxes)
+    objects.push_back({box.name, box.base.head<2>(), box.size.head<2>().norm() / 2, box.base.z() + box.size.z()});
+  const ArmScene scene(places::load_places(places::default_places_file()), map.info, map.cells, objects);
+  const ArmModel model(b.sim.kinematics());
+  const auto& p = b.sim.base_pose();
+  const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+  const MotionChecks checks{checker};
+
+  const auto start = b.jar(0);
+  const Eigen::Vector3d centre = start.translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
+  const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  std::cout << fmt::format("plan_grasp with checks: {:.2f} ms, cost {:.2f}, {} steps{}\n", ms, plan.cost,
+                           plan.steps.size(), plan.replanned.empty() ? "" : ", " + plan.replanned.front());
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp);
+  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
+  EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "lifted";
+
+  // Carrying it to the tucked pose and back down, the jar is in the check.
+  const ArmChecker carrying = checker.holding(HeldObject{honey.radius, honey.height});
+  const MotionChecks carry{carrying};
+  plan = plan_named_pose(b.sim.kinematics(), "tucked", b.state().q, b.config, &carry);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task tuck(plan.steps, b.sim.kinematics(), b.config);
+  b.run(tuck);
+  ASSERT_EQ(tuck.error(), TaskError::kOk) << tuck.message();
+  plan = plan_place(b.ik, b.in_base(start.translation()), honey.height / 2, b.state().q, b.config, &carry);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task place(plan.steps, b.sim.kinematics(), b.config);
+  b.run(place);
+  ASSERT_EQ(place.error(), TaskError::kOk) << place.message() << " in " << place.phase();
+  plan = plan_named_pose(b.sim.kinematics(), "tucked", b.state().q, b.config, &checks);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task back(plan.steps, b.sim.kinematics(), b.config);
+  b.run(back);
+  ASSERT_EQ(back.error(), TaskError::kOk) << back.message();
+
+  const auto touched = touches(b.sim, 0, honey.name);
+  for (const auto& t : touched) ADD_FAILURE() << t;
+  EXPECT_TRUE(touched.empty());
+}
+
+TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndSaysWhere) {
+  Bench b;
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {}, {});
+  const ArmModel model(b.sim.kinematics());
+  const auto& p = b.sim.base_pose();
+  const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+  const MotionChecks checks{checker};
+  // A jar centre 3 cm above the worktop: the gripper's body would be in it.
+  const Eigen::Vector3d low = b.jar(0).translation() + Eigen::Vector3d(0, 0, 0.03);
+  const auto plan = plan_grasp(b.ik, b.in_base(low), b.state().q, b.config, &checks);
+  EXPECT_EQ(plan.error, TaskError::kUnreachable);
+  EXPECT_NE(plan.message.find("east_counter"), std::string::npos) << plan.message;
+  // Unchecked, the same request has a plan.
+  EXPECT_EQ(plan_grasp(b.ik, b.in_base(low), b.state().q, b.config).error, TaskError::kOk);
 }
 
 }  // namespace
