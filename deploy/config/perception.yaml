@@ -15,3 +15,17 @@ classes:
   - {object_class: cereal_box, label: cereal_orange, hsv_min: [5, 190, 40], hsv_max: [10, 255, 255], radius: 0.04, cylinder: false}
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 lockstep: true             # take part in the simulator's lockstep
+# The 2.5-D height map published on height_map: a frame that puts
+# min_points points in a cell sees it, at the min_points-th highest; a cell
+# rises to that at once, and goes down only where the frame looked through
+# its old top (services/perception/height_map.hpp).
+height_map:
+  resolution: 0.025        # m per cell
+  min: [-2.5, -4.2]        # m, the rectangle covered (the kitchen's bounds)
+  max: [2.5, 1.95]
+  stride: 2                # every 2nd pixel of every 2nd row (160 x 120 points a frame)
+  min_range: 0.3           # m of depth: nearer is the robot's own arm
+  max_range: 3.5           # m of depth: farther is too sparse and noisy
+  min_points: 2            # a cell needs this many points in a frame to be seen; its height is the 2nd highest
+  body_margin: 0.05        # m added to the footprint radius: points above the base are the robot
+  publish_period: 0.5      # s of simulation time between publications

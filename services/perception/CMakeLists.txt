@@ -3,6 +3,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(tiago_perception_lib STATIC
   colour_segmentation.cpp
+  height_map.cpp
   object_locator.cpp
   perception_config.cpp
   snapshot.cpp
@@ -17,7 +18,7 @@ if(TIAGO_BUILD_TESTS)
   # On images that the simulator's camera renders (the simulator library
   # in-process: the test knows the truth, the code under test does not).
   tiago_add_gtest(perception_unit_tests
-    SOURCES test/perception_test.cpp
+    SOURCES test/perception_test.cpp test/height_map_test.cpp
     LIBS tiago::perception tiago::sim_core
     LABELS "unit;perception" TIMEOUT 120)
   target_compile_definitions(perception_unit_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

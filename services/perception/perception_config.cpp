@@ -15,6 +15,11 @@ PerceptionConfig load_perception_config(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < c.classes.size(); ++i)
     if (c.classes[i].label.empty() || !labels.insert(c.classes[i].label).second)
       throw config::ConfigError(path.string(), fmt::format("classes[{}].label", i), "a label of its own");
+  const auto& h = c.height_map;
+  if (!(h.max[0] > h.min[0] && h.max[1] > h.min[1]))
+    throw config::ConfigError(path.string(), "height_map.max", "above height_map.min in x and in y");
+  if (!(h.max_range > h.min_range))
+    throw config::ConfigError(path.string(), "height_map.max_range", "above height_map.min_range");
   return c;
 }
 

@@ -3,6 +3,7 @@
 /// tiago_perception's settings (deploy/config/perception.yaml).
 
 #include "services/perception/colour_segmentation.hpp"
+#include "services/perception/height_map.hpp"
 
 #include <filesystem>
 #include <string>
@@ -16,12 +17,14 @@ struct PerceptionConfig {
   std::string robot;        ///< robot description; empty: deploy/robots/tiago.yaml
   bool lockstep{true};
   std::string snapshot_dir;  ///< a picture of the frame into here at each new track; empty: none
+  HeightMapConfig height_map;  ///< what `height_map` covers and how frames build it
 
   template <class V> void visit(V& v) {
     v("classes", classes);
     v("track_gate", track_gate, config::Range{0.001, 1});
     v("robot", robot);
     v("lockstep", lockstep);
+    v("height_map", height_map);
   }
 };
 
@@ -29,7 +32,8 @@ struct PerceptionConfig {
 std::filesystem::path default_perception_file();
 
 /// @throws tiago::config::ConfigError naming the file and key, also when
-/// there is no class to look for or a label repeats.
+/// there is no class to look for, a label repeats, the height map's
+/// rectangle is empty or its min_range is not below its max_range.
 PerceptionConfig load_perception_config(const std::filesystem::path& path = default_perception_file());
 
 }  // namespace tiago::perception
