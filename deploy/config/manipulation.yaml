@@ -13,3 +13,18 @@ place_above: 0.03          # m: a held jar is let go this far above the surface
 jar_height: 0.115          # m (the world's jars): a held jar's centre is half this above its base
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 lockstep: true             # take part in the simulator's lockstep
+# The scene the arm's moves are checked against (built at each request from
+# the places file, rt/map and rt/detections) and the planning round it.
+places: ""                 # the room's surfaces; empty: deploy/places/kitchen.yaml
+check_motions: true        # false: straight, unchecked joint moves
+margin: 0.03               # m round map obstacles and detected objects
+surface_margin: 0.01       # m round the places file's surfaces (a horizontal grasp holds the forearm 1.6 cm above a worktop)
+unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees only z = 0.095 m)
+close_gaps: 0.2            # m: gaps up to twice this between map obstacles are filled (a chair's legs become a block)
+occupied_threshold: 65     # map values from this up are obstacles
+plan_time_limit: 0.5       # s of wall time for RRT-Connect per move
+ik_candidates: 8           # IK solutions tried per grasp or place for one whose poses touch nothing
+jar_radius: 0.045          # m: a detected or held jar
+box_radius: 0.11           # m: a detected cereal box as a column (half its diagonal)
+box_height: 0.30           # m: a detected cereal box (its position is its middle)
+target_match: 0.05         # m: the detection this close to a grasp's target is the jar being grasped

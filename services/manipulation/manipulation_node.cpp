@@ -6,6 +6,8 @@
 #include "common/logging.hpp"
 #include "common/robot/robot_description.hpp"
 
+#include <fmt/ranges.h>
+
 namespace tiago::manipulation {
 
 namespace Code = tiago_msgs::msg::ErrorCode_Constants;
@@ -27,6 +29,19 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("jar_height", jar_height, config::GreaterThan{0});
   v("robot", robot);
   v("lockstep", lockstep);
+  v("places", places);
+  v("check_motions", check_motions);
+  v("margin", scene.margin, config::Range{0, 0.2});
+  v("surface_margin", scene.surface_margin, config::Range{0, 0.1});
+  v("unknown_height", scene.unknown_height, config::Range{0.1, 3.0});
+  v("close_gaps", scene.close_gaps, config::Range{0, 1.0});
+  v("occupied_threshold", scene.occupied_threshold, config::Range{1, 100});
+  v("plan_time_limit", planner.time_limit_s, config::Range{0.01, 10});
+  v("ik_candidates", ik_candidates, config::Range{1, 100});
+  v("jar_radius", jar_radius, config::GreaterThan{0});
+  v("box_radius", box_radius, config::GreaterThan{0});
+  v("box_height", box_height, config::GreaterThan{0});
+  v("target_match", target_match, config::GreaterThan{0});
 }
 
 ManipulationConfig load_manipulation_config(const std::string& path) { return config::load<ManipulationConfig>(path); }
@@ -37,6 +52,7 @@ struct ManipulationNode::Active {
   std::string id;
   std::optional<Task> task;
   std::string last_phase;
+  std::string target_label;  ///< the detection a grasp takes
 };
 
 namespace {
@@ -60,7 +76,10 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
     : config_(config),
       kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
                                                          : std::filesystem::path(config.robot))),
-      ik_(kinematics_) {
+      ik_(kinematics_),
+      places_(places::load_places(config.places.empty() ? places::default_places_file()
+                                                       : std::filesystem::path(config.places))),
+      arm_model_(kinematics_) {
   joints_pub_ = node.publisher<tiago_msgs::msg::JointCommand>("cmd/joints", Qos::reliable());
   gripper_pub_ = node.publisher<tiago_msgs::msg::GripperCommand>("cmd/gripper", Qos::reliable());
   auto keep = [this](auto& slot) {
@@ -73,6 +92,8 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   gripper_sub_ = node.subscribe<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5), keep(gripper_));
   gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
   compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
+  map_sub_ = node.subscribe<nav_msgs::msg::OccupancyGrid>("map", Qos::latched(), keep(map_));
+  detections_sub_ = node.subscribe<tiago_msgs::msg::Detections>("detections", Qos::latched(), keep(detections_));
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
         return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
@@ -128,13 +149,47 @@ void ManipulationNode::finish_locked(std::uint16_t code, const std::string& mess
     r.left_force(gripper_->left_force());
     r.right_force(gripper_->right_force());
   }
-  if (code == Code::OK)
+  if (code == Code::OK) {
+    const auto action = active_->goal.action();
+    if (action == Action::GRASP) held_label_ = active_->target_label;
+    if (action == Action::PLACE || action == Action::RELEASE) held_label_.clear();
     log::info("manipulation: {} done: {}", active_->id, message);
-  else
+  } else {
     log::warn("manipulation: {} ends: {}", active_->id, message);
+  }
   server_->send_result(r);
   active_.reset();
   ++served_;
+}
+
+ArmScene ManipulationNode::scene_locked(const Eigen::Vector3d& target, std::uint8_t action, bool holding,
+                                       const Eigen::Vector3d& grasp_point, std::string& target_label) const {
+  grid::GridInfo info;
+  std::vector<std::int8_t> cells;
+  if (map_) {
+    auto g = dds::from_msg(*map_);
+    info = g.info;
+    cells = std::move(g.data);
+  }
+  std::vector<SceneObject> objects;
+  if (detections_) {
+    // The jar being grasped is no obstacle, nor is any other track of it
+    // (a jar that moved is a new track); the carried one is the held object.
+    if (action == Action::GRASP)
+      for (const auto& d : detections_->detections())
+        if ((Eigen::Vector2d(d.position().x(), d.position().y()) - target.head<2>()).norm() < config_.target_match)
+          target_label = d.label();
+    for (const auto& d : detections_->detections()) {
+      const Eigen::Vector3d p(d.position().x(), d.position().y(), d.position().z());
+      if (!target_label.empty() && d.label() == target_label) continue;
+      if (holding && ((!held_label_.empty() && d.label() == held_label_) || (p - grasp_point).norm() < 0.15)) continue;
+      if (action == Action::PLACE && (p.head<2>() - target.head<2>()).norm() < config_.target_match) continue;
+      const bool box = d.object_class() == "cereal_box";
+      const double half = (box ? config_.box_height : config_.jar_height) / 2;
+      objects.push_back({d.label(), p.head<2>(), box ? config_.box_radius : config_.jar_radius, p.z() + half});
+    }
+  }
+  return ArmScene(places_, info, cells, objects, config_.scene);
 }
 
 void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
@@ -152,19 +207,37 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
   const Eigen::Vector3d target = base.inverse() * world;
   TaskConfig c = config_.task;
   if (g.max_force() > 0) c.grasp_force = std::min(16.0, g.max_force());
+  // What the arm's moves are checked against: the scene now, from where the
+  // base stands, carrying a jar if the fingers hold one.
+  const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&
+                       !(state->left_finger < c.closed_below && state->right_finger < c.closed_below);
+  const BasePose base_pose{gps_->point().x(), gps_->point().y(), compass_->yaw()};
+  const Eigen::Vector3d grasp_point = base * kinematics_.pose("grasp_frame", state->q).translation();
+  std::string target_label;
+  const ArmScene scene = config_.check_motions ? scene_locked(world, g.action(), holding, grasp_point, target_label)
+                                               : ArmScene();
+  const ArmChecker checker(arm_model_, scene, base_pose,
+                           holding ? std::optional<HeldObject>(HeldObject{config_.jar_radius, config_.jar_height})
+                                   : std::nullopt);
+  MotionChecks checks{checker, config_.planner, config_.ik_candidates};
+  const MotionChecks* guard = config_.check_motions ? &checks : nullptr;
   Plan plan;
   switch (g.action()) {
-    case Action::NAMED_POSE: plan = plan_named_pose(kinematics_, g.pose_name(), state->q, c); break;
+    case Action::NAMED_POSE: plan = plan_named_pose(kinematics_, g.pose_name(), state->q, c, guard); break;
     case Action::REACH: plan = plan_reach(ik_, target, state->q, c); break;
-    case Action::GRASP: plan = plan_grasp(ik_, target, state->q, c); break;
-    case Action::PLACE: plan = plan_place(ik_, target, config_.jar_height / 2, state->q, c); break;
+    case Action::GRASP: plan = plan_grasp(ik_, target, state->q, c, guard); break;
+    case Action::PLACE: plan = plan_place(ik_, target, config_.jar_height / 2, state->q, c, guard); break;
     case Action::RELEASE: plan = plan_release(c); break;
     default: return finish_locked(Code::INVALID_GOAL, fmt::format("unknown action {}", g.action()));
   }
   if (plan.error != TaskError::kOk) return finish_locked(code_of(plan.error), plan.message);
   active_->task.emplace(std::move(plan.steps), kinematics_, c);
-  log::info("manipulation: {} accepted (action {}{})", active_->id, g.action(),
-            g.pose_name().empty() ? "" : ", pose " + g.pose_name());
+  active_->target_label = target_label;
+  log::info("manipulation: {} accepted (action {}{}), cost {:.2f}, planned in {:.1f} ms", active_->id, g.action(),
+            g.pose_name().empty() ? "" : ", pose " + g.pose_name(), plan.cost, 1e3 * plan.planning_seconds);
+  if (guard)
+    log::info("manipulation: {} {}", active_->id, plan.replanned.empty() ? std::string("straight moves, none touches the known scene")
+                                                          : fmt::format("{}", fmt::join(plan.replanned, "; ")));
 }
 
 void ManipulationNode::on_tick(Nanos t) {

@@ -4,11 +4,16 @@
 /// reach, grasp, place, release) by running a Task on each control tick
 /// from joint_states and gripper/state, and sending cmd/joints and
 /// cmd/gripper. World targets are put in base_link with the robot's own
-/// pose (gps, compass).
+/// pose (gps, compass). Each request's moves are checked against the scene
+/// the robot knows, built when the request starts from the places file,
+/// the latest map and the latest detections (the jar being grasped or
+/// carried left out), and planned round it (task.hpp, MotionChecks).
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/places/places.hpp"
+#include "services/manipulation/arm_scene.hpp"
 #include "services/manipulation/task.hpp"
 
 #include <atomic>
@@ -23,6 +28,15 @@ struct ManipulationConfig {
   double jar_height{0.115};  ///< m: a held jar's centre is half this above its base (place)
   std::string robot;         ///< robot description; empty: deploy/robots/tiago.yaml
   bool lockstep{true};
+  std::string places;        ///< the room's surfaces; empty: deploy/places/kitchen.yaml
+  bool check_motions{true};  ///< check and plan the arm's moves against the known scene
+  SceneConfig scene;
+  JointPlannerConfig planner;
+  int ik_candidates{8};
+  double jar_radius{0.045};  ///< m: detected jars, and a held one
+  double box_radius{0.11};   ///< m: a detected cereal box as a column (its half diagonal)
+  double box_height{0.30};   ///< m: a detected cereal box's height (its position is its middle)
+  double target_match{0.05}; ///< m: the detection this close to a grasp's target is the jar grasped
 
   template <class V> void visit(V& v);
 };
@@ -41,16 +55,23 @@ class ManipulationNode {
   void start_locked(const tiago_msgs::msg::ManipulateGoal& g);
   void finish_locked(std::uint16_t code, const std::string& message);
   std::optional<ArmState> state_locked() const;
+  ArmScene scene_locked(const Eigen::Vector3d& target, std::uint8_t action, bool holding,
+                        const Eigen::Vector3d& grasp_point, std::string& target_label) const;
 
   ManipulationConfig config_;
   robot::Kinematics kinematics_;
   IkSolver ik_;
+  places::Places places_;
+  ArmModel arm_model_;
+  std::string held_label_;  ///< the label of the jar the last grasp took, until a place or a release
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::optional<sensor_msgs::msg::JointState> joints_;
   std::optional<tiago_msgs::msg::GripperState> gripper_;
   std::optional<geometry_msgs::msg::PointStamped> gps_;
   std::optional<tiago_msgs::msg::Compass> compass_;
+  std::optional<nav_msgs::msg::OccupancyGrid> map_;
+  std::optional<tiago_msgs::msg::Detections> detections_;
   std::vector<tiago_msgs::msg::ManipulateGoal> goals_;
   std::vector<tiago_msgs::msg::GoalId> cancels_;
   std::unique_ptr<Active> active_;
@@ -62,6 +83,8 @@ class ManipulationNode {
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GripperState>> gripper_sub_;
   std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::Subscriber<nav_msgs::msg::OccupancyGrid>> map_sub_;
+  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Detections>> detections_sub_;
   std::unique_ptr<dds::ManipulateServer> server_;
 };
 
