@@ -9,7 +9,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "tiago_perception: finds the jars and cereal boxes in rt/head_camera/{rgb,depth,info} by colour, places them\n"
       "in the world with rt/gps, rt/compass and rt/joint_states, fuses repeated sightings into tracks and publishes\n"
-      "them on rt/detections. Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
+      "them on rt/detections, and the height of what the depth image saw, cm a cell, on rt/height_map.\n"
+      "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file = tiago::perception::default_perception_file().string();
   bool free_running = false;
   app.add_option("--config", config_file, "YAML file of perception settings")
@@ -25,8 +26,8 @@ int main(int argc, char** argv) {
     if (!snapshots.empty()) cfg.snapshot_dir = snapshots;
     tiago::dds::Node node("tiago_perception");
     tiago::perception::PerceptionNode perception(node, cfg);
-    tiago::log::info("tiago_perception: looking for {} classes, publishing rt/detections{}", cfg.classes.size(),
-                     cfg.lockstep ? ", in lockstep" : "");
+    tiago::log::info("tiago_perception: looking for {} classes, publishing rt/detections and rt/height_map{}",
+                     cfg.classes.size(), cfg.lockstep ? ", in lockstep" : "");
     while (!tiago::shutdown::wait_for(std::chrono::seconds(30)))
       tiago::log::info("tiago_perception: {} frames looked at", perception.frames());
     tiago::log::info("tiago_perception: stopping after {} frames", perception.frames());

@@ -17,8 +17,10 @@ PerceptionNode::PerceptionNode(dds::Node& node, const PerceptionConfig& config)
     : config_(config),
       kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
                                                          : std::filesystem::path(config.robot))),
-      tracker_(config.track_gate) {
+      tracker_(config.track_gate),
+      height_map_(config.height_map) {
   detections_pub_ = node.publisher<tiago_msgs::msg::Detections>("detections", Qos::latched());
+  height_map_pub_ = node.publisher<nav_msgs::msg::OccupancyGrid>("height_map", Qos::latched());
   auto keep = [this](auto& slot) {
     return [this, &slot](const auto& m) {
       std::lock_guard lock(mutex_);
@@ -77,6 +79,19 @@ void PerceptionNode::write_snapshot_locked(Nanos t, std::size_t first_new, const
   }
 }
 
+void PerceptionNode::update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera) {
+  const RobotBody body{{gps_->point().x(), gps_->point().y()},
+                       kinematics_.description().base.footprint_radius + config_.height_map.body_margin};
+  height_map_.integrate(depth, camera, body);
+  // Due by simulation time only, on a tick that brought a frame: the same
+  // frames and the same publications in every lockstep run.
+  const auto period =
+      std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(config_.height_map.publish_period));
+  if (height_map_published_ && t - *height_map_published_ < period) return;
+  height_map_published_ = t;
+  height_map_pub_->publish(dds::to_msg(height_map_.centimetres(), t));
+}
+
 void PerceptionNode::on_tick(Nanos t) {
   if (!ready_) return;
   std::lock_guard lock(mutex_);
@@ -111,6 +126,7 @@ void PerceptionNode::on_tick(Nanos t) {
   camera.camera_in_world = *pose;
   std::vector<float> z(static_cast<std::size_t>(w * h));
   std::memcpy(z.data(), depth.data().data(), z.size() * sizeof(float));
+  update_height_map_locked(t, z.data(), camera);
   std::vector<Observation> seen;
   for (const auto& b : segment({w, h, rgb.data().data()}, config_.classes))
     if (auto o = locate(b, config_.classes[b.class_index], z.data(), camera)) seen.push_back(*o);

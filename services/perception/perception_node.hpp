@@ -4,11 +4,14 @@
 /// frame, places the camera from the robot's own pose (gps, compass) and
 /// joints (joint_states) through the robot description, segments the image,
 /// locates the blobs with the depth image, folds them into the tracks and
-/// publishes every track on `detections`.
+/// publishes every track on `detections`. The same depth frames build the
+/// height map (height_map.hpp), published on `height_map` (latched) at most
+/// every height_map.publish_period s of simulation time.
 
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
 #include "common/robot/kinematics.hpp"
+#include "services/perception/height_map.hpp"
 #include "services/perception/perception_config.hpp"
 #include "services/perception/tracker.hpp"
 
@@ -31,6 +34,7 @@ class PerceptionNode {
   void on_tick(Nanos t);
   std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t) const;
   void write_snapshot_locked(Nanos t, std::size_t first_new, const std::vector<Observation>& seen);
+  void update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera);
 
   PerceptionConfig config_;
   robot::Kinematics kinematics_;
@@ -38,12 +42,15 @@ class PerceptionNode {
   mutable std::mutex mutex_;
   Tracker tracker_;
   std::uint64_t frames_{0};
+  HeightMap height_map_;
+  std::optional<Nanos> height_map_published_;  ///< simulation time of the last publication
   std::optional<sensor_msgs::msg::Image> rgb_, depth_;
   std::optional<sensor_msgs::msg::CameraInfo> info_;
   std::optional<sensor_msgs::msg::JointState> joints_;
   std::optional<geometry_msgs::msg::PointStamped> gps_;
   std::optional<tiago_msgs::msg::Compass> compass_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::Detections>> detections_pub_;
+  std::unique_ptr<dds::Publisher<nav_msgs::msg::OccupancyGrid>> height_map_pub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::Image>> rgb_sub_, depth_sub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::JointState>> joints_sub_;
