@@ -27,5 +27,6 @@ height_map:
   min_range: 0.3           # m of depth: nearer is the robot's own arm
   max_range: 3.5           # m of depth: farther is too sparse and noisy
   min_points: 2            # a cell needs this many points in a frame to be seen; its height is the 2nd highest
-  body_margin: 0.05        # m added to the footprint radius: points above the base are the robot
+  body_margin: 0.05        # m added to the footprint radius and to each link's shapes: points there are the robot
+  load_radius: 0.1         # m about the grasp point: a jar in the gripper is the robot's too
   publish_period: 0.5      # s of simulation time between publications

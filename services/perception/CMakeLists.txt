@@ -6,10 +6,11 @@ add_library(tiago_perception_lib STATIC
   height_map.cpp
   object_locator.cpp
   perception_config.cpp
+  robot_body.cpp
   snapshot.cpp
   tracker.cpp)
 add_library(tiago::perception ALIAS tiago_perception_lib)
-target_link_libraries(tiago_perception_lib PUBLIC tiago::common Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
+target_link_libraries(tiago_perception_lib PUBLIC tiago::common tiago::robot Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
 target_include_directories(tiago_perception_lib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(tiago_perception_lib PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tiago_warnings(tiago_perception_lib)

@@ -1,5 +1,7 @@
 #include "services/perception/height_map.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,7 +20,58 @@ HeightMap::HeightMap(const HeightMapConfig& config) : config_(config) {
   heights_.assign(info_.size(), std::numeric_limits<float>::quiet_NaN());
 }
 
+bool BodyPart::contains(const Eigen::Vector3d& world) const {
+  const Eigen::Vector3d p = part_in_world.inverse() * world;
+  switch (kind) {
+    case Kind::kBox:
+      return (p.cwiseAbs() - half).maxCoeff() <= 0;
+    case Kind::kCylinder:
+      return p.head<2>().norm() <= half.x() && std::abs(p.z()) <= half.z();
+    case Kind::kSphere:
+      return p.norm() <= half.x();
+  }
+  return false;
+}
+
+double BodyPart::bounding_radius() const {
+  switch (kind) {
+    case Kind::kBox:
+      return half.norm();
+    case Kind::kCylinder:
+      return std::hypot(half.x(), half.z());
+    case Kind::kSphere:
+      return half.x();
+  }
+  return 0;
+}
+
 namespace {
+
+/// The parts' bounding spheres, and the box that holds them all: most
+/// points of a frame are nowhere near the arm, and one box test sends
+/// them on.
+struct PartsFilter {
+  explicit PartsFilter(const std::vector<BodyPart>& parts) : parts_(parts) {
+    for (const auto& part : parts) {
+      const double r = part.bounding_radius();
+      const Eigen::Vector3d c = part.part_in_world.translation();
+      spheres_.emplace_back(c, r * r);
+      bounds_.extend(c - Eigen::Vector3d::Constant(r));
+      bounds_.extend(c + Eigen::Vector3d::Constant(r));
+    }
+  }
+  bool contains(const Eigen::Vector3d& p) const {
+    if (!bounds_.contains(p)) return false;
+    for (std::size_t i = 0; i < parts_.size(); ++i)
+      if ((p - spheres_[i].first).squaredNorm() <= spheres_[i].second && parts_[i].contains(p)) return true;
+    return false;
+  }
+
+ private:
+  const std::vector<BodyPart>& parts_;
+  std::vector<std::pair<Eigen::Vector3d, double>> spheres_;  ///< centre, squared radius
+  Eigen::AlignedBox3d bounds_;                               ///< empty without parts
+};
 
 /// Whether the frame looked through `p` (world): the pixel that p falls on
 /// has a valid depth beyond p's by more than `tolerance` m, so nothing is
@@ -43,13 +96,14 @@ FrameUpdate HeightMap::integrate(const float* depth, const CameraModel& camera, 
   FrameUpdate update;
   scratch_.clear();
   const double body_r2 = body.radius * body.radius;
+  const PartsFilter parts(body.parts);
   for (int v = config_.stride / 2; v < camera.height; v += config_.stride) {
     for (int u = config_.stride / 2; u < camera.width; u += config_.stride) {
       const double d = depth[v * camera.width + u];
       // 0 is "no return" whatever min_range says; NaN fails every comparison.
       if (!(d > 0 && d >= config_.min_range && d <= config_.max_range)) continue;
       const Eigen::Vector3d p = camera.point(u, v, d);
-      if ((p.head<2>() - body.centre).squaredNorm() < body_r2) continue;
+      if ((p.head<2>() - body.centre).squaredNorm() < body_r2 || parts.contains(p)) continue;
       const grid::Cell c = info_.cell_of(p.head<2>());
       if (!info_.contains(c)) continue;
       scratch_.emplace_back(info_.index(c), static_cast<float>(p.z()));

@@ -30,7 +30,8 @@ struct HeightMapConfig {
   /// A cell's height in a frame is the min_points-th highest of the frame's
   /// points in it; a cell with fewer points is not seen by that frame.
   int min_points{2};
-  double body_margin{0.05};              ///< m added to the footprint radius: points above the base are the robot
+  double body_margin{0.05};              ///< m added to the footprint radius and to every link's shapes
+  double load_radius{0.1};               ///< m about the grasp point: a jar in the gripper is the robot's too
   double publish_period{0.5};            ///< s of simulation time between publications (tiago_perception)
 
   template <class V> void visit(V& v) {
@@ -42,15 +43,34 @@ struct HeightMapConfig {
     v("max_range", max_range, config::GreaterThan{0});
     v("min_points", min_points, config::Range{1, 64});
     v("body_margin", body_margin, config::Range{0, 1});
+    v("load_radius", load_radius, config::Range{0, 1});
     v("publish_period", publish_period, config::GreaterThan{0});
   }
 };
 
-/// The robot's base seen from above: points within `radius` of `centre`
-/// (world x, y, m), at any height, are the robot's body or its arm.
+/// A solid part of the robot in the world (an arm link, the gripper), with
+/// its margin already added: a box of half extents `half`, a cylinder along
+/// its z of radius half.x() and half length half.z(), or a sphere of
+/// radius half.x().
+struct BodyPart {
+  enum class Kind { kBox, kCylinder, kSphere };
+  Kind kind{Kind::kSphere};
+  Eigen::Isometry3d part_in_world{Eigen::Isometry3d::Identity()};
+  Eigen::Vector3d half{0, 0, 0};  ///< m
+
+  bool contains(const Eigen::Vector3d& world) const;
+  /// The radius of a sphere about the part's centre that holds it, m.
+  double bounding_radius() const;
+};
+
+/// The robot as the camera sees it; its points are left out of the map.
+/// The base seen from above: points within `radius` of `centre` (world
+/// x, y, m), at any height, are the robot's body or its tucked arm; an arm
+/// reaching out beyond that is `parts`.
 struct RobotBody {
   Eigen::Vector2d centre{0, 0};
   double radius{0};
+  std::vector<BodyPart> parts;
 };
 
 /// What one frame did to the map.
@@ -68,8 +88,8 @@ class HeightMap {
   /// Folds one depth frame in. `depth`: camera.width x camera.height floats,
   /// m along the optical axis, row-major; 0, NaN and infinities are "no
   /// return". Every stride-th pixel is back-projected with `camera`; points
-  /// with a depth outside [min_range, max_range], outside the grid or over
-  /// `body` are dropped. Each cell that the frame saw gets the frame's
+  /// with a depth outside [min_range, max_range], outside the grid, over
+  /// the body's footprint or in one of its parts are dropped. Each cell that the frame saw gets the frame's
   /// height (the min_points-th highest of its points) if that is higher
   /// than what it held, or if the frame looked through the old top (the
   /// depth at the pixel of the cell's centre at its old height lies more

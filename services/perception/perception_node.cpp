@@ -4,6 +4,7 @@
 #include "common/dds/sim_clock.hpp"
 #include "common/logging.hpp"
 #include "common/robot/robot_description.hpp"
+#include "services/perception/robot_body.hpp"
 #include "services/perception/snapshot.hpp"
 
 #include <cstring>
@@ -80,9 +81,12 @@ void PerceptionNode::write_snapshot_locked(Nanos t, std::size_t first_new, const
 }
 
 void PerceptionNode::update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera) {
-  const RobotBody body{{gps_->point().x(), gps_->point().y()},
-                       kinematics_.description().base.footprint_radius + config_.height_map.body_margin};
-  height_map_.integrate(depth, camera, body);
+  // The same pose and joints as the camera's (camera_pose_locked checked their tick).
+  const auto q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
+  const auto& c = config_.height_map;
+  height_map_.integrate(depth, camera,
+                        robot_body(kinematics_, q, gps_->point().x(), gps_->point().y(), compass_->yaw(),
+                                   c.body_margin, c.load_radius));
   // Due by simulation time only, on a tick that brought a frame: the same
   // frames and the same publications in every lockstep run.
   const auto period =

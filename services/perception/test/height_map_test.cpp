@@ -4,6 +4,7 @@
 // kitchen table and its chairs from the start.
 #include "services/perception/height_map.hpp"
 #include "services/perception/perception_config.hpp"
+#include "services/perception/robot_body.hpp"
 #include "simulator/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -72,7 +73,7 @@ HeightMapConfig wide() {
   return h;
 }
 
-const RobotBody kNoBody{{-10, -10}, 0};
+const RobotBody kNoBody{{-10, -10}, 0, {}};
 /// 1.2 m up at the origin, facing +x, 0.6 rad down: floor from x = 0.77 m.
 const CameraModel kCamera = camera_at({0, 0, 1.2}, 0, 0.6);
 /// 0.5 m high, 1.0..1.3 m ahead of kCamera.
@@ -248,7 +249,7 @@ TEST(HeightMap, PointsOverTheRobotAreDropped) {
   const auto camera = camera_at({0.05, 0, 1.1}, 0, 1.2);
   const Box3 arm{{0.1, -0.1, 0.5}, {0.25, 0.1, 0.7}};
   const auto depth = render(camera, {arm});
-  const RobotBody body{{0, 0}, 0.265 + 0.05};
+  const RobotBody body{{0, 0}, 0.265 + 0.05, {}};
 
   HeightMap m(wide());
   m.integrate(depth.data(), camera, body);
@@ -267,6 +268,46 @@ TEST(HeightMap, PointsOverTheRobotAreDropped) {
   HeightMap blind(wide());
   blind.integrate(depth.data(), camera, kNoBody);
   EXPECT_NEAR(*blind.height_at({0.17, 0.0}), 0.7, 1e-3);
+}
+
+TEST(HeightMap, AnArmReachingBeyondTheFootprintIsDroppedByItsParts) {
+  // A forearm 0.7..1.1 m ahead, 0.75..0.85 m up, over the floor.
+  const Box3 arm{{0.7, -0.05, 0.75}, {1.1, 0.05, 0.85}};
+  const auto depth = render(kCamera, {arm});
+  RobotBody body{{0, 0}, 0.315, {}};
+  HeightMap footprint_only(wide());
+  footprint_only.integrate(depth.data(), kCamera, body);
+  ASSERT_TRUE(footprint_only.height_at({0.9, 0.0}).has_value());
+  EXPECT_NEAR(*footprint_only.height_at({0.9, 0.0}), 0.85, 1e-3) << "the footprint does not reach the arm";
+
+  BodyPart forearm;
+  forearm.kind = BodyPart::Kind::kBox;
+  forearm.part_in_world.translation() = Eigen::Vector3d(0.9, 0, 0.8);
+  forearm.half = Eigen::Vector3d(0.2, 0.05, 0.05) + Eigen::Vector3d::Constant(0.02);
+  body.parts.push_back(forearm);
+  HeightMap m(wide());
+  m.integrate(depth.data(), kCamera, body);
+  const Box3 none{{99, 99, 0}, {99, 99, 0}};
+  int seen = 0;
+  EXPECT_LT(highest_outside(m, none, 0, &seen), 1e-3) << "the arm is no obstacle";
+  EXPECT_GT(seen, 1000);
+}
+
+TEST(BodyPart, HoldsWhatIsInsideItsShape) {
+  BodyPart p;
+  p.part_in_world = Eigen::Translation3d(1, 0, 0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());
+  p.half = {0.1, 0.1, 0.3};
+  p.kind = BodyPart::Kind::kCylinder;  // its axis along world -y
+  EXPECT_TRUE(p.contains({1, 0.25, 0}));
+  EXPECT_FALSE(p.contains({1, 0, 0.25}));
+  EXPECT_FALSE(p.contains({1, 0.35, 0}));
+  p.kind = BodyPart::Kind::kBox;
+  EXPECT_TRUE(p.contains({1.09, -0.29, 0.09}));
+  EXPECT_FALSE(p.contains({1.11, 0, 0}));
+  p.kind = BodyPart::Kind::kSphere;
+  EXPECT_TRUE(p.contains({1.07, 0.07, 0}));
+  EXPECT_FALSE(p.contains({1.08, 0.08, 0}));
+  EXPECT_NEAR(p.bounding_radius(), 0.1, 1e-12);
 }
 
 TEST(HeightMap, CentimetresAreRoundedClampedAndMinusOneWhereUnseen) {
@@ -290,13 +331,17 @@ TEST(HeightMap, CentimetresAreRoundedClampedAndMinusOneWhereUnseen) {
 
 TEST(HeightMap, AFrameCostsAFewMilliseconds) {
   const auto depth = render(kCamera, {kBox});
+  // The stock robot under the camera, reaching out: its parts are tested.
+  const robot::Kinematics k(robot::load_robot(robot::default_robot_file()));
+  const auto body = robot_body(k, k.with_pose("reach_side", k.neutral()), 0, 0, 0, 0.05, 0.1);
+  ASSERT_GT(body.parts.size(), 10u);
   for (int stride : {1, 2}) {
     auto config = wide();
     config.stride = stride;
     HeightMap m(config);
     constexpr int kFrames = 50;
     const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < kFrames; ++i) m.integrate(depth.data(), kCamera, kNoBody);
+    for (int i = 0; i < kFrames; ++i) m.integrate(depth.data(), kCamera, body);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / kFrames;
     std::cout << "stride " << stride << ": " << ms << " ms a 320 x 240 frame\n";
@@ -363,8 +408,9 @@ TEST(HeightMapInKitchen, TheTableReadsItsTopAndTheChairBacksTheirs) {
       CameraModel camera = pinhole(spec.width, spec.height, spec.horizontal_fov);
       camera.camera_in_world =
           k.base_link_in_world(seen.x, seen.y, seen.yaw) * k.pose(spec.frame, s.joints().positions());
+      const auto& h = perception.height_map;
       m.integrate(image.depth.data(), camera,
-                  {{seen.x, seen.y}, s.description().base.footprint_radius + perception.height_map.body_margin});
+                  robot_body(k, s.joints().positions(), seen.x, seen.y, seen.yaw, h.body_margin, h.load_radius));
     }
   }
   const double res = m.info().resolution;
@@ -411,6 +457,55 @@ TEST(HeightMapInKitchen, TheTableReadsItsTopAndTheChairBacksTheirs) {
     EXPECT_NEAR(highest, 0.90, 0.03) << f.name;
   }
   EXPECT_GE(backs_seen, 3) << "the backs of the chairs facing the robot are in view";
+}
+
+// The arm stretched out to the robot's right (reach_side), the head turned
+// to look at it and the floor under it: the arm is the robot, not an
+// obstacle.
+TEST(HeightMapInKitchen, TheRobotsOwnArmReachingOutIsNoObstacle) {
+  auto world = sim::load_world(kWorld);
+  world.robot_start = {0.6, 0.2, 0.0};  // open floor to the right
+  sim::Simulation s(world, robot::load_robot(robot::default_robot_file()));
+  const auto& k = s.kinematics();
+  Eigen::VectorXd q = k.with_pose("reach_side", k.with_pose("tucked", k.neutral()));
+  q[k.joint_index("head_1_joint")] = -1.0;
+  q[k.joint_index("head_2_joint")] = -0.6;
+  std::vector<double> target(q.data(), q.data() + q.size());
+  ASSERT_FALSE(s.command_joints(k.joint_names(), target, {}).has_value());
+  for (int i = 0; i < 1000 && (s.joints().positions() - q).norm() > 1e-4; ++i) s.step(0.01);
+  ASSERT_LT((s.joints().positions() - q).norm(), 1e-3);
+  const auto image = s.camera_image();
+  const auto& spec = s.description().camera;
+  const auto pose = s.base_pose();
+  CameraModel camera = pinhole(spec.width, spec.height, spec.horizontal_fov);
+  camera.camera_in_world = k.base_link_in_world(pose.x, pose.y, pose.yaw) * k.pose(spec.frame, s.joints().positions());
+  const auto h = load_perception_config().height_map;
+  const auto body = robot_body(k, s.joints().positions(), pose.x, pose.y, pose.yaw, h.body_margin, h.load_radius);
+
+  // The highest seen cell of the open floor around the base and to its
+  // right (x 0.1..1.3, y -1.1..0.5: short of the counter, the fridge and
+  // the chairs).
+  auto highest_near = [&](const HeightMap& m, int* seen) {
+    double top = -INFINITY;
+    *seen = 0;
+    for (std::size_t i = 0; i < m.info().size(); ++i) {
+      const auto cell = m.info().cell(static_cast<int>(i));
+      const auto v = m.height(cell);
+      const Eigen::Vector2d c = m.info().centre(cell);
+      if (!v || c.x() < 0.1 || c.x() > 1.3 || c.y() < -1.1 || c.y() > 0.5) continue;
+      top = std::max(top, *v);
+      ++*seen;
+    }
+    return top;
+  };
+  HeightMap footprint_only(h);
+  footprint_only.integrate(image.depth.data(), camera, {body.centre, body.radius, {}});
+  int seen = 0;
+  EXPECT_GT(highest_near(footprint_only, &seen), 0.5) << "the arm is in the picture, beyond the footprint";
+  HeightMap m(h);
+  m.integrate(image.depth.data(), camera, body);
+  EXPECT_LT(highest_near(m, &seen), 0.03) << "with its links' shapes, only the floor is left";
+  EXPECT_GT(seen, 200);
 }
 
 }  // namespace
