@@ -7,7 +7,7 @@ publish_period: 0.25       # s of simulation time between publications on map an
 margin: 0.05               # m of clearance added to the footprint radius (robot file) in the cspace
 cost_radius: 0.6           # m from an obstacle where the cspace's cost gradient ends
 cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin))
-unknown_is_obstacle: true  # never plan through what the lidar has not seen
+unknown_is_obstacle: false # unseen cells stay unknown (-1) in the cspace: the planner tells an unseen goal from an occupied one, and blocks unseen floor unless a request explores
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 load: ""                   # map YAML to start from; empty: an empty map
 save: ""                   # map YAML to write on exit (and every save_period), with <stem>_cspace.yaml

@@ -28,7 +28,7 @@ struct MappingConfig {
   double margin{0.05};                     ///< m of clearance beyond the footprint radius
   double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
   double cost_scaling{6.0};                ///< 1/m
-  bool unknown_is_obstacle{true};
+  bool unknown_is_obstacle{false};  ///< see deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart
   std::string robot;                       ///< robot description; empty: deploy/robots/tiago.yaml
   std::string load;                        ///< map YAML to start from; empty: an empty map
   std::string save;                        ///< map YAML to write (atomically) at each save and on exit

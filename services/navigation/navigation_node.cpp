@@ -175,6 +175,7 @@ void NavigationNode::request_plan_locked(const Pose2& from, const std::string& w
   pg.start().y(from.y);
   pg.goal().x(a.target.x());
   pg.goal().y(a.target.y());
+  pg.through_unknown(a.goal.through_unknown());
   a.plan_seq = planner_->send(pg, nanos(config_.plan_timeout), lockstep_.get(), dds::Hold::kUntilResult);
   a.phase = Active::Phase::kPlanning;
   a.last_plan = lockstep_->now();

@@ -32,7 +32,7 @@ std::optional<GridPath> AStar::search(const grid::OccupancyGrid& cs, grid::Cell 
   // Per-cell cost factor, applied to the cell entered.
   auto factor = [&](int idx) {
     const auto v = cs.data[static_cast<std::size_t>(idx)];
-    return 1.0 + weight * std::max<int>(0, v);
+    return 1.0 + weight * (v < 0 ? config_.unknown_cost : v);
   };
   struct Open {
     double f, g;

@@ -20,6 +20,7 @@ namespace tiago::planning {
 
 struct AStarConfig {
   double cost_weight{2.0};  ///< extra cost per metre in a cell of cspace value 99
+  int unknown_cost{50};     ///< the cspace value an unseen cell costs as, where it is traversable
   Traversability traversability;
 };
 

@@ -16,6 +16,7 @@ const char* to_string(PlanError e) {
     case PlanError::kNoMap: return "no map yet";
     case PlanError::kStartOccupied: return "start occupied";
     case PlanError::kGoalOccupied: return "goal occupied";
+    case PlanError::kGoalUnknown: return "goal unknown";
     case PlanError::kNoPath: return "no path";
     case PlanError::kTimeout: return "timeout";
     case PlanError::kInvalid: return "invalid request";
@@ -44,6 +45,18 @@ std::optional<grid::Cell> nearest_free(const grid::OccupancyGrid& cs, const Trav
   return best;
 }
 
+namespace {
+
+AStarConfig through_unknown(AStarConfig c) {
+  c.traversability.unknown_blocks = false;
+  return c;
+}
+
+}  // namespace
+
+Planner::Planner(PlannerConfig config)
+    : config_(config), astar_(config.astar), astar_unknown_(through_unknown(config.astar)) {}
+
 PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanOutcome out;
@@ -61,7 +74,8 @@ PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req)
     return fail(PlanError::kInvalid, fmt::format("unknown planner '{}' (astar, rrtconnect, rrtstar, prmstar, bitstar)",
                                                  req.planner));
   const auto& info = cs.info;
-  const auto& trav = config_.astar.traversability;
+  AStar& astar = req.through_unknown ? astar_unknown_ : astar_;
+  const auto& trav = astar.config().traversability;
   const grid::Cell sc = info.cell_of(req.start), gc = info.cell_of(req.goal);
   if (!info.contains(sc)) return fail(PlanError::kInvalid, fmt::format("start ({:.2f}, {:.2f}) is outside the map",
                                                                        req.start.x(), req.start.y()));
@@ -74,12 +88,18 @@ PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req)
     return fail(PlanError::kInvalid, fmt::format("goal tolerance {} m is not in [0, 10]", req.goal_tolerance));
   const double tolerance = req.goal_tolerance >= 0 ? req.goal_tolerance : config_.goal_tolerance;
   const auto g = nearest_free(cs, trav, gc, tolerance);
-  if (!g) return fail(PlanError::kGoalOccupied, fmt::format("no free cell within {} m of the goal", tolerance));
+  if (!g && cs[gc] < 0)
+    return fail(PlanError::kGoalUnknown, fmt::format("the goal ({:.2f}, {:.2f}) is in floor not seen yet, and no free "
+                                                     "cell within {} m of it is known",
+                                                     req.goal.x(), req.goal.y(), tolerance));
+  if (!g)
+    return fail(PlanError::kGoalOccupied, fmt::format("no free cell within {} m of the goal ({:.2f}, {:.2f})",
+                                                      tolerance, req.goal.x(), req.goal.y()));
   const Eigen::Vector2d start = *s == sc ? req.start : info.centre(*s);
   out.goal = *g == gc ? req.goal : info.centre(*g);
 
   if (req.planner == "astar") {
-    const auto found = astar_.search(cs, *s, *g);
+    const auto found = astar.search(cs, *s, *g);
     if (!found) return fail(PlanError::kNoPath, "A*: no path");
     out.expanded = found->expanded;
     out.path = shorten(cs, trav, found->cells, start, out.goal);

@@ -15,7 +15,8 @@ enum class PlanError {
   kOk,
   kNoMap,
   kStartOccupied,  ///< no traversable cell near the start
-  kGoalOccupied,   ///< no traversable cell within the goal tolerance
+  kGoalOccupied,   ///< no traversable cell within the goal tolerance, and the goal cell is seen
+  kGoalUnknown,    ///< no traversable cell within the goal tolerance, and the goal cell is unseen
   kNoPath,
   kTimeout,
   kInvalid,        ///< not a number, outside the map, unknown planner
@@ -29,6 +30,7 @@ struct PlanRequest {
   std::string planner{"astar"};  ///< "astar" or one of ompl_planner_names()
   double time_limit{0};         ///< s; 0: the configured default
   double goal_tolerance{-1};    ///< m an occupied goal may move; < 0: the configured default
+  bool through_unknown{false};  ///< unseen cells are traversable (exploration), whatever the configuration says
 };
 
 struct PlannerConfig {
@@ -56,7 +58,7 @@ std::optional<grid::Cell> nearest_free(const grid::OccupancyGrid& cspace, const 
 
 class Planner {
  public:
-  explicit Planner(PlannerConfig config = {}) : config_(config), astar_(config.astar) {}
+  explicit Planner(PlannerConfig config = {});
 
   /// Plans on `cspace`. An occupied start plans from the nearest free cell
   /// (the path still begins at the requested start); an occupied goal is
@@ -68,6 +70,7 @@ class Planner {
  private:
   PlannerConfig config_;
   AStar astar_;
+  AStar astar_unknown_;  ///< the same with unseen cells traversable
 };
 
 }  // namespace tiago::planning

@@ -13,6 +13,7 @@ using tiago_msgs::msg::ErrorCode_Constants::CANCELLED;
 using tiago_msgs::msg::ErrorCode_Constants::INVALID_GOAL;
 using tiago_msgs::msg::ErrorCode_Constants::OK;
 using tiago_msgs::msg::ErrorCode_Constants::PLAN_GOAL_OCCUPIED;
+using tiago_msgs::msg::ErrorCode_Constants::PLAN_GOAL_UNKNOWN;
 using tiago_msgs::msg::ErrorCode_Constants::PLAN_NO_MAP;
 using tiago_msgs::msg::ErrorCode_Constants::PLAN_NO_PATH;
 using tiago_msgs::msg::ErrorCode_Constants::PLAN_START_OCCUPIED;
@@ -49,6 +50,7 @@ std::uint16_t code_of(PlanError e) {
     case PlanError::kNoMap: return PLAN_NO_MAP;
     case PlanError::kStartOccupied: return PLAN_START_OCCUPIED;
     case PlanError::kGoalOccupied: return PLAN_GOAL_OCCUPIED;
+    case PlanError::kGoalUnknown: return PLAN_GOAL_UNKNOWN;
     case PlanError::kNoPath: return PLAN_NO_PATH;
     case PlanError::kTimeout: return TIMEOUT;
     case PlanError::kInvalid: return INVALID_GOAL;
@@ -161,6 +163,7 @@ tiago_msgs::msg::PlanResult PlanningNode::answer(const tiago_msgs::msg::PlanGoal
   req.planner = g.planner().empty() ? "astar" : g.planner();
   req.time_limit = g.time_limit();
   req.goal_tolerance = g.goal_tolerance() > 0 ? g.goal_tolerance() : -1;
+  req.through_unknown = g.through_unknown();
   PlanOutcome out;
   if (!std::isfinite(req.time_limit) || req.time_limit < 0 || req.time_limit > config_.max_time_limit) {
     out.error = PlanError::kInvalid;

@@ -41,6 +41,30 @@ TEST(Planner, AnOccupiedGoalMovesToTheNearestFreeCellWithinTheTolerance) {
   EXPECT_NE(out.message.find("0.1 m"), std::string::npos) << out.message;
 }
 
+TEST(Planner, AnUnseenGoalIsToldFromAnOccupiedOneAndExplorationPlansThroughUnseenFloor) {
+  auto g = corridor();
+  for (int x = 15; x < g.info.width; ++x)
+    for (int y = 3; y < 7; ++y) g[{x, y}] = grid::kUnknown;  // the far half of the corridor not seen yet
+  Planner p;
+  PlanRequest r{{0.5, 0.5}, {2.5, 0.5}};
+  r.goal_tolerance = 0.1;
+  auto out = p.plan(g, r);
+  EXPECT_EQ(out.error, PlanError::kGoalUnknown);
+  EXPECT_NE(out.message.find("not seen yet"), std::string::npos) << out.message;
+  r.goal = {2.5, 0.85};  // in the wall
+  EXPECT_EQ(p.plan(g, r).error, PlanError::kGoalOccupied);
+  r.goal = {2.5, 0.5};
+  r.through_unknown = true;
+  out = p.plan(g, r);
+  ASSERT_EQ(out.error, PlanError::kOk) << out.message;
+  EXPECT_EQ(out.path.back(), Eigen::Vector2d(2.5, 0.5));
+  // A goal in seen floor behind unseen floor: no path unless exploring.
+  for (int y = 3; y < 7; ++y) g[{25, y}] = 0;
+  r.goal = {2.55, 0.5};
+  r.through_unknown = false;
+  EXPECT_EQ(p.plan(g, r).error, PlanError::kNoPath);
+}
+
 TEST(Planner, SaysWhyItCannotPlan) {
   init_ompl(7);
   Planner p;
