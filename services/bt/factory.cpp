@@ -65,39 +65,7 @@ class Factory::Loader {
   }
 
   Tree load(std::string_view xml) {
-    if (doc_.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-      // ErrorStr() repeats the line ("... Line number=3: ..."); keep what follows.
-      std::string detail = doc_.ErrorStr() ? doc_.ErrorStr() : "";
-      if (const auto at = detail.find("Line number="); at != std::string::npos) {
-        const auto colon = detail.find(": ", at);
-        detail = colon == std::string::npos ? std::string() : detail.substr(colon + 2);
-      }
-      fail(doc_.ErrorLineNum(), std::string("malformed XML: ") + doc_.ErrorName() + (detail.empty() ? "" : " (" + detail + ")"));
-    }
-    const XMLElement& root = *doc_.RootElement();
-    if (std::string_view(root.Name()) != "root")
-      fail(root, "the document element is <" + std::string(root.Name()) + ">, expected <root BTCPP_format=\"4\">");
-    const char* format = root.Attribute("BTCPP_format");
-    if (format == nullptr) fail(root, "<root> has no BTCPP_format attribute; this loader reads BTCPP_format=\"4\"");
-    if (std::string_view(format) != "4")
-      fail(root, "BTCPP_format=\"" + std::string(format) + "\" is not supported; this loader reads BTCPP_format=\"4\"");
-
-    for (const XMLElement* e : child_elements(root)) {
-      const std::string_view tag = e->Name();
-      if (tag == "TreeNodesModel") continue;  // for editors only
-      if (tag != "BehaviorTree")
-        fail(*e, "unexpected <" + std::string(tag) + "> in <root>; expected <BehaviorTree> or <TreeNodesModel>");
-      const char* id = e->Attribute("ID");
-      if (id == nullptr || *id == '\0') fail(*e, "<BehaviorTree> without an ID");
-      if (const auto it = trees_.find(id); it != trees_.end())
-        fail(*e, "a second <BehaviorTree ID=\"" + std::string(id) + "\"> (the first is on line " +
-                     std::to_string(it->second->GetLineNum()) + ")");
-      const auto nodes = child_elements(*e);
-      if (nodes.empty()) fail(*e, "<BehaviorTree ID=\"" + std::string(id) + "\"> is empty");
-      if (nodes.size() > 1)
-        fail(*nodes[1], "<BehaviorTree ID=\"" + std::string(id) + "\"> has more than one root node");
-      trees_.emplace(id, e);
-    }
+    const XMLElement& root = read_document(xml, source_);
     if (trees_.empty()) fail(root, "no <BehaviorTree> in the file");
 
     std::string main = options_.tree_id;
@@ -118,8 +86,78 @@ class Factory::Loader {
 
  private:
   [[noreturn]] void fail(int line, const std::string& what) const { throw LoadError(source_, line, what); }
+  /// At the element's line of the file it is in (the main file or an included one).
   [[noreturn]] void fail(const XMLElement& element, const std::string& what) const {
-    fail(element.GetLineNum(), what);
+    throw LoadError(source_of(element), element.GetLineNum(), what);
+  }
+
+  const std::string& source_of(const XMLElement& element) const {
+    for (const auto& [doc, source] : docs_)
+      if (doc.get() == element.GetDocument()) return source;
+    return source_;
+  }
+
+  /// Parses one document (the main file or an included one, named `source`)
+  /// and records its trees; returns its root element.
+  const XMLElement& read_document(std::string_view xml, const std::string& source) {
+    auto& [doc, name] = docs_.emplace_back(std::make_unique<tinyxml2::XMLDocument>(), source);
+    if (doc->Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+      // ErrorStr() repeats the line ("... Line number=3: ..."); keep what follows.
+      std::string detail = doc->ErrorStr() ? doc->ErrorStr() : "";
+      if (const auto at = detail.find("Line number="); at != std::string::npos) {
+        const auto colon = detail.find(": ", at);
+        detail = colon == std::string::npos ? std::string() : detail.substr(colon + 2);
+      }
+      throw LoadError(name, doc->ErrorLineNum(),
+                      std::string("malformed XML: ") + doc->ErrorName() + (detail.empty() ? "" : " (" + detail + ")"));
+    }
+    const XMLElement& root = *doc->RootElement();
+    if (std::string_view(root.Name()) != "root")
+      fail(root, "the document element is <" + std::string(root.Name()) + ">, expected <root BTCPP_format=\"4\">");
+    const char* format = root.Attribute("BTCPP_format");
+    if (format == nullptr) fail(root, "<root> has no BTCPP_format attribute; this loader reads BTCPP_format=\"4\"");
+    if (std::string_view(format) != "4")
+      fail(root, "BTCPP_format=\"" + std::string(format) + "\" is not supported; this loader reads BTCPP_format=\"4\"");
+
+    for (const XMLElement* e : child_elements(root)) {
+      const std::string_view tag = e->Name();
+      if (tag == "TreeNodesModel") continue;  // for editors only
+      if (tag == "include") {
+        include(*e, source);
+        continue;
+      }
+      if (tag != "BehaviorTree")
+        fail(*e, "unexpected <" + std::string(tag) + "> in <root>; expected <BehaviorTree>, <include> or <TreeNodesModel>");
+      const char* id = e->Attribute("ID");
+      if (id == nullptr || *id == '\0') fail(*e, "<BehaviorTree> without an ID");
+      if (const auto it = trees_.find(id); it != trees_.end())
+        fail(*e, "a second <BehaviorTree ID=\"" + std::string(id) + "\"> (the first is at " +
+                     source_of(*it->second) + ":" + std::to_string(it->second->GetLineNum()) + ")");
+      const auto nodes = child_elements(*e);
+      if (nodes.empty()) fail(*e, "<BehaviorTree ID=\"" + std::string(id) + "\"> is empty");
+      if (nodes.size() > 1)
+        fail(*nodes[1], "<BehaviorTree ID=\"" + std::string(id) + "\"> has more than one root node");
+      trees_.emplace(id, e);
+    }
+    return root;
+  }
+
+  /// <include path="FILE"/>, as in BehaviorTree.CPP v4: the trees of FILE
+  /// (relative to the including file's folder) join this document's.
+  void include(const XMLElement& e, const std::string& from) {
+    const char* path = e.Attribute("path");
+    if (path == nullptr || *path == '\0') fail(e, "<include> without a path");
+    if (child_elements(e).size() > 0) fail(e, "<include> takes no children");
+    std::filesystem::path file(path);
+    if (file.is_relative()) file = std::filesystem::path(from).parent_path() / file;
+    const std::string name = file.lexically_normal().string();
+    for (const auto& [doc, source] : docs_)
+      if (source == name) fail(e, "'" + name + "' is included twice (or includes itself)");
+    std::ifstream in(file);
+    if (!in) fail(e, "cannot read the included file '" + name + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    read_document(text.str(), name);
   }
 
   std::string tree_ids() const {
@@ -152,7 +190,7 @@ class Factory::Loader {
     NodeConfig config;
     config.type = id;
     config.name = element.Attribute("name") ? element.Attribute("name") : id;
-    config.source = source_;
+    config.source = source_of(element);
     config.line = element.GetLineNum();
     config.blackboard = blackboard;
     config.context = context_;
@@ -262,7 +300,7 @@ class Factory::Loader {
     NodeConfig config;
     config.type = "SubTree";
     config.name = element.Attribute("name") ? element.Attribute("name") : id;
-    config.source = source_;
+    config.source = source_of(element);
     config.line = element.GetLineNum();
     config.blackboard = parent;
     config.context = context_;
@@ -276,7 +314,8 @@ class Factory::Loader {
   std::string source_;
   const TreeOptions& options_;
   std::shared_ptr<const TreeContext> context_;
-  tinyxml2::XMLDocument doc_;
+  /// The main document first, then each included one, with its name.
+  std::vector<std::pair<std::unique_ptr<tinyxml2::XMLDocument>, std::string>> docs_;
   std::map<std::string, const XMLElement*, std::less<>> trees_;
   std::vector<std::string> stack_;  // the trees being built, outermost first
 };

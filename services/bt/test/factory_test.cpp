@@ -152,7 +152,7 @@ TEST_F(FactoryXml, DuplicateTreeIdIsAnError) {
   <BehaviorTree ID="A"><Step/></BehaviorTree>
   <BehaviorTree ID="A"><Step/></BehaviorTree>
 </root>)",
-               3, "a second <BehaviorTree ID=\"A\"> (the first is on line 2)");
+               3, "a second <BehaviorTree ID=\"A\"> (the first is at mission.xml:2)");
 }
 
 TEST_F(FactoryXml, LoadsTheMainTreeAndIgnoresTheNodesModel) {
@@ -239,6 +239,54 @@ TEST_F(FactoryXml, LoadFileNamesTheFileInErrors) {
     EXPECT_EQ(std::string(e.what()).rfind(bad.string() + ":3: unknown node type 'Nope'", 0), 0u) << e.what();
   }
   EXPECT_THROW(factory_.load_file(dir / "missing.xml"), LoadError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(FactoryXml, IncludedFilesShareTheirTreesAndNameThemselvesInErrors) {
+  const auto dir = std::filesystem::temp_directory_path() / "tiago_bt_include_test";
+  std::filesystem::create_directories(dir / "parts");
+  std::ofstream(dir / "parts" / "common.xml") << R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Shared"><Step name="shared step"/></BehaviorTree>
+</root>)";
+  std::ofstream(dir / "parts" / "broken.xml") << R"(<root BTCPP_format="4">
+  <BehaviorTree ID="Broken">
+    <Nope/>
+  </BehaviorTree>
+</root>)";
+  std::ofstream(dir / "main.xml") << R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <include path="parts/common.xml"/>
+  <BehaviorTree ID="Main"><SubTree ID="Shared"/></BehaviorTree>
+</root>)";
+  std::ofstream(dir / "uses_broken.xml") << R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <include path="parts/broken.xml"/>
+  <BehaviorTree ID="Main"><SubTree ID="Broken"/></BehaviorTree>
+</root>)";
+  std::ofstream(dir / "twice.xml") << R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <include path="parts/common.xml"/>
+  <include path="./parts/common.xml"/>
+  <BehaviorTree ID="Main"><SubTree ID="Shared"/></BehaviorTree>
+</root>)";
+  std::ofstream(dir / "missing.xml") << R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <include path="parts/none.xml"/>
+  <BehaviorTree ID="Main"><AlwaysSuccess/></BehaviorTree>
+</root>)";
+
+  EXPECT_EQ(factory_.load_file(dir / "main.xml").tick_once(), Status::kSuccess);
+  EXPECT_EQ(probes_["shared step"].ticks, 1);
+  auto error_of = [&](const std::filesystem::path& file) {
+    try {
+      factory_.load_file(file);
+    } catch (const LoadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string broken = (dir / "parts" / "broken.xml").string();
+  EXPECT_EQ(error_of(dir / "uses_broken.xml").rfind(broken + ":3: unknown node type 'Nope'", 0), 0u)
+      << error_of(dir / "uses_broken.xml");
+  EXPECT_NE(error_of(dir / "twice.xml").find("included twice"), std::string::npos) << error_of(dir / "twice.xml");
+  EXPECT_NE(error_of(dir / "missing.xml").find("cannot read the included file"), std::string::npos)
+      << error_of(dir / "missing.xml");
   std::filesystem::remove_all(dir);
 }
 
