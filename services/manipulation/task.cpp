@@ -418,4 +418,22 @@ Plan plan_release(const TaskConfig& c) {
   return p;
 }
 
+Plan plan_grasp_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
+                     const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start, const TaskConfig& c,
+                     const JointPlannerConfig& planner) {
+  const ArmChecker checker(model, scene, base);
+  const MotionChecks checks{checker, planner};
+  const auto world_to_base = ik.kinematics().base_link_in_world(base.x, base.y, base.yaw).inverse();
+  return plan_grasp(ik, world_to_base * jar_centre, start, c, &checks);
+}
+
+Plan plan_place_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
+                     const Eigen::Vector3d& surface_point, const HeldObject& held, const Eigen::VectorXd& start,
+                     const TaskConfig& c, const JointPlannerConfig& planner) {
+  const ArmChecker checker(model, scene, base, held);
+  const MotionChecks checks{checker, planner};
+  const auto world_to_base = ik.kinematics().base_link_in_world(base.x, base.y, base.yaw).inverse();
+  return plan_place(ik, world_to_base * surface_point, held.height / 2, start, c, &checks);
+}
+
 }  // namespace tiago::manipulation

@@ -142,4 +142,17 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
                 const Eigen::VectorXd& start, const TaskConfig& c, const MotionChecks* checks = nullptr);
 Plan plan_release(const TaskConfig& c);
 
+/// For choosing where to stand (the behaviour tree, no DDS): plan_grasp of
+/// the jar whose centre is `jar_centre` (world, m) with the base at `base`,
+/// checked against `scene` (which must not hold that jar). Success and
+/// Plan::cost say whether and at what arm travel; a few ms when the
+/// straight moves are free, up to the planner's time limit when not.
+Plan plan_grasp_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
+                     const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start, const TaskConfig& c,
+                     const JointPlannerConfig& planner = {});
+/// The same for plan_place of a held jar (`held`) onto `surface_point` (world, m).
+Plan plan_place_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
+                     const Eigen::Vector3d& surface_point, const HeldObject& held, const Eigen::VectorXd& start,
+                     const TaskConfig& c, const JointPlannerConfig& planner = {});
+
 }  // namespace tiago::manipulation

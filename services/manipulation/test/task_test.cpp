@@ -225,6 +225,27 @@ TEST(ManipulationTask, TheStockGraspPlannedInTheKnownSceneTouchesNothingButTheJa
   EXPECT_TRUE(touched.empty());
 }
 
+TEST(ManipulationTask, ACandidateBasePoseIsRatedWithTheSamePlanEveryTime) {
+  Bench b;
+  const auto& honey = b.sim.world().jars[0];
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {}, {});
+  const ArmModel model(b.sim.kinematics());
+  const auto& p = b.sim.base_pose();
+  const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  const auto q = b.state().q;
+  const auto first = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, q, b.config);
+  const auto again = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, q, b.config);
+  ASSERT_EQ(first.error, TaskError::kOk) << first.message;
+  ASSERT_EQ(first.steps.size(), again.steps.size());
+  for (std::size_t i = 0; i < first.steps.size(); ++i) EXPECT_EQ(first.steps[i].target, again.steps[i].target) << i;
+  EXPECT_EQ(first.cost, again.cost);
+  EXPECT_GT(first.cost, 0.5);
+  EXPECT_LT(first.planning_seconds, 0.05);
+  // Two metres back the jar is out of reach.
+  EXPECT_EQ(plan_grasp_from(b.ik, model, scene, {p.x - 2, p.y, p.yaw}, centre, q, b.config).error,
+            TaskError::kUnreachable);
+}
+
 TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndSaysWhere) {
   Bench b;
   const ArmScene scene(places::load_places(places::default_places_file()), {}, {}, {});
