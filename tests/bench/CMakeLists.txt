@@ -27,3 +27,8 @@ tiago_warnings(bench_mapping)
 add_executable(bench_ik bench_ik.cpp)
 target_link_libraries(bench_ik PRIVATE tiago::manipulation tiago::common)
 tiago_warnings(bench_ik)
+
+add_executable(bench_arm_motion bench_arm_motion.cpp)
+target_link_libraries(bench_arm_motion PRIVATE tiago::manipulation tiago::sim_world)
+target_compile_definitions(bench_arm_motion PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tiago_warnings(bench_arm_motion)

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #ifndef TIAGO_SOURCE_DIR
 #error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
@@ -69,6 +70,15 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   dds::Node node("manipulation_test", dds::NodeOptions{"shm", domain});
   auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
   auto truth = node.latest<tiago_msgs::msg::GroundTruth>("sim/ground_truth", dds::Qos::reliable(5));
+  // The judge's contacts: of a robot part with anything but the grasped jar.
+  std::mutex contacts_mutex;
+  std::vector<std::string> touched;
+  auto contacts = node.subscribe<tiago_msgs::msg::Contacts>(
+      "sim/contacts", dds::Qos::reliable(100), [&](const tiago_msgs::msg::Contacts& m) {
+        std::lock_guard lock(contacts_mutex);
+        for (const auto& c : m.contacts())
+          touched.push_back(c.robot_part() + " touched " + c.other() + " at z = " + std::to_string(c.position().z()));
+      });
   std::atomic<bool> ready{false}, done{false};
   std::unique_ptr<dds::ManipulateClient> client;
   std::vector<std::pair<std::string, tiago_msgs::msg::ManipulateResult>> results;
@@ -110,7 +120,9 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
             send(request(Action::GRASP, "", *jar));
             break;
           case 3: send(request(Action::PLACE, "", {jar->x(), jar->y(), counter_top})); break;
-          case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.2, 0))); break;  // nothing there
+          // Nothing there. (20 cm to the side the elbow cannot clear the
+          // counter's edge from this pose: checked, that grasp is unreachable.)
+          case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.15, 0))); break;
           default:
             lockstep->hold();
             done = true;
@@ -124,6 +136,11 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   ASSERT_EQ(results.size(), 5u) << logs();
   for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i].second.error_code(), Code::OK) << i << ": " << results[i].second.message();
   EXPECT_EQ(results[4].second.error_code(), Code::MANIP_GRASP_FAILED) << results[4].second.message();
+  {
+    std::lock_guard lock(contacts_mutex);
+    for (const auto& t : touched) ADD_FAILURE() << t;
+    EXPECT_TRUE(touched.empty()) << "the arm's moves are checked against the scene it knows";
+  }
   std::cout << "grasp forces " << results[2].second.left_force() << " N, " << results[2].second.right_force()
             << " N; on air: " << results[4].second.message() << "\n";
   const auto latest = *truth->get();
