@@ -17,6 +17,7 @@ lockstep: true             # take part in the simulator's lockstep
 # the places file, rt/map and rt/detections) and the planning round it.
 places: ""                 # the room's surfaces; empty: deploy/places/kitchen.yaml
 check_motions: true        # false: straight, unchecked joint moves
+use_height_map: true       # add what the camera saw (rt/height_map: a chair's back, a box on the table)
 margin: 0.03               # m round map obstacles and detected objects
 surface_margin: 0.01       # m round the places file's surfaces (a horizontal grasp holds the forearm 1.6 cm above a worktop)
 unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees only z = 0.095 m)

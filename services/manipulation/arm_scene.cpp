@@ -120,6 +120,37 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
   }
 }
 
+void ArmScene::add_seen_heights(const grid::GridInfo& seen, const std::vector<std::int8_t>& cm,
+                                const std::vector<Eigen::Vector2d>& clear) {
+  if (cm.size() != seen.size())
+    throw std::invalid_argument(fmt::format("scene: the height map has {} cells, its info says {}", cm.size(),
+                                            seen.size()));
+  if (empty() || seen.size() == 0) return;
+  const double eps = 1e-6;
+  for (std::size_t i = 0; i < cm.size(); ++i) {
+    if (cm[i] < 0) continue;
+    const double h = cm[i] / 100.0;
+    if (h < config_.seen_min_height) continue;
+    const auto c = seen.cell(static_cast<int>(i));
+    const Eigen::Vector2d centre = seen.centre(c);
+    if (std::any_of(clear.begin(), clear.end(),
+                    [&](const Eigen::Vector2d& p) { return (p - centre).norm() < config_.seen_clear_radius; }))
+      continue;
+    const Eigen::Vector2d corner = seen.origin + seen.resolution * Eigen::Vector2d(c.x, c.y);
+    const auto a = info_.cell_of(corner + Eigen::Vector2d::Constant(eps));
+    const auto b = info_.cell_of(corner + Eigen::Vector2d::Constant(seen.resolution - eps));
+    for (int y = a.y; y <= b.y; ++y)
+      for (int x = a.x; x <= b.x; ++x) {
+        // What the scene knows there, or one cell away: a surface's edge
+        // seen from above is the surface, whichever cell it falls in.
+        float known = kNothing;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) known = std::max(known, top({x + dx, y + dy}));
+        if (h > known + config_.seen_tolerance) raise({x, y}, static_cast<float>(h), SourceKind::kSeen, 0);
+      }
+  }
+}
+
 void ArmScene::raise(grid::Cell c, float top, SourceKind kind, std::uint16_t source) {
   if (!info_.contains(c)) return;
   const auto i = static_cast<std::size_t>(info_.index(c));
@@ -137,6 +168,7 @@ std::string ArmScene::what(grid::Cell c) const {
   switch (kind(c)) {
     case SourceKind::kNone: return "";
     case SourceKind::kMapObstacle: return "an obstacle of the map";
+    case SourceKind::kSeen: return "something the camera saw";
     case SourceKind::kSurface:
     case SourceKind::kObject: return names_[sources_[static_cast<std::size_t>(info_.index(c))]];
   }

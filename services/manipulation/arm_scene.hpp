@@ -49,10 +49,19 @@ struct SceneConfig {
   /// above it (the gripper's body 2.7 cm).
   double surface_margin{0.01};
   double padding{0.5};             ///< m of grid round everything the scene holds
+  /// The camera's height map (add_seen_heights): a cell seen lower than
+  /// this is the floor, m.
+  double seen_min_height{0.05};
+  /// A seen height within this of what the cell already holds (a surface
+  /// seen from above, a detected jar) adds nothing, m: the camera's noise.
+  double seen_tolerance{0.03};
+  /// Seen cells this close to a point to clear (the jar being grasped, the
+  /// place spot) are left out, m.
+  double seen_clear_radius{0.08};
 };
 
 /// Where a cell's top comes from.
-enum class SourceKind : std::uint8_t { kNone, kSurface, kMapObstacle, kObject };
+enum class SourceKind : std::uint8_t { kNone, kSurface, kMapObstacle, kObject, kSeen };
 
 class ArmScene {
  public:
@@ -66,6 +75,17 @@ class ArmScene {
   /// a resolution, margin or height is not positive.
   ArmScene(const places::Places& places, const grid::GridInfo& map_info, const std::vector<std::int8_t>& map_cells,
            const std::vector<SceneObject>& objects, const SceneConfig& config = {});
+
+  /// Adds what the head camera saw (perception's height_map: `cm` in
+  /// nav_msgs/OccupancyGrid's layout over `info`, each cell the height seen
+  /// in cm, -1 unseen) where it stands higher than the cell's top so far
+  /// (and its neighbours': a surface's edge) by more than seen_tolerance
+  /// and above seen_min_height: a chair's back, a
+  /// box on the table. Cells within seen_clear_radius of a point of `clear`
+  /// (world x, y) are left out.
+  /// @throws std::invalid_argument if cm does not match info.
+  void add_seen_heights(const grid::GridInfo& info, const std::vector<std::int8_t>& cm,
+                        const std::vector<Eigen::Vector2d>& clear = {});
 
   static constexpr float kNothing = -std::numeric_limits<float>::infinity();
 

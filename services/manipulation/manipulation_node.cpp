@@ -31,6 +31,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("lockstep", lockstep);
   v("places", places);
   v("check_motions", check_motions);
+  v("use_height_map", use_height_map);
   v("margin", scene.margin, config::Range{0, 0.2});
   v("surface_margin", scene.surface_margin, config::Range{0, 0.1});
   v("unknown_height", scene.unknown_height, config::Range{0.1, 3.0});
@@ -94,6 +95,7 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
   map_sub_ = node.subscribe<nav_msgs::msg::OccupancyGrid>("map", Qos::latched(), keep(map_));
   detections_sub_ = node.subscribe<tiago_msgs::msg::Detections>("detections", Qos::latched(), keep(detections_));
+  height_map_sub_ = node.subscribe<nav_msgs::msg::OccupancyGrid>("height_map", Qos::latched(), keep(height_map_));
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
         return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
@@ -189,7 +191,16 @@ ArmScene ManipulationNode::scene_locked(const Eigen::Vector3d& target, std::uint
       objects.push_back({d.label(), p.head<2>(), box ? config_.box_radius : config_.jar_radius, p.z() + half});
     }
   }
-  return ArmScene(places_, info, cells, objects, config_.scene);
+  ArmScene scene(places_, info, cells, objects, config_.scene);
+  if (config_.use_height_map && height_map_) {
+    // The jar being grasped, the place spot and the carried jar are no obstacles.
+    std::vector<Eigen::Vector2d> clear;
+    if (action == Action::GRASP || action == Action::PLACE) clear.push_back(target.head<2>());
+    if (holding) clear.push_back(grasp_point.head<2>());
+    const auto seen = dds::from_msg(*height_map_);
+    scene.add_seen_heights(seen.info, seen.data, clear);
+  }
+  return scene;
 }
 
 void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {

@@ -6,7 +6,7 @@
 /// cmd/gripper. World targets are put in base_link with the robot's own
 /// pose (gps, compass). Each request's moves are checked against the scene
 /// the robot knows, built when the request starts from the places file,
-/// the latest map and the latest detections (the jar being grasped or
+/// the latest map, the camera's height map and the latest detections (the jar being grasped or
 /// carried left out), and planned round it (task.hpp, MotionChecks).
 
 #include "common/dds/action.hpp"
@@ -30,6 +30,7 @@ struct ManipulationConfig {
   bool lockstep{true};
   std::string places;        ///< the room's surfaces; empty: deploy/places/kitchen.yaml
   bool check_motions{true};  ///< check and plan the arm's moves against the known scene
+  bool use_height_map{true}; ///< add perception's height_map (what the camera saw) to the scene
   SceneConfig scene;
   JointPlannerConfig planner;
   int ik_candidates{8};
@@ -72,6 +73,7 @@ class ManipulationNode {
   std::optional<tiago_msgs::msg::Compass> compass_;
   std::optional<nav_msgs::msg::OccupancyGrid> map_;
   std::optional<tiago_msgs::msg::Detections> detections_;
+  std::optional<nav_msgs::msg::OccupancyGrid> height_map_;
   std::vector<tiago_msgs::msg::ManipulateGoal> goals_;
   std::vector<tiago_msgs::msg::GoalId> cancels_;
   std::unique_ptr<Active> active_;
@@ -85,6 +87,7 @@ class ManipulationNode {
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
   std::unique_ptr<dds::Subscriber<nav_msgs::msg::OccupancyGrid>> map_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Detections>> detections_sub_;
+  std::unique_ptr<dds::Subscriber<nav_msgs::msg::OccupancyGrid>> height_map_sub_;
   std::unique_ptr<dds::ManipulateServer> server_;
 };
 

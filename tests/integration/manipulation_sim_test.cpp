@@ -120,9 +120,11 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
             send(request(Action::GRASP, "", *jar));
             break;
           case 3: send(request(Action::PLACE, "", {jar->x(), jar->y(), counter_top})); break;
-          // Nothing there. (20 cm to the side the elbow cannot clear the
-          // counter's edge from this pose: checked, that grasp is unreachable.)
-          case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.15, 0))); break;
+          // Nothing there: 15 cm to the side and 12 cm up, the fingers clear
+          // the jar by its margin. (20 cm to the side at its height the
+          // elbow cannot clear the counter's edge from this pose: checked,
+          // that grasp is unreachable.)
+          case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.15, 0.12))); break;
           default:
             lockstep->hold();
             done = true;

@@ -69,6 +69,28 @@ TEST(ArmScene, ObjectsAreColumnsUpToTheirTop) {
   EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.3, 0.4})), 0.89f);
 }
 
+TEST(ArmScene, WhatTheCameraSawAddsWhatStandsAboveTheKnownTops) {
+  ArmScene scene(two_surfaces(), {}, {}, {});
+  const auto info = map_info();
+  std::vector<std::int8_t> cm(info.size(), -1);
+  auto see = [&](const Eigen::Vector2d& p, int h) { cm[static_cast<std::size_t>(info.index(info.cell_of(p)))] = static_cast<std::int8_t>(h); };
+  see({0.01, -0.99}, 90);   // a chair's back on the floor
+  see({-1.49, -0.49}, 75);  // the table top itself, seen from above
+  see({-1.39, -0.49}, 85);  // a box on the table
+  see({0.51, 0.51}, 2);     // the floor
+  see({1.31, 0.51}, 101);   // the jar being grasped, on the counter
+  scene.add_seen_heights(info, cm, {{1.30, 0.50}});
+  const auto& i = scene.info();
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({0.01, -0.99})), 0.90f);
+  EXPECT_EQ(scene.kind(i.cell_of({0.01, -0.99})), SourceKind::kSeen);
+  EXPECT_EQ(scene.what(i.cell_of({0.01, -0.99})), "something the camera saw");
+  EXPECT_EQ(scene.kind(i.cell_of({-1.49, -0.49})), SourceKind::kSurface) << "within the camera's noise of the table";
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({-1.39, -0.49})), 0.85f);
+  EXPECT_EQ(scene.top(i.cell_of({0.51, 0.51})), ArmScene::kNothing);
+  EXPECT_FLOAT_EQ(scene.top(i.cell_of({1.31, 0.51})), 0.89f) << "cleared: the counter only";
+  EXPECT_THROW(scene.add_seen_heights(info, std::vector<std::int8_t>(3, 0)), std::invalid_argument);
+}
+
 TEST(ArmScene, AMapOfTheWrongSizeIsRefused) {
   EXPECT_THROW(ArmScene(two_surfaces(), map_info(), std::vector<std::int8_t>(10, 0), {}), std::invalid_argument);
   SceneConfig bad;
