@@ -76,7 +76,7 @@ struct RobotBody {
 /// What one frame did to the map.
 struct FrameUpdate {
   int points{0};  ///< pixels that gave a point inside the grid, off the robot
-  int cells{0};   ///< cells that this frame saw (min_points or more points) and so set
+  int cells{0};   ///< cells that this frame saw (min_points or more of its points in each)
 };
 
 class HeightMap {
@@ -85,20 +85,21 @@ class HeightMap {
   /// is not positive or min_range is not below max_range.
   explicit HeightMap(const HeightMapConfig& config);
 
-  /// Folds one depth frame in. `depth`: camera.width x camera.height floats,
-  /// m along the optical axis, row-major; 0, NaN and infinities are "no
-  /// return". Every stride-th pixel is back-projected with `camera`; points
-  /// with a depth outside [min_range, max_range], outside the grid, over
-  /// the body's footprint or in one of its parts are dropped. Each cell that the frame saw gets the frame's
-  /// height (the min_points-th highest of its points) if that is higher
-  /// than what it held, or if the frame looked through the old top (the
-  /// depth at the pixel of the cell's centre at its old height lies more
-  /// than 2 cells' sides beyond it): so a jar picked up from a worktop
-  /// disappears once the camera sees the worktop behind where it stood,
-  /// while a frame that shows only the floor under a table's edge (the top
-  /// out of the picture) leaves the table as it was. A drop of less than
-  /// about 2 cells' sides seen from steeply above may stay. Cells the frame
-  /// did not see keep their height.
+  /// Folds one depth frame in. `depth`: camera.width x camera.height
+  /// floats (precondition), m along the optical axis, row-major; 0, NaN and
+  /// infinities are "no return". Every stride-th pixel is back-projected
+  /// with `camera`; points with a depth outside [min_range, max_range],
+  /// outside the grid, over the body's footprint or in one of its parts
+  /// are dropped. Each cell that the frame saw gets the frame's height (the
+  /// min_points-th highest of its points) if that is higher than what it
+  /// held, or if the frame looked through the old top (the depth at the
+  /// pixel of the cell's centre at its old height lies more than 2 cells'
+  /// sides beyond it): so a jar picked up from a worktop disappears once
+  /// the camera sees the worktop behind where it stood, while a frame that
+  /// shows only the floor under a table's edge (the top out of the picture)
+  /// leaves the table as it was. A drop of less than about 2 cells' sides
+  /// seen from steeply above may stay. Cells the frame did not see keep
+  /// their height.
   FrameUpdate integrate(const float* depth, const CameraModel& camera, const RobotBody& body);
 
   const grid::GridInfo& info() const { return info_; }
