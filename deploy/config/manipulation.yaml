@@ -24,7 +24,7 @@ unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees
 close_gaps: 0.2            # m: gaps up to twice this between map obstacles are filled (a chair's legs become a block)
 occupied_threshold: 65     # map values from this up are obstacles
 plan_time_limit: 0.5       # s of wall time for RRT-Connect per move
-ik_candidates: 8           # IK solutions tried per grasp or place for one whose poses touch nothing
+ik_candidates: 32          # IK solutions tried per grasp or place for one whose poses touch nothing
 jar_radius: 0.045          # m: a detected or held jar
 box_radius: 0.11           # m: a detected cereal box as a column (half its diagonal)
 box_height: 0.30           # m: a detected cereal box (its position is its middle)

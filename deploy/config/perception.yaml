@@ -30,3 +30,4 @@ height_map:
   body_margin: 0.05        # m added to the footprint radius and to each link's shapes: points there are the robot
   load_radius: 0.1         # m about the grasp point: a jar in the gripper is the robot's too
   publish_period: 0.5      # s of simulation time between publications
+  ceiling: 1.3             # m: points higher up are left out (a wall cabinet would hide the worktop under it)

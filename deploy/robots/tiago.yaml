@@ -128,7 +128,10 @@ start_pose: tucked
 # Named poses: torso lift, arm_1..arm_7 (and head), from course solutions;
 # starting points tuned later (facts/tiago.md).
 poses:
-  tucked: {torso_lift_joint: 0.05, arm_1_joint: 0.71, arm_2_joint: 1.02, arm_3_joint: -2.815, arm_4_joint: 1.011,
+  # The carry pose. The tucked elbow reaches 0.30 m ahead of the base
+  # centre, past the footprint: the torso at 0.15 holds it 1.04 m up,
+  # clear of worktops (0.89 m) and chair backs (0.90 m) the base drives up to.
+  tucked: {torso_lift_joint: 0.15, arm_1_joint: 0.71, arm_2_joint: 1.02, arm_3_joint: -2.815, arm_4_joint: 1.011,
            arm_5_joint: 0.0, arm_6_joint: 0.0, arm_7_joint: 0.0, head_1_joint: 0.0, head_2_joint: 0.0}
   drive: {torso_lift_joint: 0.35, arm_1_joint: 1.60, arm_2_joint: 0.785, arm_3_joint: -2.815, arm_4_joint: 0.8854,
           arm_5_joint: 0.0, arm_6_joint: 0.0, arm_7_joint: 1.5708, head_1_joint: 0.0, head_2_joint: -0.3}

@@ -31,10 +31,28 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;bt" TIMEOUT 60)
 endif()
 
+# tiago::bt_choices — where to explore, stand and place, on the grids and
+# the places file. No DDS.
+add_library(tiago_bt_choices STATIC
+  frontiers.cpp
+  place_spots.cpp
+  stand_points.cpp)
+add_library(tiago::bt_choices ALIAS tiago_bt_choices)
+target_include_directories(tiago_bt_choices PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(tiago_bt_choices PUBLIC tiago::places Eigen3::Eigen fmt::fmt)
+tiago_warnings(tiago_bt_choices)
+
+if(TIAGO_BUILD_TESTS)
+  tiago_add_gtest(bt_choices_tests
+    SOURCES test/frontiers_test.cpp test/stand_points_test.cpp test/place_spots_test.cpp
+    LIBS tiago::bt_choices
+    LABELS "unit;bt" TIMEOUT 60)
+endif()
+
 # tiago::bt_mission — the mission's action nodes over DDS, and tiago_bt.
-add_library(tiago_bt_mission STATIC mission_nodes.cpp)
+add_library(tiago_bt_mission STATIC mission_nodes.cpp choice_nodes.cpp)
 add_library(tiago::bt_mission ALIAS tiago_bt_mission)
-target_link_libraries(tiago_bt_mission PUBLIC tiago::bt tiago::dds)
+target_link_libraries(tiago_bt_mission PUBLIC tiago::bt tiago::bt_choices tiago::dds tiago::manipulation tiago::places)
 tiago_warnings(tiago_bt_mission)
 
 add_executable(tiago_bt main.cpp)

@@ -20,9 +20,15 @@ int main(int argc, char** argv) {
   std::string tree_file;
   double limit = 1200;
   bool free_running = false;
+  std::string places_file = tiago::places::default_places_file().string();
+  std::string robot_file;
   app.add_option("tree", tree_file, "the tree's XML file")->required()->check(CLI::ExistingFile);
   app.add_option("--limit", limit, "s of simulation time before the tree is halted and fails")->capture_default_str();
   app.add_flag("--no-lockstep", free_running, "do not take part in the simulator's lockstep");
+  app.add_option("--places", places_file, "the room's surfaces (worktops, the placement table)")
+      ->capture_default_str()->check(CLI::ExistingFile);
+  app.add_option("--robot", robot_file, "robot description (default: deploy/robots/tiago.yaml)")
+      ->check(CLI::ExistingFile);
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_bt", [&] {
     namespace dds = tiago::dds;
@@ -41,9 +47,19 @@ int main(int argc, char** argv) {
       std::optional<bt::Status> outcome;
       std::unique_ptr<bt::Tree> tree;
       bt::MissionContext context;
+      const auto places = tiago::places::load_places(places_file);
+      const tiago::robot::Kinematics kinematics(tiago::robot::load_robot(
+          robot_file.empty() ? tiago::robot::default_robot_file() : std::filesystem::path(robot_file)));
+      const tiago::manipulation::IkSolver ik(kinematics);
+      const tiago::manipulation::ArmModel arm(kinematics);
+      context.places = &places;
+      context.ik = &ik;
+      context.arm = &arm;
       auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
       auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
       auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
+      auto cspace = node.latest<nav_msgs::msg::OccupancyGrid>("cspace", dds::Qos::latched());
+      auto height_map = node.latest<nav_msgs::msg::OccupancyGrid>("height_map", dds::Qos::latched());
       std::unique_ptr<dds::NavigateClient> navigate;
       std::unique_ptr<dds::ManipulateClient> manipulate;
       std::unique_ptr<dds::LockstepParticipant> lockstep;
@@ -77,6 +93,8 @@ int main(int argc, char** argv) {
       context.detections = detections.get();
       context.gps = gps.get();
       context.map = map.get();
+      context.cspace = cspace.get();
+      context.height_map = height_map.get();
       bt::Factory factory;
       bt::register_mission_nodes(factory, context);
       bt::TreeOptions options;

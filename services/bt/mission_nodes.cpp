@@ -7,6 +7,16 @@
 
 namespace tiago::bt {
 
+std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
+
+std::vector<double> sized(const Node& n, const std::string& port, const std::vector<double>& v, std::size_t lo,
+                          std::size_t hi) {
+  if (v.size() < lo || v.size() > hi)
+    throw std::runtime_error(fmt::format("{}: port '{}' needs {} to {} numbers, got {}", n.describe(), port, lo, hi,
+                                         v.size()));
+  return v;
+}
+
 namespace {
 
 namespace Code = tiago_msgs::msg::ErrorCode_Constants;
@@ -15,15 +25,6 @@ namespace Action = tiago_msgs::msg::ManipulateGoal_Constants;
 using namespace std::chrono_literals;
 using Vec = std::vector<double>;
 
-/// "t = 12.3 s" of the context's tick.
-std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
-
-std::vector<double> sized(const Node& n, const std::string& port, const Vec& v, std::size_t lo, std::size_t hi) {
-  if (v.size() < lo || v.size() > hi)
-    throw std::runtime_error(fmt::format("{}: port '{}' needs {} to {} numbers, got {}", n.describe(), port, lo, hi,
-                                         v.size()));
-  return v;
-}
 
 /// A node that runs one request of `Client` and succeeds if it ends OK.
 template <class Client, class Goal>
@@ -269,25 +270,6 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<Release>("Release", std::ref(m));
   f.register_node<FindJar>("FindJar", std::ref(m));
   f.register_simple_action(
-      "ApproachPose",
-      [&m](Node& n) {
-        const auto jar = sized(n, "jar", n.get_input<Vec>("jar"), 2, 3);
-        auto from = n.get_input<Vec>("from");
-        if (from.empty()) {
-          const auto gps = m.gps->get();
-          if (!gps) throw std::runtime_error(n.describe() + ": no pose on gps yet");
-          from = {gps->point().x(), gps->point().y()};
-        }
-        sized(n, "from", from, 2, 2);
-        const double dx = jar[0] - from[0], dy = jar[1] - from[1];
-        const double yaw = std::atan2(dy, dx), d = n.get_input<double>("distance");
-        n.set_output("pose", Vec{jar[0] - d * std::cos(yaw), jar[1] - d * std::sin(yaw), yaw});
-        return Status::kSuccess;
-      },
-      {input_port<Vec>("jar", "x;y[;z], world"), input_port<double>("distance", 0.6, "m short of the jar"),
-       input_port<Vec>("from", Vec{}, "x;y the jar is approached from (default: where the robot is)"),
-       output_port<Vec>("pose", "x;y;yaw")});
-  f.register_simple_action(
       "Say",
       [&m](Node& n) {
         const auto what = n.get_input<std::string>("what");
@@ -299,6 +281,7 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<Wait>("Wait");
   f.register_node<MapKnown>("MapKnown", std::ref(m));
   register_target_nodes(f, m.targets);
+  register_choice_nodes(f, m);
 }
 
 }  // namespace tiago::bt

@@ -13,8 +13,8 @@
 ///   Release (open the gripper where it is).
 /// - FindJar [label, min_sightings=3, timeout=5 s; out jar: x;y;z]: waits for a
 ///   detection of that label seen often enough.
-/// - ApproachPose [jar, distance, from; out pose: x;y;yaw]: `distance` short
-///   of the jar on the line from `from` (default: the robot), facing it.
+/// - Explore, SearchJar, StandPoint, PlaceSpot: the choosing nodes, in
+///   choice_nodes.cpp (where to explore, look, stand and put a jar down).
 /// - Wait [seconds] (simulation time), Say [message]: a progress line.
 /// - TargetCarried [target], TargetGivenUp [target] (target_tally.hpp): record
 ///   in the context's tally what became of each jar; tiago_bt reports it.
@@ -26,8 +26,10 @@
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
+#include "common/places/places.hpp"
 #include "services/bt/factory.hpp"
 #include "services/bt/target_tally.hpp"
+#include "services/manipulation/task.hpp"
 
 namespace tiago::bt {
 
@@ -39,14 +41,34 @@ struct MissionContext {
   dds::Latest<tiago_msgs::msg::Detections>* detections{nullptr};
   dds::Latest<geometry_msgs::msg::PointStamped>* gps{nullptr};
   dds::Latest<nav_msgs::msg::OccupancyGrid>* map{nullptr};
+  dds::Latest<nav_msgs::msg::OccupancyGrid>* cspace{nullptr};
+  dds::Latest<nav_msgs::msg::OccupancyGrid>* height_map{nullptr};  ///< perception's, cm a cell
   Nanos now{0};  ///< the tick being served
   TargetTally targets;  ///< the jars carried and given up, for the end of the run
+  /// What the choosing nodes (choice_nodes.hpp) reason with.
+  const places::Places* places{nullptr};
+  const manipulation::IkSolver* ik{nullptr};  ///< the manipulation service's IK, on the same robot file
+  const manipulation::ArmModel* arm{nullptr};  ///< the arm as the manipulation service checks it
+  manipulation::TaskConfig task;              ///< the manipulation service's defaults
+  double jar_height{0.115};                   ///< m
+  std::vector<Eigen::Vector2d> placed;        ///< spots jars were placed on in this run
 };
+
+/// "t = 12.3 s" of the context's tick, for progress lines.
+std::string stamp(const MissionContext& c);
+
+/// The ports' "x;y[;z]" lists, checked for their size.
+std::vector<double> sized(const Node& n, const std::string& port, const std::vector<double>& v, std::size_t lo,
+                          std::size_t hi);
 
 /// The fraction of the map's cells that are known (free or occupied).
 double known_fraction(const nav_msgs::msg::OccupancyGrid& map);
 
-/// Registers every mission node on `factory`; `context` must outlive the trees.
+/// Registers every mission node on `factory`, the choosing ones too;
+/// `context` must outlive the trees.
 void register_mission_nodes(Factory& factory, MissionContext& context);
+
+/// Explore, SearchJar, StandPoint, PlaceSpot (choice_nodes.cpp).
+void register_choice_nodes(Factory& factory, MissionContext& context);
 
 }  // namespace tiago::bt

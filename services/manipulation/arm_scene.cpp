@@ -36,9 +36,15 @@ std::vector<std::uint8_t> square_filter(const std::vector<std::uint8_t>& in, int
   return out;
 }
 
+/// m: a lidar hit this near a surface's edge is what holds the surface up
+/// (a worktop's plinth set back 1 cm, a table's leg), seen through the
+/// lidar's noise and the map's cells, not an obstacle of unknown height
+/// standing in front of it.
+constexpr double kSurfaceSupport = 0.06;
+
 bool on_a_surface(const places::Places& places, const Eigen::Vector2d& p) {
   return std::any_of(places.surfaces.begin(), places.surfaces.end(),
-                     [&](const places::Surface& s) { return s.contains(p); });
+                     [&](const places::Surface& s) { return s.distance(p) <= kSurfaceSupport; });
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ struct ManipulationConfig {
   bool use_height_map{true}; ///< add perception's height_map (what the camera saw) to the scene
   SceneConfig scene;
   JointPlannerConfig planner;
-  int ik_candidates{8};
+  int ik_candidates{32};
   double jar_radius{0.045};  ///< m: detected jars, and a held one
   double box_radius{0.11};   ///< m: a detected cereal box as a column (its half diagonal)
   double box_height{0.30};   ///< m: a detected cereal box's height (its position is its middle)

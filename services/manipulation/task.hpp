@@ -100,7 +100,7 @@ struct MotionChecks {
   /// IK solutions tried for the poses of a grasp or a place: from the
   /// start, then from seeded random configurations; the first whose poses
   /// and slow straight moves are all free is kept.
-  int ik_candidates{8};
+  int ik_candidates{32};
   std::uint32_t seed{1};  ///< of the random IK seeds
 };
 

@@ -103,6 +103,7 @@ FrameUpdate HeightMap::integrate(const float* depth, const CameraModel& camera, 
       // 0 is "no return" whatever min_range says; NaN fails every comparison.
       if (!(d > 0 && d >= config_.min_range && d <= config_.max_range)) continue;
       const Eigen::Vector3d p = camera.point(u, v, d);
+      if (p.z() > config_.ceiling) continue;
       if ((p.head<2>() - body.centre).squaredNorm() < body_r2 || parts.contains(p)) continue;
       const grid::Cell c = info_.cell_of(p.head<2>());
       if (!info_.contains(c)) continue;

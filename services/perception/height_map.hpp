@@ -33,6 +33,10 @@ struct HeightMapConfig {
   double body_margin{0.05};              ///< m added to the footprint radius and to every link's shapes
   double load_radius{0.1};               ///< m about the grasp point: a jar in the gripper is the robot's too
   double publish_period{0.5};            ///< s of simulation time between publications (tiago_perception)
+  /// m above the floor: higher points are left out, so that the map holds
+  /// what stands where the arm works, not what hangs above it (a wall
+  /// cabinet over a worktop would hide the worktop's back half).
+  double ceiling{1.3};
 
   template <class V> void visit(V& v) {
     v("resolution", resolution, config::Range{0.005, 1.0});
@@ -45,6 +49,7 @@ struct HeightMapConfig {
     v("body_margin", body_margin, config::Range{0, 1});
     v("load_radius", load_radius, config::Range{0, 1});
     v("publish_period", publish_period, config::GreaterThan{0});
+    v("ceiling", ceiling, config::GreaterThan{0});
   }
 };
 

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+#include <sstream>
+
 namespace tiago::bt {
 namespace {
 
@@ -19,6 +23,21 @@ TEST(MissionTrees, TheShippedTreesLoadWithTheMissionNodes) {
     int grasps = 0;
     tree.visit([&](const Node& n, int) { grasps += n.type() == "Grasp"; });
     EXPECT_EQ(grasps, std::string(file) == "one_jar.xml" ? 1 : 3) << "one grasp per jar";
+  }
+}
+
+TEST(MissionTrees, TheTreesHoldNoCoordinatesOfTheRoom) {
+  // A position is "x;y" or "x;y;z" in a port; the trees must find them all.
+  const std::regex position(R"(="\s*-?[0-9.]+\s*;\s*-?[0-9.]+)");
+  for (const char* file : {"one_jar.xml", "three_jars.xml", "carry.xml"}) {
+    SCOPED_TRACE(file);
+    std::ifstream in(std::string(TIAGO_SOURCE_DIR "/services/bt/trees/") + file);
+    ASSERT_TRUE(in);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch m;
+    const std::string xml = text.str();
+    EXPECT_FALSE(std::regex_search(xml, m, position)) << "a coordinate: " << m.str();
   }
 }
 

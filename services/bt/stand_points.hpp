@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Where the robot stands to work on a target (grasp a jar, place one, look
+/// at a worktop): candidate base poses on rings round the target, facing
+/// it, kept when the configuration space lets the robot's centre be there
+/// (and at the point it backs off to), when the floor joins them to the
+/// robot, and when the caller's reach check (the arm's IK and motion check,
+/// or a view's range) accepts them. The cheapest wins: walk length plus the
+/// arm's cost. Knows nothing of DDS.
+
+#include "common/grid/grid.hpp"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tiago::bt {
+
+struct StandConfig {
+  double min_distance{0.45};   ///< m from the target to the base centre
+  double max_distance{0.95};   ///< m
+  double distance_step{0.05};  ///< m between rings
+  int directions{48};          ///< candidate directions round the target
+  std::vector<double> yaw_offsets{0.0, -0.25, 0.25};  ///< rad: the base's heading less the heading that faces the target
+  int max_cspace{80};          ///< highest cspace value a stand pose may have (100: the footprint touches)
+  double back_off{0.2};        ///< m behind the pose (along its heading) that must be free too
+  int max_checks{40};          ///< candidates given to the reach check, cheapest walk first
+  int enough{4};               ///< stop checking after this many pass
+  double arm_weight{0.3};      ///< m of walk that one unit of the reach check's cost is worth
+  double cspace_weight{0.5};   ///< m of walk that a cspace value of 99 is worth
+  /// Beyond this distance from the target the arm works stretched out,
+  /// where its joint-space moves stray furthest from straight lines: each
+  /// m further costs reach_weight m of walk.
+  double comfortable{0.65};
+  double reach_weight{2.0};
+};
+
+/// A base pose and what it costs.
+struct Stand {
+  Eigen::Vector3d pose{0, 0, 0};  ///< x, y, yaw (world, m, rad)
+  double walk{0};                 ///< m from the robot over free floor
+  double arm{0};                  ///< the reach check's cost
+  double cost{0};  ///< walk + arm_weight * arm + cspace_weight * cspace / 99 + reach_weight * (d - comfortable)+
+};
+
+struct StandChoice {
+  std::optional<Stand> best;
+  int candidates{0}, free{0}, reachable{0}, checked{0}, passed{0};
+  std::string last_refusal;  ///< the reach check's reason for the last candidate it refused
+};
+
+/// The reach check: the arm's cost from base pose (x, y, yaw), or nothing
+/// with the reason in `why`.
+using ReachCheck = std::function<std::optional<double>(const Eigen::Vector3d& pose, std::string& why)>;
+
+/// Chooses a stand pose round `target` (world x, y). `walk` holds walk
+/// lengths from the robot (walk_distances in frontiers.hpp) on `cspace`'s grid.
+StandChoice choose_stand(const grid::OccupancyGrid& cspace, const grid::Grid<float>& walk,
+                         const Eigen::Vector2d& target, const StandConfig& config, const ReachCheck& reach);
+
+/// "no stand-point within 0.95 m ...": why a choice found nothing, for the log
+/// and the tree's failure. `what` names the work ("an IK solution for the grasp").
+std::string explain(const StandChoice& c, const StandConfig& config, const std::string& what);
+
+}  // namespace tiago::bt

@@ -1,0 +1,68 @@
+#include "services/bt/stand_points.hpp"
+
+#include "services/bt/frontiers.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::bt {
+namespace {
+
+/// 4 m x 4 m of free floor with a counter along the east wall (x > 3): the
+/// cspace forbids centres within 0.3 m of it.
+grid::OccupancyGrid room_with_counter() {
+  grid::OccupancyGrid g(grid::covering({0, 0}, {4, 4}, 0.05), grid::kFree);
+  for (int y = 0; y < g.info.height; ++y)
+    for (int x = 0; x < g.info.width; ++x)
+      if (g.info.centre({x, y}).x() > 2.7) g[{x, y}] = grid::kOccupied;
+  return g;
+}
+
+ReachCheck within(double reach) {
+  return [reach](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
+    const double d = (Eigen::Vector2d(3.2, 2.0) - pose.head<2>()).norm();
+    if (d > reach) {
+      why = "too far";
+      return std::nullopt;
+    }
+    return d;
+  };
+}
+
+TEST(StandPoints, TheNearestFreePoseTheArmAcceptsWins) {
+  const auto g = room_with_counter();
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  const auto c = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, within(0.9));
+  ASSERT_TRUE(c.best);
+  EXPECT_LE(c.best->pose.x(), 2.7);          // in front of the counter
+  EXPECT_NEAR(c.best->pose.y(), 2.0, 0.35);  // roughly facing the target
+  EXPECT_GT(c.free, 0);
+  EXPECT_LE(c.checked, StandConfig{}.max_checks);
+  // Facing the target, less the offset of the candidate.
+  const double facing = std::atan2(2.0 - c.best->pose.y(), 3.2 - c.best->pose.x());
+  EXPECT_LT(std::abs(std::remainder(c.best->pose.z() - facing, 2 * M_PI)), 0.26);
+}
+
+TEST(StandPoints, AnArmThatCannotReachGivesTheReason) {
+  const auto g = room_with_counter();
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  const auto c = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, within(0.3));
+  EXPECT_FALSE(c.best);
+  const auto why = explain(c, StandConfig{}, "an IK solution for the grasp");
+  EXPECT_NE(why.find("no stand-point within 0.95 m has an IK solution for the grasp"), std::string::npos) << why;
+  EXPECT_NE(why.find("too far"), std::string::npos) << why;
+}
+
+TEST(StandPoints, FloorThatCannotBeDrivenToIsNotChosen) {
+  auto g = room_with_counter();
+  // A wall closing the counter's side off from the robot.
+  for (int y = 0; y < g.info.height; ++y) g[{40, y}] = grid::kOccupied;
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  const auto c = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, within(0.9));
+  EXPECT_FALSE(c.best);
+  EXPECT_GT(c.free, 0);
+  EXPECT_EQ(c.reachable, 0);
+  EXPECT_NE(explain(c, StandConfig{}, "x").find("can be driven to"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tiago::bt

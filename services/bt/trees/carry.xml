@@ -1,0 +1,71 @@
+<?xml version="1.0"?>
+<!-- The subtrees the missions share (<include path="carry.xml"/>). They
+     hold no coordinates of the room: the robot explores it, looks for each
+     jar, and chooses where to stand and where to put the jar down from what
+     it has seen and the surfaces of the places file (deploy/places). -->
+<root BTCPP_format="4">
+  <!-- The room mapped: a saved map (deploy/compose.sh mission TREE --map
+       MAP.yaml), or frontier exploration until no reachable frontier is left. -->
+  <BehaviorTree ID="KnowTheRoom">
+    <Fallback name="a saved map, or explore the room">
+      <MapKnown min_known="0.5"/>
+      <Sequence name="explore">
+        <Explore/>
+        <Say message="map made"/>
+      </Sequence>
+    </Fallback>
+  </BehaviorTree>
+
+  <!-- One jar, or say why not and go on with the next. -->
+  <BehaviorTree ID="CarryOrGiveUp">
+    <Fallback name="carry it or give up">
+      <SubTree ID="CarryJar" label="{label}"/>
+      <SubTree ID="GiveUp" label="{label}"/>
+    </Fallback>
+  </BehaviorTree>
+
+  <!-- After a jar failed for good: say so, and get ready for the next one.
+       TargetGivenUp tells tiago_bt, which then exits non-zero. A jar still
+       held stays in the hand: let go in mid-air, it would fall. -->
+  <BehaviorTree ID="GiveUp">
+    <Sequence name="give up">
+      <Say message="gave up on" what="{label}"/>
+      <TargetGivenUp target="{label}"/>
+      <ForceSuccess><ArmPose name="tuck" pose="tucked"/></ForceSuccess>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- One jar from wherever it is to a free spot on the placement surface.
+       Each instance's TargetCarried is one of the mission's targets. -->
+  <BehaviorTree ID="CarryJar">
+    <Sequence name="carry a jar">
+      <SearchJar label="{label}" jar="{jar}"/>
+      <StandPoint name="where to stand for the grasp" target="{jar}" work="grasp" pose="{stand}"/>
+      <Navigate name="to the jar" goal="{stand}"/>
+      <ArmPose name="look" pose="look_at_counter"/>
+      <RetryUntilSuccessful num_attempts="2">
+        <Sequence name="pick up">
+          <Say message="pick up attempted:" what="{label}"/>
+          <FindJar label="{label}" jar="{jar}" timeout="3"/>
+          <Grasp target="{jar}"/>
+          <Say message="gripped" what="{label}"/>
+        </Sequence>
+      </RetryUntilSuccessful>
+      <DriveStraight name="back up" distance="-0.2"/>
+      <ArmPose name="carry" pose="tucked"/>
+      <!-- A spot that turns out not to do (the arm's plan from where the
+           robot stopped fails) is not offered again. -->
+      <RetryUntilSuccessful num_attempts="3">
+        <Sequence name="put it down">
+          <PlaceSpot spot="{spot}" pose="{stand}"/>
+          <Navigate name="to the table" goal="{stand}"/>
+          <Place target="{spot}"/>
+        </Sequence>
+      </RetryUntilSuccessful>
+      <Say message="released" what="{label}"/>
+      <ArmPose name="tuck" pose="tucked"/>
+      <DriveStraight name="back off" distance="-0.2"/>
+      <TargetCarried target="{label}"/>
+    </Sequence>
+  </BehaviorTree>
+</root>
