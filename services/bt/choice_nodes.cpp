@@ -187,7 +187,7 @@ std::optional<Vec> sighting(const MissionContext& m, const std::string& label, i
   if (!d) return std::nullopt;
   for (const auto& det : d->detections())
     if (det.label() == label && det.sightings() >= static_cast<std::uint32_t>(min_sightings))
-      return Vec{det.position().x(), det.position().y(), det.position().z()};
+      return jar_centre(m, det.position().x(), det.position().y(), det.position().z());
   return std::nullopt;
 }
 

@@ -9,6 +9,11 @@ namespace tiago::bt {
 
 std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
 
+std::vector<double> jar_centre(const MissionContext& c, double x, double y, double z) {
+  const places::Surface* s = c.places ? c.places->under({x, y}) : nullptr;
+  return {x, y, s ? s->height + c.jar_height / 2 : z};
+}
+
 std::vector<double> sized(const Node& n, const std::string& port, const std::vector<double>& v, std::size_t lo,
                           std::size_t hi) {
   if (v.size() < lo || v.size() > hi)
@@ -190,7 +195,7 @@ class FindJar final : public StatefulAction {
       for (const auto& det : latest.detections()) {
         if (det.label() != label || det.sightings() < static_cast<std::uint32_t>(get_input<int>("min_sightings")))
           continue;
-        set_output("jar", Vec{det.position().x(), det.position().y(), det.position().z()});
+        set_output("jar", jar_centre(context_, det.position().x(), det.position().y(), det.position().z()));
         log::info("bt: {}: found {} at ({:.3f}, {:.3f}, {:.3f})", stamp(context_), label, det.position().x(),
                   det.position().y(), det.position().z());
         return Status::kSuccess;

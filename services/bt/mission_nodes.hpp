@@ -57,6 +57,12 @@ struct MissionContext {
 /// "t = 12.3 s" of the context's tick, for progress lines.
 std::string stamp(const MissionContext& c);
 
+/// A jar's centre from a detection: on a surface of the places file it
+/// stands on the top, so its centre is half its height above it (the
+/// camera's estimate of the height is biased by what part it sees: the lid
+/// from above, the front from the side); elsewhere the detection's.
+std::vector<double> jar_centre(const MissionContext& c, double x, double y, double z);
+
 /// The ports' "x;y[;z]" lists, checked for their size.
 std::vector<double> sized(const Node& n, const std::string& port, const std::vector<double>& v, std::size_t lo,
                           std::size_t hi);

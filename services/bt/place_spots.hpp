@@ -18,8 +18,8 @@ struct SpotConfig {
   double step{0.05};       ///< m between candidate spots
   double clearance{0.06};  ///< m kept between a placed jar's outline and an obstacle's
   double jar_radius{0.045};  ///< m
-  int max_spots{8};        ///< spots returned
-  double spread{0.10};     ///< m between the spots returned, so that they are real alternatives
+  int max_spots{24};       ///< spots returned
+  double spread{0.15};     ///< m between the spots returned, so that they reach round the table
 };
 
 /// Something standing on the surface, as a circle of the floor plan.

@@ -21,7 +21,7 @@ namespace tiago::bt {
 
 struct StandConfig {
   double min_distance{0.45};   ///< m from the target to the base centre
-  double max_distance{0.95};   ///< m
+  double max_distance{1.05};   ///< m
   double distance_step{0.05};  ///< m between rings
   int directions{48};          ///< candidate directions round the target
   std::vector<double> yaw_offsets{0.0, -0.25, 0.25};  ///< rad: the base's heading less the heading that faces the target

@@ -26,6 +26,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("pre_grasp_distance", task.pre_grasp_distance, config::Range{0, 0.5});
   v("lift", task.lift, config::Range{0, 0.5});
   v("place_above", task.place_above, config::Range{0, 0.1});
+  v("line_spacing", task.line_spacing, config::Range{0.005, 0.2});
   v("jar_height", jar_height, config::GreaterThan{0});
   v("robot", robot);
   v("lockstep", lockstep);

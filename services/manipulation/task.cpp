@@ -188,6 +188,26 @@ Eigen::VectorXd with_fingers(const robot::Kinematics& k, Eigen::VectorXd q, doub
   return q;
 }
 
+/// The IK solutions along the straight line from the frame at `a` to `b`
+/// (the same orientation), one every `spacing` m or less, each seeded from
+/// the one before, `from` (the solution at `a`) left out: moved through in
+/// turn, they keep the fingers on the line, where one joint-space move
+/// would bow sideways onto the jar they straddle with no room to spare.
+bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double spacing,
+                const Eigen::VectorXd& from, const std::string& what, std::vector<Eigen::VectorXd>& out, Plan& p) {
+  const double length = (b.translation() - a.translation()).norm();
+  const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
+  out.clear();
+  Eigen::VectorXd q = from;
+  for (int i = 1; i <= pieces; ++i) {
+    Eigen::Isometry3d t = b;
+    t.translation() = a.translation() + (b.translation() - a.translation()) * (static_cast<double>(i) / pieces);
+    if (!solve(ik, t, q, IkGoal::kPose, what, q, p)) return false;
+    out.push_back(q);
+  }
+  return true;
+}
+
 /// Appends the move from `from` to `to`, straight if it touches nothing,
 /// else along a planned path (one move per waypoint, all named `name`).
 bool add_move(Plan& p, const robot::Kinematics& k, const std::string& name, const Eigen::VectorXd& from,
@@ -319,22 +339,26 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd pre, at, up;
+    std::vector<Eigen::VectorXd> line;  // pre-grasp to grasp, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-        !solve(ik, targets.grasp, pre, IkGoal::kPose, "the grasp pose", at, p) ||
-        !solve(ik, lifted, at, IkGoal::kPose, "the lift", up, p)) {
+        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
+        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p)) {
       if (i == 0) return p;  // out of reach from the start: not a matter of collisions
       continue;
     }
+    at = line.back();
     Eigen::VectorXd from = start;
     if (checks) {
       // The fingers open before the arm moves and stay so round the jar.
       from = with_fingers(k, from, c.open_position);
       pre = with_fingers(k, pre, c.open_position);
-      at = with_fingers(k, at, c.open_position);
+      for (auto& q : line) q = with_fingers(k, q, c.open_position);
+      at = line.back();
       up = with_fingers(k, up, c.open_position);
       const double step = checks->planner.max_step;
       auto why = pose_collision(*empty_hand, {{"the pre-grasp pose", &pre}, {"the grasp pose", &at}, {"the lift", &up}});
-      if (!why) why = straight_collision(*empty_hand, "the approach onto the jar", pre, at, step);
+      for (std::size_t j = 0; j < line.size() && !why; ++j)
+        why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
       if (!why) why = straight_collision(*empty_hand, "the lift", at, up, step);
       if (why) {
         if (!first_collision) first_collision = why;
@@ -346,7 +370,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       if (!first_collision) first_collision = p.message;
       continue;
     }
-    p.steps.push_back(move("approach", at, c.slow_scale));
+    for (const auto& q : line) p.steps.push_back(move("approach", q, c.slow_scale));
     p.steps.push_back(gripper("close", 0.0, c.close_time));
     p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
     p.steps.push_back(move("lift", up, c.slow_scale));
@@ -377,20 +401,24 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd over, down, back;
+    std::vector<Eigen::VectorXd> line;  // the retreat from the jar let go, straight
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
         !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
-        !solve(ik, targets.pre_grasp, down, IkGoal::kPose, "the retreat", back, p)) {
+        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", line, p)) {
       if (i == 0) return p;
       continue;
     }
+    back = line.back();
     if (checks) {
       const double step = checks->planner.max_step;
       const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
-      back = with_fingers(k, back, c.open_position);
+      for (auto& q : line) q = with_fingers(k, q, c.open_position);
+      back = line.back();
       auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
       if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
       if (!why) why = straight_collision(checks->checker, "lowering onto the place", over, down, step);
-      if (!why) why = straight_collision(*let_go, "the retreat", open_down, back, step);
+      for (std::size_t j = 0; j < line.size() && !why; ++j)
+        why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : line[j - 1], line[j], step);
       if (why) {
         if (!first_collision) first_collision = why;
         continue;
@@ -402,7 +430,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     }
     p.steps.push_back(move("lower", down, c.slow_scale));
     p.steps.push_back(gripper("open", c.open_position, 0.5));
-    p.steps.push_back(move("retreat", back, c.slow_scale));
+    for (const auto& q : line) p.steps.push_back(move("retreat", q, c.slow_scale));
     p.cost += travel(k, over, down) + travel(k, down, back);
     p.planning_seconds = since(t0);
     return p;

@@ -17,12 +17,13 @@ places::Surface table() {
 
 TEST(PlaceSpots, SpotsAreInsideTheEdgesNearestTheRobotFirstAndApart) {
   const auto spots = free_spots(table(), {}, {-1.0, 0.3});
-  ASSERT_EQ(spots.size(), 8u);
+  ASSERT_GE(spots.size(), 6u);
+  EXPECT_LE(spots.size(), static_cast<std::size_t>(SpotConfig{}.max_spots));
   for (const auto& p : spots) EXPECT_TRUE(table().contains(p, 0.1 - 1e-9)) << p.transpose();
   EXPECT_NEAR(spots[0].x(), 0.1, 1e-9);  // the edge facing the robot
   EXPECT_NEAR(spots[0].y(), 0.3, 1e-9);
   for (std::size_t i = 0; i < spots.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((spots[i] - spots[j]).norm(), 0.1 - 1e-9);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((spots[i] - spots[j]).norm(), SpotConfig{}.spread - 1e-9);
 }
 
 TEST(PlaceSpots, ObstaclesKeepSpotsAwayAndAFullTableHasNone) {

@@ -48,7 +48,7 @@ TEST(StandPoints, AnArmThatCannotReachGivesTheReason) {
   const auto c = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, within(0.3));
   EXPECT_FALSE(c.best);
   const auto why = explain(c, StandConfig{}, "an IK solution for the grasp");
-  EXPECT_NE(why.find("no stand-point within 0.95 m has an IK solution for the grasp"), std::string::npos) << why;
+  EXPECT_NE(why.find("no stand-point within 1.05 m has an IK solution for the grasp"), std::string::npos) << why;
   EXPECT_NE(why.find("too far"), std::string::npos) << why;
 }
 
