@@ -101,6 +101,37 @@ TEST(ManipulationTask, GraspsTheJarInFrontLiftsItAndPutsItBackUpright) {
   EXPECT_NEAR(end.translation().z(), start.translation().z(), 0.005) << "standing on the counter";
 }
 
+// The open fingers straddle the jar with no room to spare: the approach
+// onto it goes through IK solutions on the straight line, so that even
+// half-way between two of them (where the arm moves in joint space) the
+// grasp point stays within 3 mm of the line. One joint-space move from the
+// pre-grasp pose strays further.
+TEST(ManipulationTask, TheApproachOntoTheJarKeepsToAStraightLine) {
+  Bench b;
+  const double h = b.sim.world().jars[0].height;
+  const Eigen::Vector3d centre = b.in_base(b.jar(0).translation() + Eigen::Vector3d(0, 0, h / 2));
+  const auto plan = plan_grasp(b.ik, centre, b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  std::vector<Eigen::VectorXd> path;  // pre-grasp, then each approach target
+  for (const auto& s : plan.steps) {
+    if (s.name == "pre-grasp") path = {s.target};
+    if (s.name == "approach") path.push_back(s.target);
+  }
+  ASSERT_GE(path.size(), 4u) << "a pre-grasp pose and at least three steps of 3 cm";
+  const Eigen::Vector3d a = b.ik.frame_pose(path.front()).translation(), z = b.ik.frame_pose(path.back()).translation();
+  EXPECT_NEAR((z - centre).norm(), 0.0, 1e-3);
+  auto off_line = [&](const Eigen::VectorXd& q) {
+    const Eigen::Vector3d p = b.ik.frame_pose(q).translation();
+    const Eigen::Vector3d d = (z - a).normalized();
+    return ((p - a) - (p - a).dot(d) * d).norm();
+  };
+  double worst = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) worst = std::max(worst, off_line((path[i - 1] + path[i]) / 2));
+  EXPECT_LT(worst, 0.003);
+  std::cout << "FIGURE approach_off_line_mm " << 1000 * worst << " (one joint move: "
+            << 1000 * off_line((path.front() + path.back()) / 2) << ")\n";
+}
+
 TEST(ManipulationTask, AGraspOnEmptyAirFailsWithTheForces) {
   Bench b;
   // 20 cm to the jar's left: nothing there.
