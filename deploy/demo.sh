@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The whole mission: the simulator and the six services run as separate
 # processes on shared-memory DDS (deploy/compose.sh mission) while tiago_bt
-# runs services/bt/trees/three_jars.xml: map the kitchen, then carry the
-# three jars from the counter to the table. tiago_evaluate judges the end
+# runs services/bt/trees/three_jars.xml: explore the kitchen, then carry the
+# three jars from the worktops to the table. tiago_evaluate judges the end
 # from ground truth (result.json); the map is scored against the world
 # file; a short real-time run shows the topics with tiago_topic.
 # Everything lands in runs/demo-<time>/. Usage: deploy/demo.sh
