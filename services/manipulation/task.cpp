@@ -401,24 +401,23 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd over, down, back;
-    std::vector<Eigen::VectorXd> line;  // the retreat from the jar let go, straight
+    // The retreat is one joint-space move: on the straight line the open
+    // fingers, tangent to the jar let go, dragged it 2-3 cm along (23 of 41
+    // level-1 runs moved a placed jar); the joint move's bow frees it.
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
         !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
-        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", line, p)) {
+        !solve(ik, targets.pre_grasp, down, IkGoal::kPose, "the retreat", back, p)) {
       if (i == 0) return p;
       continue;
     }
-    back = line.back();
     if (checks) {
       const double step = checks->planner.max_step;
       const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
-      for (auto& q : line) q = with_fingers(k, q, c.open_position);
-      back = line.back();
+      back = with_fingers(k, back, c.open_position);
       auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
       if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
       if (!why) why = straight_collision(checks->checker, "lowering onto the place", over, down, step);
-      for (std::size_t j = 0; j < line.size() && !why; ++j)
-        why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : line[j - 1], line[j], step);
+      if (!why) why = straight_collision(*let_go, "the retreat", open_down, back, step);
       if (why) {
         if (!first_collision) first_collision = why;
         continue;
@@ -430,7 +429,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     }
     p.steps.push_back(move("lower", down, c.slow_scale));
     p.steps.push_back(gripper("open", c.open_position, 0.5));
-    for (const auto& q : line) p.steps.push_back(move("retreat", q, c.slow_scale));
+    p.steps.push_back(move("retreat", back, c.slow_scale));
     p.cost += travel(k, over, down) + travel(k, down, back);
     p.planning_seconds = since(t0);
     return p;

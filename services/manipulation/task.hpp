@@ -52,7 +52,7 @@ struct TaskConfig {
   double pre_grasp_distance{0.12};   ///< m back from the jar along the approach
   double lift{0.10};                 ///< m to lift a grasped jar
   double place_above{0.03};          ///< m: a held jar's base is released this far above the surface
-  double line_spacing{0.03};         ///< m between the IK solutions of the straight approach and retreat
+  double line_spacing{0.03};         ///< m between the IK solutions of the straight approach onto a jar
 };
 
 /// One step of a task.
