@@ -318,6 +318,7 @@ TEST(HeightMap, CentimetresAreRoundedClampedAndMinusOneWhereUnseen) {
   const auto depth = render(camera, {tall, low}, -0.03);
   auto config = wide();
   config.stride = 1;  // 2.5 m away, every pixel: enough points a cell
+  config.ceiling = 3.0;  // the encoding's clamp, not the ceiling, is tested here
   HeightMap m(config);
   m.integrate(depth.data(), camera, kNoBody);
   const auto cm = m.centimetres();
@@ -327,6 +328,14 @@ TEST(HeightMap, CentimetresAreRoundedClampedAndMinusOneWhereUnseen) {
   EXPECT_EQ(at(2.15, -0.45), 74) << "0.744 m";
   EXPECT_EQ(at(2.15, 0.45), 0) << "the floor, 3 cm below 0, clamped";
   EXPECT_EQ(at(-3.0, 0.0), grid::kUnknown) << "behind the camera";
+  // Under the default ceiling (1.3 m) the box's top is left out: seen from
+  // above, nothing of it is below the ceiling.
+  config.ceiling = HeightMapConfig{}.ceiling;
+  HeightMap capped(config);
+  capped.integrate(depth.data(), camera, kNoBody);
+  const auto low_cm = capped.centimetres();
+  EXPECT_EQ(low_cm.data[static_cast<std::size_t>(low_cm.info.index(low_cm.info.cell_of({1.15, 0.0})))], grid::kUnknown);
+  EXPECT_EQ(low_cm.data[static_cast<std::size_t>(low_cm.info.index(low_cm.info.cell_of({2.15, -0.45})))], 74);
 }
 
 TEST(HeightMap, AFrameCostsAFewMilliseconds) {
