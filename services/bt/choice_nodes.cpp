@@ -400,8 +400,6 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
   };
 }
 
-StandConfig work_config() { return StandConfig{}; }
-
 /// A stand pose for `work` on `target`; logs the choice or why there is none.
 std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& target, bool place,
                                const StandConfig& config, bool quiet = false) {
@@ -444,7 +442,7 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
         const auto work = n.get_input<std::string>("work");
         if (work != "grasp" && work != "place")
           throw std::runtime_error(n.describe() + ": work must be grasp or place, not '" + work + "'");
-        const auto s = stand_for(m, {t[0], t[1], t[2]}, work == "place", work_config());
+        const auto s = stand_for(m, {t[0], t[1], t[2]}, work == "place", StandConfig{});
         if (!s) return Status::kFailure;
         n.set_output("pose", to_vec(s->pose));
         return Status::kSuccess;
@@ -473,7 +471,7 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
                     obstacles.size());
           return Status::kFailure;
         }
-        StandConfig c = work_config();
+        StandConfig c;
         c.max_checks = 12;
         c.enough = 2;
         std::optional<Stand> best;
