@@ -51,7 +51,7 @@ struct TaskConfig {
   double open_position{0.045};       ///< m per finger
   double pre_grasp_distance{0.12};   ///< m back from the jar along the approach
   double lift{0.10};                 ///< m to lift a grasped jar
-  double place_above{0.03};          ///< m: a held jar's base is released this far above the surface
+  double place_above{0.012};         ///< m: a held jar's base is released this far above the surface
   double line_spacing{0.03};         ///< m between the IK solutions of the straight approach onto a jar
 };
 
