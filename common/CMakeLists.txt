@@ -58,7 +58,7 @@ if(TIAGO_BUILD_TESTS)
     LIBS tiago::places
     LABELS "unit;common" TIMEOUT 30)
   tiago_add_gtest(dds_unit_tests
-    SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp dds/test/lockstep_test.cpp
+    SOURCES dds/test/qos_test.cpp dds/test/action_test.cpp dds/test/lockstep_test.cpp dds/test/stamped_history_test.cpp
     LIBS tiago::dds tiago::test_support
     LABELS "unit;common" TIMEOUT 60)
 endif()

@@ -40,15 +40,9 @@ constexpr double kBoxHeight = 0.30;   ///< m
 constexpr double kArrivalSlack = 0.015;  ///< m added to the scene's margins when choosing a stand pose
 
 std::optional<grid::OccupancyGrid> cspace_of(const MissionContext& m) {
-  const auto msg = m.cspace ? m.cspace->get() : std::nullopt;
+  const auto msg = m.settled(m.cspace);
   if (!msg) return std::nullopt;
   return dds::from_msg(*msg);
-}
-
-std::optional<Eigen::Vector2d> robot_of(const MissionContext& m) {
-  const auto gps = m.gps->get();
-  if (!gps) return std::nullopt;
-  return Eigen::Vector2d(gps->point().x(), gps->point().y());
 }
 
 /// One navigation request at a time, for the nodes that make several.
@@ -107,7 +101,7 @@ class Explore final : public StatefulAction {
 
   std::vector<Frontier> frontiers() const {
     const auto cs = cspace_of(m_);
-    const auto robot = robot_of(m_);
+    const auto robot = m_.position();
     if (!cs || !robot) return {};
     auto fs = find_frontiers(*cs, *robot, config_);
     std::erase_if(fs, [&](const Frontier& f) {
@@ -118,13 +112,20 @@ class Explore final : public StatefulAction {
   }
 
   Status next() {
-    if (!cspace_of(m_) || !robot_of(m_)) {
-      if (now() - started_ < 5.0) return Status::kRunning;  // the first map and pose are on their way
-      log::warn("bt: {}: cannot explore: no configuration space or no pose", stamp(m_));
+    const auto cs = cspace_of(m_);
+    const auto robot = m_.position();
+    // The first scans are on their way while the robot's own cell is unseen.
+    const bool seen = cs && robot && cs->info.contains(cs->info.cell_of(*robot)) &&
+                      cs->data[static_cast<std::size_t>(cs->info.index(cs->info.cell_of(*robot)))] >= 0;
+    waiting_ = !seen;
+    if (!seen) {
+      if (now() - started_ < 5.0) return Status::kRunning;
+      log::warn("bt: {}: cannot explore: {}", stamp(m_),
+                !cs ? "no configuration space" : !robot ? "no pose" : "the robot's own cell is unseen in the map");
       return Status::kFailure;
     }
     const auto fs = frontiers();
-    const auto map = m_.map->get();
+    const auto map = m_.settled(m_.map);
     const double known = map ? known_fraction(*map) : 0.0;
     if (fs.empty()) {
       log::info("bt: {}: explored in {:.1f} s after {} frontiers: none of at least {:.2f} m is left that the robot "
@@ -149,6 +150,7 @@ class Explore final : public StatefulAction {
   }
 
   Status on_running() override {
+    if (waiting_) return next();
     if (const auto r = nav_.poll()) {
       visited_.push_back(goal_);
       if (r->first != Code::OK) log::warn("bt: {}: the frontier at ({:.2f}, {:.2f}) was not reached: {}", stamp(m_),
@@ -178,12 +180,13 @@ class Explore final : public StatefulAction {
   std::vector<Eigen::Vector2d> visited_;
   Eigen::Vector2d goal_{0, 0};
   int goals_{0};
+  bool waiting_{false};  ///< for the first map: no request out
   double started_{0}, last_check_{0};
 };
 
 /// The detection of `label` seen at least `min_sightings` times, as x;y;z.
 std::optional<Vec> sighting(const MissionContext& m, const std::string& label, int min_sightings) {
-  const auto d = m.detections->get();
+  const auto d = m.settled(m.detections);
   if (!d) return std::nullopt;
   for (const auto& det : d->detections())
     if (det.label() == label && det.sightings() >= static_cast<std::uint32_t>(min_sightings))
@@ -242,7 +245,7 @@ class SearchJar final : public StatefulAction {
       return Status::kFailure;
     }
     const auto cs = cspace_of(m_);
-    const auto robot = robot_of(m_);
+    const auto robot = m_.position();
     if (!cs || !robot) {
       log::warn("bt: {}: cannot search for {}: no configuration space or no pose", stamp(m_), label);
       return Status::kFailure;
@@ -334,13 +337,13 @@ class SearchJar final : public StatefulAction {
 manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& target) {
   grid::GridInfo info;
   std::vector<std::int8_t> cells;
-  if (const auto map = m.map->get()) {
+  if (const auto map = m.settled(m.map)) {
     auto g = dds::from_msg(*map);
     info = g.info;
     cells = std::move(g.data);
   }
   std::vector<manipulation::SceneObject> objects;
-  if (const auto d = m.detections->get())
+  if (const auto d = m.settled(m.detections))
     for (const auto& det : d->detections()) {
       const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
       if ((p.head<2>() - target.head<2>()).norm() < kSameObject || !m.places->under(p.head<2>())) continue;
@@ -360,7 +363,7 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
   manipulation::SceneConfig config;
   config.margin += kArrivalSlack;
   manipulation::ArmScene scene(*m.places, info, cells, objects, config);
-  if (const auto seen = m.height_map ? m.height_map->get() : std::nullopt) {
+  if (const auto seen = m.settled(m.height_map)) {
     const auto g = dds::from_msg(*seen);
     scene.add_seen_heights(g.info, g.data, {target.head<2>()});
   }
@@ -404,7 +407,7 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
 std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& target, bool place,
                                const StandConfig& config, bool quiet = false) {
   const auto cs = cspace_of(m);
-  const auto robot = robot_of(m);
+  const auto robot = m.position();
   if (!cs || !robot) {
     log::warn("bt: {}: no configuration space or no pose to choose a stand-point with", stamp(m));
     return std::nullopt;
@@ -453,11 +456,11 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
       "PlaceSpot",
       [&m](Node& n) {
         const auto& table = m.places->placement();
-        const auto robot = robot_of(m);
+        const auto robot = m.position();
         if (!robot) return Status::kFailure;
         std::vector<SurfaceObstacle> obstacles;
         for (const auto& p : m.placed) obstacles.push_back({p, 0.045});
-        if (const auto d = m.detections->get())
+        if (const auto d = m.settled(m.detections))
           for (const auto& det : d->detections()) {
             const Eigen::Vector2d at(det.position().x(), det.position().y());
             if (!table.contains(at, -0.05)) continue;

@@ -55,11 +55,14 @@ int main(int argc, char** argv) {
       context.places = &places;
       context.ik = &ik;
       context.arm = &arm;
-      auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
-      auto gps = node.latest<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor());
-      auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
-      auto cspace = node.latest<nav_msgs::msg::OccupancyGrid>("cspace", dds::Qos::latched());
-      auto height_map = node.latest<nav_msgs::msg::OccupancyGrid>("height_map", dds::Qos::latched());
+      // Eight stamps span dds::kSettled and a period of each (the maps come
+      // every 0.25 s, the detections every 0.5 s, the pose every 10 ms).
+      constexpr std::size_t kKept = 8;
+      dds::History<tiago_msgs::msg::Detections> detections(node, "detections", dds::Qos::latched(), kKept);
+      dds::History<geometry_msgs::msg::PointStamped> gps(node, "gps", dds::Qos::sensor(), kKept);
+      dds::History<nav_msgs::msg::OccupancyGrid> map(node, "map", dds::Qos::latched(), kKept);
+      dds::History<nav_msgs::msg::OccupancyGrid> cspace(node, "cspace", dds::Qos::latched(), kKept);
+      dds::History<nav_msgs::msg::OccupancyGrid> height_map(node, "height_map", dds::Qos::latched(), kKept);
       std::unique_ptr<dds::NavigateClient> navigate;
       std::unique_ptr<dds::ManipulateClient> manipulate;
       std::unique_ptr<dds::LockstepParticipant> lockstep;
@@ -90,11 +93,11 @@ int main(int argc, char** argv) {
       context.lockstep = lockstep.get();
       context.navigate = navigate.get();
       context.manipulate = manipulate.get();
-      context.detections = detections.get();
-      context.gps = gps.get();
-      context.map = map.get();
-      context.cspace = cspace.get();
-      context.height_map = height_map.get();
+      context.detections = &detections;
+      context.gps = &gps;
+      context.map = &map;
+      context.cspace = &cspace;
+      context.height_map = &height_map;
       bt::Factory factory;
       bt::register_mission_nodes(factory, context);
       bt::TreeOptions options;

@@ -9,6 +9,12 @@ namespace tiago::bt {
 
 std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
 
+std::optional<Eigen::Vector2d> MissionContext::position() const {
+  const auto p = gps ? gps->as_of(now - std::chrono::milliseconds(20)) : std::nullopt;
+  if (!p) return std::nullopt;
+  return Eigen::Vector2d(p->point().x(), p->point().y());
+}
+
 std::vector<double> jar_centre(const MissionContext& c, double x, double y, double z) {
   const places::Surface* s = c.places ? c.places->under({x, y}) : nullptr;
   return {x, y, s ? s->height + c.jar_height / 2 : z};
@@ -190,7 +196,7 @@ class FindJar final : public StatefulAction {
   }
   Status on_running() override {
     const auto label = get_input<std::string>("label");
-    if (const auto d = context_.detections->get()) {
+    if (const auto d = context_.settled(context_.detections)) {
       const auto latest = *d;
       for (const auto& det : latest.detections()) {
         if (det.label() != label || det.sightings() < static_cast<std::uint32_t>(get_input<int>("min_sightings")))
@@ -245,7 +251,7 @@ class MapKnown final : public StatefulAction {
   }
   Status on_running() override {
     if (now() - start_ < get_input<double>("wait")) return Status::kRunning;
-    const auto map = context_.map->get();
+    const auto map = context_.settled(context_.map);
     const double known = map ? known_fraction(*map) : 0.0, needed = get_input<double>("min_known");
     log::info("bt: {}: {:.0f} % of the map is known, {:.0f} % needed{}", stamp(context_), 100 * known, 100 * needed,
               known >= needed ? "" : ": mapping first");

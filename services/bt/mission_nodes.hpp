@@ -26,6 +26,7 @@
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
+#include "common/dds/stamped_history.hpp"
 #include "common/places/places.hpp"
 #include "services/bt/factory.hpp"
 #include "services/bt/target_tally.hpp"
@@ -38,12 +39,22 @@ struct MissionContext {
   dds::LockstepParticipant* lockstep{nullptr};
   dds::NavigateClient* navigate{nullptr};
   dds::ManipulateClient* manipulate{nullptr};
-  dds::Latest<tiago_msgs::msg::Detections>* detections{nullptr};
-  dds::Latest<geometry_msgs::msg::PointStamped>* gps{nullptr};
-  dds::Latest<nav_msgs::msg::OccupancyGrid>* map{nullptr};
-  dds::Latest<nav_msgs::msg::OccupancyGrid>* cspace{nullptr};
-  dds::Latest<nav_msgs::msg::OccupancyGrid>* height_map{nullptr};  ///< perception's, cm a cell
+  // The topics, read through settled() and position() so that a run's
+  // choices do not hang on which message DDS delivered by this tick.
+  dds::History<tiago_msgs::msg::Detections>* detections{nullptr};
+  dds::History<geometry_msgs::msg::PointStamped>* gps{nullptr};
+  dds::History<nav_msgs::msg::OccupancyGrid>* map{nullptr};
+  dds::History<nav_msgs::msg::OccupancyGrid>* cspace{nullptr};
+  dds::History<nav_msgs::msg::OccupancyGrid>* height_map{nullptr};  ///< perception's, cm a cell
   Nanos now{0};  ///< the tick being served
+  /// The newest message of `topic` stamped dds::kSettled before this tick.
+  template <class T> std::optional<T> settled(const dds::History<T>* topic) const {
+    return topic ? topic->settled(now) : std::nullopt;
+  }
+  /// The robot's position two control periods before this tick (the
+  /// simulator sends a tick's pose before its clock; two periods leave DDS
+  /// room), if known.
+  std::optional<Eigen::Vector2d> position() const;
   TargetTally targets;  ///< the jars carried and given up, for the end of the run
   /// What the choosing nodes (choice_nodes.hpp) reason with.
   const places::Places* places{nullptr};

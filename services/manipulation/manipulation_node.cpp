@@ -94,9 +94,10 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   gripper_sub_ = node.subscribe<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5), keep(gripper_));
   gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
   compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
-  map_sub_ = node.subscribe<nav_msgs::msg::OccupancyGrid>("map", Qos::latched(), keep(map_));
-  detections_sub_ = node.subscribe<tiago_msgs::msg::Detections>("detections", Qos::latched(), keep(detections_));
-  height_map_sub_ = node.subscribe<nav_msgs::msg::OccupancyGrid>("height_map", Qos::latched(), keep(height_map_));
+  // Eight stamps span dds::kSettled and a period (0.25 s, 0.5 s) of each.
+  map_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "map", Qos::latched(), 8);
+  detections_ = std::make_unique<dds::History<tiago_msgs::msg::Detections>>(node, "detections", Qos::latched(), 8);
+  height_map_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "height_map", Qos::latched(), 8);
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
         return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
@@ -165,24 +166,27 @@ void ManipulationNode::finish_locked(std::uint16_t code, const std::string& mess
   ++served_;
 }
 
-ArmScene ManipulationNode::scene_locked(const Eigen::Vector3d& target, std::uint8_t action, bool holding,
+ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, std::uint8_t action, bool holding,
                                        const Eigen::Vector3d& grasp_point, std::string& target_label) const {
   grid::GridInfo info;
   std::vector<std::int8_t> cells;
-  if (map_) {
-    auto g = dds::from_msg(*map_);
+  const auto map = map_->settled(t);
+  const auto detections = detections_->settled(t);
+  const auto height_map = height_map_->settled(t);
+  if (map) {
+    auto g = dds::from_msg(*map);
     info = g.info;
     cells = std::move(g.data);
   }
   std::vector<SceneObject> objects;
-  if (detections_) {
+  if (detections) {
     // The jar being grasped is no obstacle, nor is any other track of it
     // (a jar that moved is a new track); the carried one is the held object.
     if (action == Action::GRASP)
-      for (const auto& d : detections_->detections())
+      for (const auto& d : detections->detections())
         if ((Eigen::Vector2d(d.position().x(), d.position().y()) - target.head<2>()).norm() < config_.target_match)
           target_label = d.label();
-    for (const auto& d : detections_->detections()) {
+    for (const auto& d : detections->detections()) {
       const Eigen::Vector3d p(d.position().x(), d.position().y(), d.position().z());
       if (!target_label.empty() && d.label() == target_label) continue;
       if (holding && ((!held_label_.empty() && d.label() == held_label_) || (p - grasp_point).norm() < 0.15)) continue;
@@ -193,18 +197,18 @@ ArmScene ManipulationNode::scene_locked(const Eigen::Vector3d& target, std::uint
     }
   }
   ArmScene scene(places_, info, cells, objects, config_.scene);
-  if (config_.use_height_map && height_map_) {
+  if (config_.use_height_map && height_map) {
     // The jar being grasped, the place spot and the carried jar are no obstacles.
     std::vector<Eigen::Vector2d> clear;
     if (action == Action::GRASP || action == Action::PLACE) clear.push_back(target.head<2>());
     if (holding) clear.push_back(grasp_point.head<2>());
-    const auto seen = dds::from_msg(*height_map_);
+    const auto seen = dds::from_msg(*height_map);
     scene.add_seen_heights(seen.info, seen.data, clear);
   }
   return scene;
 }
 
-void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
+void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Nanos t) {
   if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
   active_ = std::make_unique<Active>();
   active_->goal = g;
@@ -226,7 +230,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g) {
   const BasePose base_pose{gps_->point().x(), gps_->point().y(), compass_->yaw()};
   const Eigen::Vector3d grasp_point = base * kinematics_.pose("grasp_frame", state->q).translation();
   std::string target_label;
-  const ArmScene scene = config_.check_motions ? scene_locked(world, g.action(), holding, grasp_point, target_label)
+  const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)
                                                : ArmScene();
   const ArmChecker checker(arm_model_, scene, base_pose,
                            holding ? std::optional<HeldObject>(HeldObject{config_.jar_radius, config_.jar_height})
@@ -274,7 +278,7 @@ void ManipulationNode::on_tick(Nanos t) {
   });
   std::erase_if(goals_, [&](const tiago_msgs::msg::ManipulateGoal& g) {
     if (!dds::sent_before(g.goal_id(), t)) return false;
-    start_locked(g);
+    start_locked(g, t);
     return true;
   });
   if (!active_ || !active_->task) return;

@@ -6,12 +6,15 @@
 /// cmd/gripper. World targets are put in base_link with the robot's own
 /// pose (gps, compass). Each request's moves are checked against the scene
 /// the robot knows, built when the request starts from the places file,
-/// the latest map, the camera's height map and the latest detections (the jar being grasped or
-/// carried left out), and planned round it (task.hpp, MotionChecks).
+/// the map, the camera's height map and the detections (the jar being grasped or
+/// carried left out), and planned round it (task.hpp, MotionChecks). The
+/// topics are read as they were dds::kSettled before the request's tick,
+/// so that every lockstep run plans on the same scene.
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/dds/stamped_history.hpp"
 #include "common/places/places.hpp"
 #include "services/manipulation/arm_scene.hpp"
 #include "services/manipulation/task.hpp"
@@ -53,10 +56,10 @@ class ManipulationNode {
  private:
   struct Active;
   void on_tick(Nanos t);
-  void start_locked(const tiago_msgs::msg::ManipulateGoal& g);
+  void start_locked(const tiago_msgs::msg::ManipulateGoal& g, Nanos t);
   void finish_locked(std::uint16_t code, const std::string& message);
   std::optional<ArmState> state_locked() const;
-  ArmScene scene_locked(const Eigen::Vector3d& target, std::uint8_t action, bool holding,
+  ArmScene scene_locked(Nanos t, const Eigen::Vector3d& target, std::uint8_t action, bool holding,
                         const Eigen::Vector3d& grasp_point, std::string& target_label) const;
 
   ManipulationConfig config_;
@@ -71,9 +74,6 @@ class ManipulationNode {
   std::optional<tiago_msgs::msg::GripperState> gripper_;
   std::optional<geometry_msgs::msg::PointStamped> gps_;
   std::optional<tiago_msgs::msg::Compass> compass_;
-  std::optional<nav_msgs::msg::OccupancyGrid> map_;
-  std::optional<tiago_msgs::msg::Detections> detections_;
-  std::optional<nav_msgs::msg::OccupancyGrid> height_map_;
   std::vector<tiago_msgs::msg::ManipulateGoal> goals_;
   std::vector<tiago_msgs::msg::GoalId> cancels_;
   std::unique_ptr<Active> active_;
@@ -85,9 +85,9 @@ class ManipulationNode {
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GripperState>> gripper_sub_;
   std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
-  std::unique_ptr<dds::Subscriber<nav_msgs::msg::OccupancyGrid>> map_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Detections>> detections_sub_;
-  std::unique_ptr<dds::Subscriber<nav_msgs::msg::OccupancyGrid>> height_map_sub_;
+  std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> map_;
+  std::unique_ptr<dds::History<tiago_msgs::msg::Detections>> detections_;
+  std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> height_map_;
   std::unique_ptr<dds::ManipulateServer> server_;
 };
 

@@ -194,14 +194,9 @@ TEST(Mission, ARunThatReachesItsTimeLimitFailsWithThatReason) {
 // The services started one by one by hand, the tree first and the simulator
 // last, give the very run that compose.sh gives: lockstep time starts once
 // every participant is there, and from then on the run repeats bit for bit.
-// DISABLED, a known regression (issue 14's progress note, README "Known
-// limitations"): the choosing nodes of tiago_bt (Explore, StandPoint,
-// PlaceSpot) and the manipulation service's arm scene read the newest map,
-// cspace, height map and detections, and which message is the newest at a
-// given tick is up to DDS, so two runs of the same world now part after a
-// few ticks (38.2 s against 43.2 s here). They must read the message of a
-// fixed tick instead; then this test comes back as it is.
-TEST(Mission, DISABLED_ServicesStartedByHandInAnyOrderGiveTheSameRunAsCompose) {
+// (The choosing nodes and the arm scene read each topic as it was
+// dds::kSettled before their tick, not the newest message DDS delivered.)
+TEST(Mission, ServicesStartedByHandInAnyOrderGiveTheSameRunAsCompose) {
   const auto run = fs::temp_directory_path() / ("mission_by_hand_" + std::to_string(::getpid()));
   fs::remove_all(run);
   fs::create_directories(run / "hand");

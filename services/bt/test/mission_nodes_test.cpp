@@ -74,9 +74,9 @@ TEST(MissionNodes, KnownFractionCountsFreeAndOccupiedCells) {
 /// Runs `<MapKnown/>` against whatever `map` the domain has; its outcome.
 Status map_known_on(int domain) {
   dds::Node node("bt_test", dds::NodeOptions{"shm", domain});
-  auto map = node.latest<nav_msgs::msg::OccupancyGrid>("map", dds::Qos::latched());
+  dds::History<nav_msgs::msg::OccupancyGrid> map(node, "map", dds::Qos::latched(), 4);
   MissionContext context;
-  context.map = map.get();
+  context.map = &map;
   Factory factory;
   register_mission_nodes(factory, context);
   TreeOptions options;
@@ -88,6 +88,7 @@ Status map_known_on(int domain) {
   Status s = Status::kRunning;
   // Simulated time goes as fast as wall time: the map has 2 s to arrive.
   for (; s == Status::kRunning && t <= 3; t += 0.02) {
+    context.now = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(t));
     s = tree.tick_once();
     std::this_thread::sleep_for(20ms);
   }
