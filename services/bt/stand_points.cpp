@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 namespace tiago::bt {
@@ -61,12 +62,33 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
     const auto arm = reach(s.pose, why);
     if (!arm) {
       out.last_refusal = why;
+      const auto kind = refusal_kind(why);
+      auto it = std::find_if(out.refusals.begin(), out.refusals.end(), [&](const auto& r) { return r.first == kind; });
+      if (it == out.refusals.end()) out.refusals.emplace_back(kind, 1);
+      else ++it->second;
       continue;
     }
     ++out.passed;
     s.arm = *arm;
     s.cost += config.arm_weight * *arm;
     if (!out.best || s.cost < out.best->cost) out.best = s;
+  }
+  std::stable_sort(out.refusals.begin(), out.refusals.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return out;
+}
+
+std::string refusal_kind(const std::string& why) {
+  std::string out;
+  for (std::size_t i = 0; i < why.size();) {
+    const bool sign = why[i] == '-' && i + 1 < why.size() && std::isdigit(static_cast<unsigned char>(why[i + 1]));
+    if (!sign && !std::isdigit(static_cast<unsigned char>(why[i]))) {
+      out += why[i++];
+      continue;
+    }
+    i += sign ? 1 : 0;
+    while (i < why.size() && (std::isdigit(static_cast<unsigned char>(why[i])) || why[i] == '.')) ++i;
+    out += '#';
   }
   return out;
 }
@@ -79,8 +101,12 @@ std::string explain(const StandChoice& c, const StandConfig& config, const std::
   if (c.reachable == 0)
     return fmt::format("none of the {} free stand-points within {:.2f} m can be driven to", c.free,
                        config.max_distance);
-  return fmt::format("no stand-point within {:.2f} m has {} ({} checked of {} reachable{}{})", config.max_distance,
-                     what, c.checked, c.reachable, c.last_refusal.empty() ? "" : "; the last: ", c.last_refusal);
+  std::string why;
+  for (std::size_t i = 0; i < c.refusals.size() && i < 2; ++i)
+    why += fmt::format("; {} of them: {}", c.refusals[i].second, c.refusals[i].first);
+  if (!c.last_refusal.empty()) why += "; the last: " + c.last_refusal;
+  return fmt::format("no stand-point within {:.2f} m has {} ({} checked of {} reachable{})", config.max_distance,
+                     what, c.checked, c.reachable, why);
 }
 
 }  // namespace tiago::bt

@@ -50,7 +50,13 @@ struct StandChoice {
   std::optional<Stand> best;
   int candidates{0}, free{0}, reachable{0}, checked{0}, passed{0};
   std::string last_refusal;  ///< the reach check's reason for the last candidate it refused
+  /// The reach check's reasons by kind (refusal_kind), most frequent first.
+  std::vector<std::pair<std::string, int>> refusals;
 };
+
+/// A refusal's kind: its text with every number written '#', so that one
+/// cause met at several poses counts once.
+std::string refusal_kind(const std::string& why);
 
 /// The reach check: the arm's cost from base pose (x, y, yaw), or nothing
 /// with the reason in `why`.
@@ -62,7 +68,8 @@ StandChoice choose_stand(const grid::OccupancyGrid& cspace, const grid::Grid<flo
                          const Eigen::Vector2d& target, const StandConfig& config, const ReachCheck& reach);
 
 /// "no stand-point within 0.95 m ...": why a choice found nothing, for the log
-/// and the tree's failure. `what` names the work ("an IK solution for the grasp").
+/// and the tree's failure, with the two commonest refusals and the last.
+/// `what` names the work ("an IK solution for the grasp").
 std::string explain(const StandChoice& c, const StandConfig& config, const std::string& what);
 
 }  // namespace tiago::bt

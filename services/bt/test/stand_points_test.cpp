@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 namespace tiago::bt {
 namespace {
 
@@ -21,7 +23,7 @@ ReachCheck within(double reach) {
   return [reach](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
     const double d = (Eigen::Vector2d(3.2, 2.0) - pose.head<2>()).norm();
     if (d > reach) {
-      why = "too far";
+      why = fmt::format("too far: {:.2f} m", d);
       return std::nullopt;
     }
     return d;
@@ -49,7 +51,11 @@ TEST(StandPoints, AnArmThatCannotReachGivesTheReason) {
   EXPECT_FALSE(c.best);
   const auto why = explain(c, StandConfig{}, "an IK solution for the grasp");
   EXPECT_NE(why.find("no stand-point within 1.05 m has an IK solution for the grasp"), std::string::npos) << why;
-  EXPECT_NE(why.find("too far"), std::string::npos) << why;
+  // Every refusal was of one kind: counted together, numbers left out.
+  EXPECT_NE(why.find(fmt::format("{} of them: too far: # m", c.checked)), std::string::npos) << why;
+  EXPECT_NE(why.find("the last: too far: "), std::string::npos) << why;
+  EXPECT_EQ(refusal_kind("arm_4_link would touch east_counter at (1.45, -0.25, 0.91) (32 IK solutions tried)"),
+            "arm_#_link would touch east_counter at (#, #, #) (# IK solutions tried)");
 }
 
 TEST(StandPoints, FloorThatCannotBeDrivenToIsNotChosen) {
