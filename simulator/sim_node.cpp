@@ -160,7 +160,10 @@ bool SimNode::wait_for_acks(Nanos stamp) {
         ++it;
         continue;
       }
-      if (std::chrono::duration<double>(now - it->second.last_heard).count() > config_.ack_timeout) {
+      // Silent since this tick went out or since it was last heard, if later:
+      // a peer that acknowledged the previous tick while another took long
+      // over it has had no tick to answer meanwhile.
+      if (std::chrono::duration<double>(now - std::max(t0, it->second.last_heard)).count() > config_.ack_timeout) {
         log::warn("sim: '{}' sent no acknowledgement for {} s: dropped from lockstep", it->first, config_.ack_timeout);
         ++stats_.dropped_participants;
         it = participants_.erase(it);

@@ -127,8 +127,9 @@ void LockstepParticipant::keep_alive() {
       it = timed_.erase(it);
       release_locked();
     }
-    // Busy, not gone: repeat the last acknowledgement, which moves no time.
-    if (holds_ > 0 && acked_ >= Nanos{0} && now - last_keep_alive_ > std::chrono::milliseconds(500)) {
+    // Busy (held, or a long on_tick), not gone: repeat the last
+    // acknowledgement, which moves no time.
+    if ((holds_ > 0 || in_tick_) && acked_ >= Nanos{0} && now - last_keep_alive_ > std::chrono::milliseconds(500)) {
       ack_locked(acked_);
       last_keep_alive_ = now;
     }

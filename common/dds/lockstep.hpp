@@ -10,7 +10,8 @@
 ///
 /// Work that must happen "between two ticks" (a plan, a map update) holds
 /// the participant: acknowledgements wait until it is released, and a
-/// keep-alive repeats the last one meanwhile so the simulator does not drop
+/// keep-alive repeats the last one meanwhile (and during an on_tick that
+/// takes long, a choice of the tree say) so the simulator does not drop
 /// a participant that is merely busy.
 
 #include "common/clock.hpp"
