@@ -299,6 +299,10 @@ Plan plan_named_pose(const robot::Kinematics& k, const std::string& pose, const 
     p.message = fmt::format("no pose '{}' in the robot description", pose);
     return p;
   }
+  // Already there, nothing moves, so nothing can be touched that is not
+  // touched now (the tucked elbow by a wall is nearer it than the scene's
+  // margins allow).
+  if ((target - start).cwiseAbs().maxCoeff() <= c.joint_tolerance) checks = nullptr;
   if (checks) {
     if (const auto hit = checks->checker.check(target)) {
       p.error = TaskError::kUnreachable;

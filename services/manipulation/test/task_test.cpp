@@ -256,6 +256,24 @@ TEST(ManipulationTask, TheStockGraspPlannedInTheKnownSceneTouchesNothingButTheJa
   EXPECT_TRUE(touched.empty());
 }
 
+TEST(ManipulationTask, ANamedPoseThatWouldTouchIsRefusedUnlessTheArmIsThereAlready) {
+  const robot::Kinematics k(robot::load_robot(robot::default_robot_file()));
+  const ArmModel model(k);
+  const Eigen::VectorXd tucked = k.with_pose("tucked", k.neutral());
+  // A post right where the tucked elbow is, the base at the origin.
+  const Eigen::Vector3d elbow =
+      k.base_link_in_world(0, 0, 0) * k.link_poses(tucked)[static_cast<std::size_t>(k.link_index("arm_4_link"))].translation();
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {},
+                       {{"a post", elbow.head<2>(), 0.03, 2.0}});
+  const ArmChecker checker(model, scene, {0, 0, 0});
+  const MotionChecks checks{checker};
+  TaskConfig c;
+  const auto from_neutral = plan_named_pose(k, "tucked", k.neutral(), c, &checks);
+  EXPECT_EQ(from_neutral.error, TaskError::kUnreachable);
+  EXPECT_NE(from_neutral.message.find("a post"), std::string::npos) << from_neutral.message;
+  EXPECT_EQ(plan_named_pose(k, "tucked", tucked, c, &checks).error, TaskError::kOk) << "nothing moves";
+}
+
 TEST(ManipulationTask, ACandidateBasePoseIsRatedWithTheSamePlanEveryTime) {
   Bench b;
   const auto& honey = b.sim.world().jars[0];
