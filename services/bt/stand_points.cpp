@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <numeric>
 
 namespace tiago::bt {
 
@@ -27,6 +28,7 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
                          const StandConfig& config, const ReachCheck& reach) {
   StandChoice out;
   std::vector<Stand> candidates;
+  std::vector<int> sector_of;  ///< per candidate
   const int rings = static_cast<int>(std::floor((config.max_distance - config.min_distance) / config.distance_step + 1e-9)) + 1;
   for (int r = 0; r < rings; ++r) {
     const double d = config.min_distance + r * config.distance_step;
@@ -50,13 +52,20 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
         s.cost = w + config.cspace_weight * cspace_at(cs, p) / 99.0 +
                  config.reach_weight * std::max(0.0, d - config.comfortable);
         candidates.push_back(s);
+        sector_of.push_back(k * std::max(1, config.sectors) / config.directions);
       }
     }
   }
-  // Cheapest walk first; the candidate order breaks ties, so runs repeat.
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Stand& a, const Stand& b) { return a.cost < b.cost; });
-  for (auto& s : candidates) {
-    if (out.checked >= config.max_checks || out.passed >= config.enough) break;
+  // Cheapest first (the candidate order breaks ties, so runs repeat); the
+  // candidates of a sector refused often wait for a second pass.
+  std::vector<std::size_t> order(candidates.size()), later;
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return candidates[a].cost < candidates[b].cost; });
+  const auto done = [&] { return out.checked >= config.max_checks || out.passed >= config.enough; };
+  // Whether the reach check accepts candidate i.
+  const auto check = [&](std::size_t i) {
+    auto& s = candidates[i];
     ++out.checked;
     std::string why;
     const auto arm = reach(s.pose, why);
@@ -66,12 +75,24 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
       auto it = std::find_if(out.refusals.begin(), out.refusals.end(), [&](const auto& r) { return r.first == kind; });
       if (it == out.refusals.end()) out.refusals.emplace_back(kind, 1);
       else ++it->second;
-      continue;
+      return false;
     }
     ++out.passed;
     s.arm = *arm;
     s.cost += config.arm_weight * *arm;
     if (!out.best || s.cost < out.best->cost) out.best = s;
+    return true;
+  };
+  std::vector<int> refused(static_cast<std::size_t>(std::max(1, config.sectors)), 0);
+  for (const auto i : order) {
+    if (done()) break;
+    auto& n = refused[static_cast<std::size_t>(sector_of[i])];
+    if (n >= config.sector_refusals) later.push_back(i);
+    else if (!check(i)) ++n;
+  }
+  for (const auto i : later) {
+    if (done()) break;
+    check(i);
   }
   std::stable_sort(out.refusals.begin(), out.refusals.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });

@@ -28,6 +28,12 @@ struct StandConfig {
   int max_cspace{80};          ///< highest cspace value a stand pose may have (100: the footprint touches)
   double back_off{0.2};        ///< m behind the pose (along its heading) that must be free too
   int max_checks{40};          ///< candidates given to the reach check, cheapest walk first
+  /// Directions from the target fall in this many sectors; once the reach
+  /// check has refused `sector_refusals` candidates of a sector, its others
+  /// wait until every other sector's have been checked: a neighbouring jar
+  /// that blocks the side the robot comes from does not spend every check.
+  int sectors{8};
+  int sector_refusals{3};
   int enough{4};               ///< stop checking after this many pass
   double arm_weight{0.3};      ///< m of walk that one unit of the reach check's cost is worth
   double cspace_weight{0.5};   ///< m of walk that a cspace value of 99 is worth

@@ -58,6 +58,28 @@ TEST(StandPoints, AnArmThatCannotReachGivesTheReason) {
             "arm_#_link would touch east_counter at (#, #, #) (# IK solutions tried)");
 }
 
+TEST(StandPoints, ASideBlockedByANeighbourDoesNotSpendEveryCheck) {
+  const auto g = room_with_counter();
+  // The robot comes from the south-west; a jar just south of the target
+  // blocks every approach but from the north.
+  const auto walk = walk_distances(g, {0.5, 0.5}, 100, 0.5);
+  const auto blocked = [](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
+    if (pose.y() < 2.3) {
+      why = "the pre-grasp pose would touch the neighbour";
+      return std::nullopt;
+    }
+    return (Eigen::Vector2d(3.2, 2.0) - pose.head<2>()).norm() <= 0.9 ? std::optional<double>(1.0) : std::nullopt;
+  };
+  StandConfig cheapest_only;
+  cheapest_only.sector_refusals = 1000;
+  const auto old = choose_stand(g, walk, {3.2, 2.0}, cheapest_only, blocked);
+  EXPECT_FALSE(old.best) << "the 40 cheapest candidates are all south of the target";
+  const auto c = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, blocked);
+  ASSERT_TRUE(c.best) << explain(c, StandConfig{}, "x");
+  EXPECT_GE(c.best->pose.y(), 2.3);
+  EXPECT_LE(c.checked, StandConfig{}.max_checks);
+}
+
 TEST(StandPoints, FloorThatCannotBeDrivenToIsNotChosen) {
   auto g = room_with_counter();
   // A wall closing the counter's side off from the robot.
