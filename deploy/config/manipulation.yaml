@@ -27,6 +27,6 @@ occupied_threshold: 65     # map values from this up are obstacles
 plan_time_limit: 0.5       # s of wall time for RRT-Connect per move
 ik_candidates: 32          # IK solutions tried per grasp or place for one whose poses touch nothing
 jar_radius: 0.045          # m: a detected or held jar
-box_radius: 0.11           # m: a detected cereal box as a column (half its diagonal)
+box_radius: 0.04           # m: a detected cereal box as a column: half its thickness (its half diagonal, 0.11, covered a jar 1 cm from its face); the height map holds the faces seen
 box_height: 0.30           # m: a detected cereal box (its position is its middle)
 target_match: 0.05         # m: the detection this close to a grasp's target is the jar being grasped

@@ -35,7 +35,10 @@ using Vec = std::vector<double>;
 
 constexpr double kSameObject = 0.08;  ///< m: a detection this near a target is the target
 constexpr double kJarRadius = 0.045;  ///< m, the world's jars
-constexpr double kBoxRadius = 0.11;   ///< m: a cereal box's half-diagonal
+/// m: a cereal box's column, half its thickness: its half diagonal (0.11 m)
+/// covered jars the variants stand 1 cm from its face; the height map
+/// holds the faces the camera saw.
+constexpr double kBoxRadius = 0.04;
 constexpr double kBoxHeight = 0.30;   ///< m
 constexpr double kArrivalSlack = 0.015;  ///< m added to the scene's margins when choosing a stand pose
 

@@ -188,6 +188,9 @@ ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, 
           target_label = d.label();
     for (const auto& d : detections->detections()) {
       const Eigen::Vector3d p(d.position().x(), d.position().y(), d.position().z());
+      // Only what stands on a surface, as tiago_bt's choices see it: a track
+      // made while a jar was carried stays where it was seen, in mid-air.
+      if (!places_.under(p.head<2>())) continue;
       if (!target_label.empty() && d.label() == target_label) continue;
       if (holding && ((!held_label_.empty() && d.label() == held_label_) || (p - grasp_point).norm() < 0.15)) continue;
       if (action == Action::PLACE && (p.head<2>() - target.head<2>()).norm() < config_.target_match) continue;

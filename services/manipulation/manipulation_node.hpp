@@ -38,7 +38,7 @@ struct ManipulationConfig {
   JointPlannerConfig planner;
   int ik_candidates{32};
   double jar_radius{0.045};  ///< m: detected jars, and a held one
-  double box_radius{0.11};   ///< m: a detected cereal box as a column (its half diagonal)
+  double box_radius{0.04};   ///< m: a detected cereal box as a column (half its thickness; the height map has its faces)
   double box_height{0.30};   ///< m: a detected cereal box's height (its position is its middle)
   double target_match{0.05}; ///< m: the detection this close to a grasp's target is the jar grasped
 
