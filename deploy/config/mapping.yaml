@@ -9,6 +9,7 @@ cost_radius: 0.6           # m from an obstacle where the cspace's cost gradient
 cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin))
 unknown_is_obstacle: false # unseen cells stay unknown (-1) in the cspace: the planner tells an unseen goal from an occupied one, and blocks unseen floor unless a request explores
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
+places: ""                 # the room's surfaces, solid in the cspace (the lidar's plane passes under a worktop's overhang and a table's top); empty: deploy/places/kitchen.yaml
 load: ""                   # map YAML to start from; empty: an empty map
 save: ""                   # map YAML to write on exit (and every save_period), with <stem>_cspace.yaml
 save_period: 0.0           # s of simulation time between saves; 0: only on exit

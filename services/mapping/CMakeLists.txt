@@ -19,7 +19,7 @@ endif()
 # tiago::mapping_node — the DDS adapter, and the tiago_mapping executable.
 add_library(tiago_mapping_node STATIC mapping_node.cpp)
 add_library(tiago::mapping_node ALIAS tiago_mapping_node)
-target_link_libraries(tiago_mapping_node PUBLIC tiago::mapping tiago::dds tiago::robot)
+target_link_libraries(tiago_mapping_node PUBLIC tiago::mapping tiago::dds tiago::robot tiago::places)
 tiago_warnings(tiago_mapping_node)
 
 add_executable(tiago_mapping main.cpp)

@@ -52,4 +52,16 @@ grid::OccupancyGrid inflate(const grid::OccupancyGrid& map, const InflationConfi
   return out;
 }
 
+grid::OccupancyGrid with_solids(grid::OccupancyGrid map, const std::vector<Solid>& solids) {
+  for (const auto& r : solids) {
+    const auto a = map.info.cell_of(r.lo), b = map.info.cell_of(r.hi);
+    for (int y = std::max(0, a.y); y <= std::min(map.info.height - 1, b.y); ++y)
+      for (int x = std::max(0, a.x); x <= std::min(map.info.width - 1, b.x); ++x) {
+        const Eigen::Vector2d c = map.info.centre({x, y});
+        if ((c.array() >= r.lo.array()).all() && (c.array() <= r.hi.array()).all()) map[{x, y}] = grid::kOccupied;
+      }
+  }
+  return map;
+}
+
 }  // namespace tiago::mapping

@@ -26,6 +26,17 @@ struct InflationConfig {
 /// distance between the centres less half a cell.
 grid::OccupancyGrid inflate(const grid::OccupancyGrid& map, const InflationConfig& config);
 
+/// A floor-plan rectangle (world, m) that is solid for all the robot
+/// knows: a surface of the places file, whose top the lidar's plane passes
+/// under (a worktop's overhang, a table's top between its legs).
+struct Solid {
+  Eigen::Vector2d lo, hi;
+};
+
+/// `map` with every cell whose centre lies in one of `solids` occupied (100).
+/// The map stays the lidar's; this is for the configuration space.
+grid::OccupancyGrid with_solids(grid::OccupancyGrid map, const std::vector<Solid>& solids);
+
 /// Euclidean distance (m) from each cell's centre to the nearest obstacle
 /// cell's centre (0 on obstacles); obstacles per `inflate`'s rules. Cells
 /// with no obstacle anywhere get a large value.

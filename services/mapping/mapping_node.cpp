@@ -4,6 +4,7 @@
 #include "common/dds/conversions.hpp"
 #include "common/dds/sim_clock.hpp"
 #include "common/logging.hpp"
+#include "common/places/places.hpp"
 #include "common/robot/kinematics.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/mapping/map_io.hpp"
@@ -25,6 +26,7 @@ template <class V> void MappingConfig::visit(V& v) {
   v("cost_scaling", cost_scaling, config::AtLeast{0});
   v("unknown_is_obstacle", unknown_is_obstacle);
   v("robot", robot);
+  v("places", places);
   v("load", load);
   v("save", save);
   v("save_period", save_period, config::AtLeast{0});
@@ -74,6 +76,10 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
   inflation_.cost_radius = config.cost_radius;
   inflation_.cost_scaling = config.cost_scaling;
   inflation_.unknown_is_obstacle = config.unknown_is_obstacle;
+  for (const auto& s : places::load_places(config.places.empty() ? places::default_places_file()
+                                                                 : std::filesystem::path(config.places))
+                           .surfaces)
+    solids_.push_back({s.lo(), s.hi()});
   if (!config.load.empty()) {
     mapper_.seed(load_map(config.load));
     log::info("mapping: starting from {} ({} x {} cells)", config.load, mapper_.info().width, mapper_.info().height);
@@ -154,9 +160,13 @@ void MappingNode::publish() {
     t = now_;
     last_publish_ = t;
   }
-  const auto cs = inflate(map, inflation_);
+  const auto cs = cspace_of(map);
   map_pub_->publish(dds::to_msg(map, t));
   cspace_pub_->publish(dds::to_msg(cs, t));
+}
+
+grid::OccupancyGrid MappingNode::cspace_of(const grid::OccupancyGrid& map) const {
+  return inflate(with_solids(map, solids_), inflation_);
 }
 
 void MappingNode::save(const std::string& yaml_path) {
@@ -166,7 +176,7 @@ void MappingNode::save(const std::string& yaml_path) {
     map = mapper_.occupancy();
   }
   save_map(map, yaml_path);
-  save_map(inflate(map, inflation_), cspace_path(yaml_path));
+  save_map(cspace_of(map), cspace_path(yaml_path));
   log::info("mapping: saved {} and {} ({} scans)", yaml_path, cspace_path(yaml_path).string(), scans_integrated());
 }
 

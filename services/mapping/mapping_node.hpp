@@ -3,7 +3,9 @@
 /// tiago_mapping's DDS adapter: scans and the robot's pose (gps, compass)
 /// in, the occupancy grid and the configuration space out on `map` and
 /// `cspace` (latched, at most once per `publish_period` of simulation time),
-/// and the map on disk in map_server format when asked to.
+/// and the map on disk in map_server format when asked to. The map is the
+/// lidar's; in the cspace the places file's surfaces are solid too (the
+/// lidar's plane passes under a worktop's overhang and a table's top).
 
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
@@ -30,6 +32,7 @@ struct MappingConfig {
   double cost_scaling{6.0};                ///< 1/m
   bool unknown_is_obstacle{false};  ///< see deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart
   std::string robot;                       ///< robot description; empty: deploy/robots/tiago.yaml
+  std::string places;                      ///< the room's surfaces, solid in the cspace; empty: deploy/places/kitchen.yaml
   std::string load;                        ///< map YAML to start from; empty: an empty map
   std::string save;                        ///< map YAML to write (atomically) at each save and on exit
   double save_period{0};                   ///< s of simulation time between saves; 0: only on exit
@@ -58,8 +61,12 @@ class MappingNode {
   MappingNode(dds::Node& node, const MappingConfig& config, const robot::RobotDescription& robot);
   void on_tick(Nanos t);
 
+  /// The map's configuration space, the places file's surfaces solid.
+  grid::OccupancyGrid cspace_of(const grid::OccupancyGrid& map) const;
+
   MappingConfig config_;
   InflationConfig inflation_;
+  std::vector<Solid> solids_;  ///< the places file's surfaces
   Pose2 lidar_in_base_;  ///< the lidar's mounting in the base frame
   mutable std::mutex mutex_;
   OccupancyMapper mapper_;

@@ -47,6 +47,21 @@ TEST(Cspace, UnknownCellsBlockUnlessConfiguredOtherwise) {
   EXPECT_EQ(cs[grid::Cell({50, 5})], 0);
 }
 
+TEST(Cspace, ASurfaceTheLidarSeesNothingOfIsSolidAndKeepsTheRobotOff) {
+  // A table top from (1, 1) to (2, 1.5) whose legs the lidar has not seen.
+  const auto map = free_room();
+  const auto solid = with_solids(map, {{{1.0, 1.0}, {2.0, 1.5}}});
+  EXPECT_EQ(solid[map.info.cell_of({1.5, 1.25})], grid::kOccupied);
+  EXPECT_EQ(solid[map.info.cell_of({1.01, 1.01})], grid::kOccupied);
+  EXPECT_EQ(solid[map.info.cell_of({0.98, 1.25})], grid::kFree) << "outside its edge";
+  EXPECT_EQ(map[map.info.cell_of({1.5, 1.25})], grid::kFree) << "the map itself is left as it was";
+  const auto cs = inflate(solid, InflationConfig{});
+  EXPECT_EQ(cs[map.info.cell_of({0.8, 1.25})], 100) << "0.2 m from the edge: the footprint would be under the top";
+  EXPECT_LT(cs[map.info.cell_of({0.6, 1.25})], 100);
+  // A solid off the grid changes nothing and does not throw.
+  EXPECT_EQ(with_solids(map, {{{5, 5}, {6, 6}}}).data, map.data);
+}
+
 TEST(Cspace, ObstacleDistanceIsEuclidean) {
   auto map = free_room(1.0, 0.1);
   map[{0, 0}] = grid::kOccupied;
