@@ -388,19 +388,40 @@ void Simulation::detect_contacts() {
   // The gripper may touch the jar it grasps or holds; a carried jar is not
   // in contact with itself.
   const std::optional<std::size_t> grasped = held_ ? held_ : between_;
+  const auto is_gripper = [&](std::size_t r) {
+    return robot_link[r] >= 0 && gripper_link_[static_cast<std::size_t>(robot_link[r])];
+  };
+  const std::size_t jars_end = first_object + world_.jars.size();
   auto allowed = [&](std::size_t r, std::size_t w) {
     if (w < first_object) return false;
     const std::size_t object = w - first_object;
     if (held_ && r == robot.size() - 1 && object == *held_) return true;
-    const int link = robot_link[r];
-    return grasped && object == *grasped && link >= 0 && gripper_link_[static_cast<std::size_t>(link)];
+    // The gripper meets a jar in its grasp zone, checked below.
+    return is_gripper(r) && w < jars_end;
   };
   // The base is stopped before it meets a fixture, and that contact is
   // recorded in step(); here it meets objects (a box on the floor) and
   // whatever moves into it.
-  for (const auto& e : contacts_.update(time(), robot, world, allowed, kMargin))
-    log::warn("sim: t = {:.2f} s: {} touches {} at ({:.3f}, {:.3f}, {:.3f})", e.time_s, e.robot_part, e.other,
-              e.where.x(), e.where.y(), e.where.z());
+  auto report = [](const std::vector<ContactEvent>& started) {
+    for (const auto& e : started)
+      log::warn("sim: t = {:.2f} s: {} touches {} at ({:.3f}, {:.3f}, {:.3f})", e.time_s, e.robot_part, e.other,
+                e.where.x(), e.where.y(), e.where.z());
+  };
+  report(contacts_.update(time(), robot, world, allowed, kMargin));
+  // The gripper opens to a jar's full diameter: the world file gives each
+  // jar a slimmer grasp zone where the fingers close (grasp_radius, the
+  // modelling choice facts/kitchen.md allows), and the gripper's links are
+  // checked against the jar as that zone.
+  std::vector<ContactLog::Body> gripper, grip_zones;
+  for (std::size_t r = 0; r < robot.size(); ++r)
+    if (is_gripper(r)) gripper.push_back(robot[r]);
+  for (std::size_t i = 0; i < world_.jars.size(); ++i) {
+    auto zone = world[first_object + i];
+    zone.shape.half.x() = zone.shape.half.y() = world_.jars[i].grasp_radius;
+    grip_zones.push_back(zone);
+  }
+  report(contacts_.update(time(), gripper, grip_zones,
+                          [&](std::size_t, std::size_t j) { return grasped && j == *grasped; }, kMargin));
 }
 
 Eigen::VectorXd Simulation::joint_efforts() const {

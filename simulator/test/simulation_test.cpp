@@ -253,6 +253,27 @@ TEST(SimulationContacts, TheArmSweptThroughAWorktopIsReported) {
   EXPECT_EQ(sim.collisions(), sim.contacts().size());
 }
 
+TEST(SimulationContacts, TheOpenFingersMeetAJarAtItsGraspZone) {
+  // The gripper opens to the jar's diameter; the world file's grasp zone
+  // (grasp_radius 0.04 of the 0.045 m jar) is where the fingers meet it.
+  const auto contacts_with_a_jar_beside_the_left_finger = [](double centre_from_grasp_point) {
+    auto sim = kitchen_sim();
+    sim.teleport({0.5, -0.5, 0.0});  // open floor below the arm
+    jar_between_the_fingers(sim, "reach_side");
+    const Eigen::Isometry3d grasp = sim.frame_in_world("grasp_frame");
+    Eigen::Isometry3d jar = Eigen::Isometry3d::Identity();
+    jar.translate(grasp.translation() + centre_from_grasp_point * grasp.linear().col(1) -
+                  Eigen::Vector3d(0, 0, sim.world().jars[0].height / 2));
+    sim.physics().place(0, jar, /*wake=*/false);
+    for (int i = 0; i < 5; ++i) sim.step(kDt);
+    return sim.contacts().size();
+  };
+  // The open left finger's outer face is 0.055 m from the grasp point.
+  EXPECT_EQ(contacts_with_a_jar_beside_the_left_finger(0.055 + 0.045 - 0.003), 0u)
+      << "3 mm into the jar's outside, clear of its grasp zone";
+  EXPECT_EQ(contacts_with_a_jar_beside_the_left_finger(0.055 + 0.040 - 0.005), 1u) << "5 mm into its grasp zone";
+}
+
 TEST(SimulationGrasp, FingersCloseOnAJarHoldItWhileLiftingAndLetItFall) {
   auto sim = kitchen_sim();
   sim.teleport({0.5, -0.5, 0.0});  // open floor below the arm
