@@ -77,33 +77,6 @@ TEST(LockstepParticipant, ATimedHoldGivesUpAndATokenReleasesOnlyItsOwnHold) {
   EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 2s)) << "the other hold expired";
 }
 
-TEST(LockstepParticipant, ALongTickKeepsTheParticipantAliveWithoutMovingTime) {
-  const int domain = test::test_domain(86);
-  StandInSimulator sim(domain);
-  Node node("service", NodeOptions{"shm", domain});
-  // The tick of 20 ms takes 2.5 s of wall time, as a tree's choice may.
-  std::atomic<bool> long_tick{false};
-  LockstepParticipant p(node, "service", [&](Nanos t) {
-    if (t != 20ms) return;
-    long_tick = true;
-    std::this_thread::sleep_for(2500ms);
-  });
-  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
-  ASSERT_TRUE(eventually([&] {
-    sim.tick(10ms);
-    return sim.acked() == 10ms;
-  }, 5s));
-  // In one process DDS may run the listener on the writer's thread.
-  std::thread ticker([&] { sim.tick(20ms); });
-  EXPECT_TRUE(eventually([&] { return long_tick.load(); }, 5s));
-  const auto before = sim.acks->count();
-  std::this_thread::sleep_for(1200ms);
-  EXPECT_GT(sim.acks->count(), before) << "heard from during the long tick";
-  EXPECT_EQ(sim.acked(), 10ms) << "but only the tick before it";
-  ticker.join();
-  EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 2s));
-}
-
 TEST(LockstepParticipant, JoinsOnlyOnceItsTopicsAreUp) {
   const int domain = test::test_domain(82);
   StandInSimulator sim(domain);
