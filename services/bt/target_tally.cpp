@@ -2,6 +2,9 @@
 
 #include "services/bt/tree.hpp"
 
+#include <algorithm>
+#include <set>
+
 namespace tiago::bt {
 
 namespace {
@@ -44,12 +47,24 @@ void register_target_nodes(Factory& factory, TargetTally& tally) {
         return Status::kSuccess;
       },
       ports);
+  factory.register_simple_condition(
+      "TargetIsCarried",
+      [&tally](Node& n) {
+        const auto target = n.get_input<std::string>("target");
+        return std::ranges::find(tally.carried(), target) != tally.carried().end();
+      },
+      ports);
 }
 
 std::size_t count_targets(const Tree& tree) {
-  std::size_t n = 0;
-  tree.visit([&](const Node& node, int) { n += node.type() == "TargetCarried"; });
-  return n;
+  std::set<std::string> named;
+  std::size_t unnamed = 0;
+  tree.visit([&](const Node& node, int) {
+    if (node.type() != "TargetCarried") return;
+    if (const auto target = node.try_input<std::string>("target")) named.insert(*target);
+    else ++unnamed;
+  });
+  return named.size() + unnamed;
 }
 
 }  // namespace tiago::bt

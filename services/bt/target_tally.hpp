@@ -39,12 +39,15 @@ class TargetTally {
 };
 
 /// Registers `TargetCarried` and `TargetGivenUp` (port `target`: the
-/// target's name, a {key} say), which record into `tally` and succeed.
+/// target's name, a {key} say), which record into `tally` and succeed,
+/// and the condition `TargetIsCarried` (the same port): whether `tally`
+/// has it carried, so that a second pass skips what the first carried.
 /// `tally` must outlive the trees.
 void register_target_nodes(Factory& factory, TargetTally& tally);
 
-/// A tree's targets: the number of its TargetCarried nodes (one in each
-/// instance of a carry subtree).
+/// A tree's targets: the distinct targets of its TargetCarried nodes (one
+/// in each instance of a carry subtree; a target carried in two passes
+/// counts once). A node whose target is a {key} not yet set counts alone.
 std::size_t count_targets(const Tree& tree);
 
 }  // namespace tiago::bt

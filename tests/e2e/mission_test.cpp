@@ -132,9 +132,10 @@ TEST(Mission, TheStockKitchenIsExploredAndTheJarsTheArmCanReachAreCarried) {
 }
 
 // The purple jar is not on the counter. On a saved map the tree skips
-// mapping, looks for the purple jar in vain, says it gives up on it, and
-// carries the red jar after it all the same; tiago_bt then exits non-zero
-// (a target given up) and says so on its last line.
+// mapping, looks for the purple jar in vain, puts it off and carries the
+// red jar after it all the same, looks for it once more, and gives it up;
+// tiago_bt then exits non-zero (a target given up) and says so on its last
+// line.
 TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   const auto run = fs::temp_directory_path() / ("mission_give_up_" + std::to_string(::getpid()));
   fs::remove_all(run);
@@ -155,10 +156,14 @@ TEST(Mission, OnASavedMapAJarThatIsNotThereIsGivenUpAndTheNextOneIsCarried) {
   const auto tree = test::read_file((run / "out" / "driver.log").string());
   EXPECT_NE(tree.find("of the map is known"), std::string::npos) << tree;
   EXPECT_EQ(tree.find("map made"), std::string::npos) << "the tree mapped the kitchen again:\n" << tree;
-  EXPECT_NE(tree.find("gave up on jam_purple"), std::string::npos) << tree;
+  const auto put_off = tree.find("put off until the others are carried: jam_purple");
+  EXPECT_NE(put_off, std::string::npos) << tree;
   const auto red = tree.find("released jam_red");
   EXPECT_NE(red, std::string::npos) << tree;
-  EXPECT_GT(red, tree.find("gave up on jam_purple")) << "the red jar comes after the purple one";
+  EXPECT_GT(red, put_off) << "the red jar comes after the purple one";
+  const auto gave_up = tree.find("gave up on jam_purple");
+  EXPECT_NE(gave_up, std::string::npos) << tree;
+  EXPECT_GT(gave_up, red) << "looked for once more after the others, then given up";
   EXPECT_NE(tree.find("released honey"), std::string::npos) << tree;
   auto last_line = tree.substr(0, tree.find_last_not_of('\n') + 1);
   last_line = last_line.substr(last_line.rfind('\n') + 1);

@@ -46,6 +46,48 @@ TEST(TargetTally, ATreeThatGivesUpATargetSucceedsButTheTallySaysSo) {
   EXPECT_EQ(tally.summary(2), "carried 1 of 2 targets (gave up: jam_red)");
 }
 
+// The mission trees' two passes: a target put off in the first is tried
+// again in the second, and one carried in the first is not.
+const char* kTwoPasses = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <ForceSuccess><SubTree ID="Carry" label="honey"/></ForceSuccess>
+      <ForceSuccess><SubTree ID="Carry" label="jam_red"/></ForceSuccess>
+      <Fallback>
+        <TargetIsCarried target="honey"/>
+        <SubTree ID="Carry" label="honey"/>
+        <TargetGivenUp target="honey"/>
+      </Fallback>
+      <Fallback>
+        <TargetIsCarried target="jam_red"/>
+        <SubTree ID="Carry" label="jam_red"/>
+        <TargetGivenUp target="jam_red"/>
+      </Fallback>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Carry">
+    <Sequence>
+      <Step name="carry"/>
+      <TargetCarried target="{label}"/>
+    </Sequence>
+  </BehaviorTree>
+</root>)";
+
+TEST(TargetTally, ATargetPutOffIsCarriedOnTheSecondPassAndCountedOnce) {
+  testing::Probes probes;
+  probes["carry"].script = {Status::kFailure, Status::kSuccess, Status::kSuccess};
+  Factory factory = testing::make_factory(probes);
+  TargetTally tally;
+  register_target_nodes(factory, tally);
+  auto tree = factory.load_text(kTwoPasses);
+  EXPECT_EQ(count_targets(tree), 2u) << "four carries of two targets";
+  EXPECT_EQ(tree.tick_until_done(20), Status::kSuccess);
+  EXPECT_EQ(tally.carried(), (std::vector<std::string>{"jam_red", "honey"}));
+  EXPECT_TRUE(tally.given_up().empty());
+  EXPECT_TRUE(tally.complete(2));
+  EXPECT_EQ(probes["carry"].ticks, 3) << "jam_red, carried on the first pass, is not carried again";
+}
+
 TEST(TargetTally, EveryTargetCarriedIsComplete) {
   TargetTally tally;
   tally.carried("honey");

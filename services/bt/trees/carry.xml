@@ -16,9 +16,23 @@
     </Fallback>
   </BehaviorTree>
 
-  <!-- One jar, or say why not and go on with the next. -->
+  <!-- A first pass over the jars: one jar, or put it off until the others
+       have been carried (a jar in front of it may be what keeps the arm
+       from it), and go on with the next. -->
+  <BehaviorTree ID="CarryOrPutOff">
+    <Fallback name="carry it or put it off">
+      <SubTree ID="CarryJar" label="{label}"/>
+      <Sequence name="put off">
+        <Say message="put off until the others are carried:" what="{label}"/>
+        <ForceSuccess><ArmPose name="tuck" pose="tucked"/></ForceSuccess>
+      </Sequence>
+    </Fallback>
+  </BehaviorTree>
+
+  <!-- One jar not yet carried, or say why not and go on with the next. -->
   <BehaviorTree ID="CarryOrGiveUp">
     <Fallback name="carry it or give up">
+      <TargetIsCarried target="{label}"/>
       <SubTree ID="CarryJar" label="{label}"/>
       <SubTree ID="GiveUp" label="{label}"/>
     </Fallback>
