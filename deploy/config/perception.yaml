@@ -6,6 +6,8 @@
 # from the light. Saturation floors keep out the wooden table (S 119), the
 # chairs (142) and the cabinets (162, hue 13).
 track_gate: 0.08           # m: a sighting this close to a track of its label is the same object
+forget_after: 3            # images running that see through a track's place (a jar carried away) before it is forgotten
+empty_beyond: 0.06         # m past a track's place a depth must be to see through it (a jar's radius and the noise)
 classes:
   - {object_class: jar, label: honey, hsv_min: [16, 190, 40], hsv_max: [22, 255, 255], radius: 0.045}
   - {object_class: jar, label: jam_red, hsv_min: [174, 190, 30], hsv_max: [4, 255, 255], radius: 0.045}

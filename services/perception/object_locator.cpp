@@ -10,6 +10,27 @@ Eigen::Vector3d CameraModel::point(double u, double v, double depth) const {
   return camera_in_world * Eigen::Vector3d(depth, -(u - cx) * depth / fx, -(v - cy) * depth / fy);
 }
 
+std::optional<Eigen::Vector3d> CameraModel::project(const Eigen::Vector3d& world) const {
+  const Eigen::Vector3d p = camera_in_world.inverse() * world;
+  if (p.x() <= 1e-6) return std::nullopt;
+  return Eigen::Vector3d(cx - fx * p.y() / p.x(), cy - fy * p.z() / p.x(), p.x());
+}
+
+bool sees_through(const float* depth, const CameraModel& camera, const Eigen::Vector3d& world, double beyond,
+                  int border) {
+  const auto uvd = camera.project(world);
+  if (!uvd || uvd->z() < camera.depth_min || uvd->z() > camera.depth_max) return false;
+  const int u = static_cast<int>(std::lround(uvd->x())), v = static_cast<int>(std::lround(uvd->y()));
+  const int b = std::max(border, 1);
+  if (u < b || v < b || u >= camera.width - b || v >= camera.height - b) return false;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      const float d = depth[(v + dv) * camera.width + (u + du)];
+      if (!std::isfinite(d) || d <= uvd->z() + beyond) return false;
+    }
+  return true;
+}
+
 CameraModel pinhole(int width, int height, double hfov) {
   CameraModel c;
   c.width = width;

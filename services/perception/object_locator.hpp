@@ -23,7 +23,17 @@ struct CameraModel {
 
   /// The point seen at pixel (u, v) at `depth` m, in the world frame.
   Eigen::Vector3d point(double u, double v, double depth) const;
+  /// Where a world point appears: (u, v, depth), the inverse of point();
+  /// nothing if it is behind the camera.
+  std::optional<Eigen::Vector3d> project(const Eigen::Vector3d& world) const;
 };
+
+/// Whether the camera saw through `world` (m): it is in view, at least
+/// `border` px inside the image, and every pixel of the 3 x 3 round it
+/// measured a depth more than `beyond` m past it (a NaN, nothing in range,
+/// says nothing).
+bool sees_through(const float* depth, const CameraModel& camera, const Eigen::Vector3d& world, double beyond,
+                  int border = 2);
 
 /// The intrinsics of a camera `width` x `height` px with a horizontal field of view `hfov` (rad).
 CameraModel pinhole(int width, int height, double hfov);

@@ -14,6 +14,10 @@ namespace tiago::perception {
 struct PerceptionConfig {
   std::vector<ColourClass> classes;
   double track_gate{0.08};  ///< m
+  /// A track is forgotten after this many images running saw more than
+  /// `empty_beyond` m past its place (a jar carried away), images.
+  int forget_after{3};
+  double empty_beyond{0.06};  ///< m: a jar's radius and the depth's noise
   std::string robot;        ///< robot description; empty: deploy/robots/tiago.yaml
   bool lockstep{true};
   std::string snapshot_dir;  ///< a picture of the frame into here at each new track; empty: none
@@ -22,6 +26,8 @@ struct PerceptionConfig {
   template <class V> void visit(V& v) {
     v("classes", classes);
     v("track_gate", track_gate, config::Range{0.001, 1});
+    v("forget_after", forget_after, config::Range{1, 1000});
+    v("empty_beyond", empty_beyond, config::Range{0.0, 1.0});
     v("robot", robot);
     v("lockstep", lockstep);
     v("height_map", height_map);

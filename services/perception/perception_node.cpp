@@ -18,7 +18,7 @@ PerceptionNode::PerceptionNode(dds::Node& node, const PerceptionConfig& config)
     : config_(config),
       kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
                                                          : std::filesystem::path(config.robot))),
-      tracker_(config.track_gate),
+      tracker_(config.track_gate, config.forget_after),
       height_map_(config.height_map) {
   detections_pub_ = node.publisher<tiago_msgs::msg::Detections>("detections", Qos::latched());
   height_map_pub_ = node.publisher<nav_msgs::msg::OccupancyGrid>("height_map", Qos::latched());
@@ -135,7 +135,12 @@ void PerceptionNode::on_tick(Nanos t) {
   for (const auto& b : segment({w, h, rgb.data().data()}, config_.classes))
     if (auto o = locate(b, config_.classes[b.class_index], z.data(), camera)) seen.push_back(*o);
   const std::size_t before = tracker_.tracks().size();
-  tracker_.update(seen, to_seconds(t));
+  const auto forgotten = tracker_.update(seen, to_seconds(t), [&](const Eigen::Vector3d& p) {
+    return sees_through(z.data(), camera, p, config_.empty_beyond);
+  });
+  for (const auto& tr : forgotten)
+    log::info("perception: forgot '{}' at ({:.3f}, {:.3f}, {:.3f}): seen through in {} images running",
+              config_.classes[tr.class_index].label, tr.position.x(), tr.position.y(), tr.position.z(), tr.misses);
   ++frames_;
   if (tracker_.tracks().size() > before && !config_.snapshot_dir.empty()) write_snapshot_locked(t, before, seen);
   rgb_.reset();

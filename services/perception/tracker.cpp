@@ -5,7 +5,7 @@
 
 namespace tiago::perception {
 
-void Tracker::update(const std::vector<Observation>& seen, double t) {
+std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double t, const SeenEmpty& seen_empty) {
   std::vector<bool> taken(tracks_.size(), false);  // one sighting per track per image
   for (const auto& o : seen) {
     std::size_t best = tracks_.size();
@@ -31,8 +31,19 @@ void Tracker::update(const std::vector<Observation>& seen, double t) {
     tr.box = o.box;
     ++tr.sightings;
     tr.last_seen = t;
+    tr.misses = 0;
     taken[best] = true;
   }
+  std::vector<Track> forgotten;
+  if (!seen_empty) return forgotten;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (!taken[i] && seen_empty(tracks_[i].position)) ++tracks_[i].misses;
+  std::erase_if(tracks_, [&](const Track& tr) {
+    if (tr.misses < forget_after_) return false;
+    forgotten.push_back(tr);
+    return true;
+  });
+  return forgotten;
 }
 
 }  // namespace tiago::perception

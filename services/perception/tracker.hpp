@@ -3,11 +3,14 @@
 /// Fuses repeated sightings into tracks, so that a jar seen twice is one
 /// jar: a sighting joins the nearest track of its label within the gate
 /// and the track's position becomes the inverse-variance weighted mean.
-/// Knows nothing of DDS.
+/// A track whose place the camera sees through, image after image, with
+/// nothing of its label there, is forgotten: a jar carried away leaves no
+/// ghost where it stood. Knows nothing of DDS.
 
 #include "services/perception/object_locator.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tiago::perception {
@@ -20,20 +23,30 @@ struct Track {
   PixelBox box;                 ///< in the newest image that saw it
   std::uint32_t sightings{0};
   double last_seen{0};          ///< s
+  int misses{0};                ///< images running that saw through its place
 };
+
+/// Whether an image saw through a point (world, m): nothing stands there.
+using SeenEmpty = std::function<bool(const Eigen::Vector3d&)>;
 
 class Tracker {
  public:
-  /// `gate`: m within which a sighting is of the same object.
-  explicit Tracker(double gate = 0.08) : gate_(gate) {}
-  /// Folds in one image's sightings, taken at time `t` (s).
-  void update(const std::vector<Observation>& seen, double t);
+  /// `gate`: m within which a sighting is of the same object; a track is
+  /// forgotten after `forget_after` images running saw through its place.
+  explicit Tracker(double gate = 0.08, int forget_after = 3) : gate_(gate), forget_after_(forget_after) {}
+  /// Folds in one image's sightings, taken at time `t` (s). A track no
+  /// sighting joined counts a miss where `seen_empty` says the image saw
+  /// through its position, and keeps its count where the image says
+  /// nothing of it (out of view, hidden behind something nearer). Returns
+  /// the tracks it forgot.
+  std::vector<Track> update(const std::vector<Observation>& seen, double t, const SeenEmpty& seen_empty = {});
   const std::vector<Track>& tracks() const { return tracks_; }
   /// Forgets every track (a world that changed, say).
   void clear() { tracks_.clear(); }
 
  private:
   double gate_;
+  int forget_after_;
   std::uint32_t next_id_{1};
   std::vector<Track> tracks_;
 };

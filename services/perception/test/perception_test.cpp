@@ -25,8 +25,7 @@ struct View {
 /// What the head camera sees with the base at (x, y, yaw), the arm tucked
 /// and the head tilted down by `tilt` rad. (In the drive pose the arm
 /// hides the left third of the picture.)
-View look(double x, double y, double yaw, double tilt = 0.45) {
-  auto world = sim::load_world(kWorld);
+View look(double x, double y, double yaw, double tilt = 0.45, sim::World world = sim::load_world(kWorld)) {
   world.robot_start = {x, y, yaw};
   sim::Simulation s(world, robot::load_robot(robot::default_robot_file()));
   const auto& k = s.kinematics();
@@ -133,6 +132,63 @@ TEST(Tracker, ASightingNearATrackOfItsLabelJoinsItAndNarrowsIt) {
   far.position = {1.5, 0.0, 0.9};
   t.update({other_label, far}, 0.4);
   EXPECT_EQ(t.tracks().size(), 3u) << "another label, or beyond the gate, is another object";
+}
+
+/// The tracks of `tracker` by label, with how many there are of each.
+std::multiset<std::string> track_labels(const Tracker& t, const std::vector<ColourClass>& classes) {
+  std::multiset<std::string> out;
+  for (const auto& tr : t.tracks()) out.insert(classes[tr.class_index].label);
+  return out;
+}
+
+TEST(Tracker, AJarCarriedAwayIsForgottenOnceTheCameraSeesThroughWhereItStood) {
+  const auto config = load_perception_config();
+  Tracker tracker(config.track_gate, config.forget_after);
+  auto fold = [&](const View& v, double t) {
+    return tracker.update(observe(v, config.classes), t, [&](const Eigen::Vector3d& p) {
+      return sees_through(v.image.depth.data(), v.camera, p, config.empty_beyond);
+    });
+  };
+  // Facing the counter from 1.2 m: honey and jam_purple in view.
+  const auto truth = jar_truth();
+  const double x = truth.at("honey").axis.x() - 1.2, y = 0.6;
+  const View with_honey = look(x, y, 0);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(fold(with_honey, 0.2 * i).empty());
+  const auto before = track_labels(tracker, config.classes);
+  ASSERT_EQ(before.count("honey"), 1u);
+  ASSERT_EQ(before.count("jam_purple"), 1u);
+
+  auto world = sim::load_world(kWorld);
+  std::erase_if(world.jars, [](const auto& j) { return j.label == "honey"; });
+  // Turned away from the counter, nothing is seen of it: nothing changes.
+  const View away = look(x, y, M_PI, 0.45, world);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(fold(away, 1 + 0.2 * i).empty());
+  EXPECT_EQ(track_labels(tracker, config.classes), before);
+  // Facing it again, the camera sees the worktop where honey stood.
+  const View without_honey = look(x, y, 0, 0.45, world);
+  std::vector<Track> forgotten;
+  for (int i = 0; i < config.forget_after; ++i) {
+    EXPECT_TRUE(forgotten.empty()) << "forgotten after " << i << " images";
+    forgotten = fold(without_honey, 2 + 0.2 * i);
+  }
+  ASSERT_EQ(forgotten.size(), 1u);
+  EXPECT_EQ(config.classes[forgotten[0].class_index].label, "honey");
+  auto after = before;
+  after.erase(after.find("honey"));
+  EXPECT_EQ(track_labels(tracker, config.classes), after) << "the jars still there keep their tracks";
+}
+
+TEST(Tracker, ATrackHiddenBehindSomethingNearerIsKept) {
+  CameraModel camera = pinhole(8, 8, 1.0);
+  camera.camera_in_world = Eigen::Isometry3d::Identity();  // looking along +x
+  const Eigen::Vector3d jar(1.0, 0.0, 0.0);
+  std::vector<float> near(64, 0.5f), far(64, 1.5f), none(64, NAN), just_behind(64, 1.05f);
+  EXPECT_FALSE(sees_through(near.data(), camera, jar, 0.06)) << "something in front hides it";
+  EXPECT_TRUE(sees_through(far.data(), camera, jar, 0.06)) << "the wall behind is seen";
+  EXPECT_FALSE(sees_through(none.data(), camera, jar, 0.06)) << "no depth says nothing";
+  EXPECT_FALSE(sees_through(just_behind.data(), camera, jar, 0.06)) << "within the jar's radius";
+  EXPECT_FALSE(sees_through(far.data(), camera, {-1.0, 0.0, 0.0}, 0.06)) << "behind the camera";
+  EXPECT_FALSE(sees_through(far.data(), camera, {1.0, 2.0, 0.0}, 0.06)) << "out of the picture";
 }
 
 TEST(PerceptionConfig, RejectsAFileWithoutClassesOrWithARepeatedLabel) {
