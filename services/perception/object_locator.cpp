@@ -74,6 +74,30 @@ Eigen::Vector2d fit_circle(const std::vector<Eigen::Vector2d>& pts, double r, Ei
 
 }  // namespace
 
+bool partial(const Blob& blob, const float* depth, const CameraModel& camera) {
+  const auto& b = blob.box;
+  if (b.x <= 0 || b.y <= 0 || b.x + b.width >= camera.width || b.y + b.height >= camera.height) return true;
+  std::vector<char> in(static_cast<std::size_t>(b.width * b.height), 0);
+  auto local = [&](int u, int v) { return static_cast<std::size_t>((v - b.y) * b.width + (u - b.x)); };
+  for (int i : blob.pixels) in[local(i % camera.width, i / camera.width)] = 1;
+  // Left, right and above: below a jar is the surface it stands on, nearer
+  // the camera than the jar's foot when seen from above.
+  constexpr int kSides[3][2] = {{-1, 0}, {1, 0}, {0, -1}};
+  for (int i : blob.pixels) {
+    const int u = i % camera.width, v = i / camera.width;
+    const float d = depth[i];
+    if (!std::isfinite(d)) continue;
+    for (const auto& s : kSides) {
+      const int nu = u + s[0], nv = v + s[1];
+      const bool inside = nu >= b.x && nu < b.x + b.width && nv >= b.y && nv < b.y + b.height;
+      if (inside && in[local(nu, nv)]) continue;
+      const float n = depth[nv * camera.width + nu];
+      if (std::isfinite(n) && n < d - kOccluderStep) return true;
+    }
+  }
+  return false;
+}
+
 std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, const float* depth,
                                   const CameraModel& camera) {
   std::vector<Eigen::Vector3d> pts;
@@ -111,6 +135,8 @@ std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, cons
   // The fit's spread over its samples, and depth's own ~0.2 % of range.
   const double range = (surface - cam).norm();
   o.sigma = std::hypot(rms / std::sqrt(static_cast<double>(flat.size())) + 0.002, 0.002 * range);
+  o.partial = partial(blob, depth, camera);
+  if (o.partial) o.sigma = std::max(o.sigma, kPartialSigma);
   o.box = blob.box;
   o.pixels = static_cast<int>(pts.size());
   return o;

@@ -45,7 +45,22 @@ struct Observation {
   double sigma{0};                    ///< m, 1-sigma
   PixelBox box;
   int pixels{0};                      ///< with a valid depth
+  /// Cut by the image's border or by something nearer (another jar, the
+  /// arm): what is seen of it is not all of it, and its place is biased
+  /// towards what is; its sigma is then at least kPartialSigma.
+  bool partial{false};
 };
+
+/// m: the sigma of a partial sighting, so that it hardly moves a track
+/// that whole sightings made.
+constexpr double kPartialSigma = 0.03;
+/// m: a neighbouring pixel this much nearer than a blob's is in front of it.
+constexpr double kOccluderStep = 0.03;
+
+/// Whether `blob` touches the image's border, or a pixel left of, right of
+/// or above it that is not in it has a depth more than kOccluderStep
+/// nearer than its own (something in front hides part of it).
+bool partial(const Blob& blob, const float* depth, const CameraModel& camera);
 
 /// Places `blob` in the world from `depth` (m, one float a pixel, NaN where
 /// nothing is in range). Nothing if too few of its pixels have a depth.

@@ -18,6 +18,14 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
         best = i;
       }
     }
+    // A partial sighting (cut by the border, or by the arm, a jar in front,
+    // the fingers round a jar being carried) is biased towards what is
+    // seen of it: it may start a track, never move one.
+    // Biased by up to its radius: within twice the gate it is of a track.
+    const bool near_a_track = std::ranges::any_of(tracks_, [&](const Track& tr) {
+      return tr.class_index == o.class_index && (tr.position - o.position).norm() < 2 * gate_;
+    });
+    if (o.partial && near_a_track) continue;
     if (best == tracks_.size()) {
       tracks_.push_back({next_id_++, o.class_index, o.position, o.sigma, o.box, 1, t});
       taken.push_back(true);

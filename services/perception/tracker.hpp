@@ -3,7 +3,8 @@
 /// Fuses repeated sightings into tracks, so that a jar seen twice is one
 /// jar: a sighting joins the nearest track of its label within the gate
 /// and the track's position becomes the inverse-variance weighted mean.
-/// A track whose place the camera sees through, image after image, with
+/// A partial sighting (Observation::partial) may start a track but never
+/// joins one. A track whose place the camera sees through, image after image, with
 /// nothing of its label there, is forgotten: a jar carried away leaves no
 /// ghost where it stood. Knows nothing of DDS.
 

@@ -178,6 +178,26 @@ TEST(Tracker, AJarCarriedAwayIsForgottenOnceTheCameraSeesThroughWhereItStood) {
   EXPECT_EQ(track_labels(tracker, config.classes), after) << "the jars still there keep their tracks";
 }
 
+TEST(Tracker, APartialSightingStartsATrackButNeverMovesOne) {
+  Tracker t(0.08);
+  Observation whole;
+  whole.position = {1.0, 0.0, 0.9};
+  whole.sigma = 0.003;
+  t.update({whole}, 0.0);
+  Observation cut = whole;
+  cut.partial = true;
+  cut.sigma = kPartialSigma;
+  cut.position = {1.03, 0.0, 0.9};  // the jar in the fingers, lifted off its place
+  t.update({cut}, 0.2);
+  ASSERT_EQ(t.tracks().size(), 1u);
+  EXPECT_EQ(t.tracks()[0].position, whole.position);
+  EXPECT_EQ(t.tracks()[0].sightings, 1u);
+  cut.position = {1.5, 0.0, 0.9};  // a jar only ever seen in part, behind another
+  t.update({cut}, 0.4);
+  ASSERT_EQ(t.tracks().size(), 2u);
+  EXPECT_EQ(t.tracks()[1].position, cut.position);
+}
+
 TEST(Tracker, ATrackHiddenBehindSomethingNearerIsKept) {
   CameraModel camera = pinhole(8, 8, 1.0);
   camera.camera_in_world = Eigen::Isometry3d::Identity();  // looking along +x
@@ -189,6 +209,31 @@ TEST(Tracker, ATrackHiddenBehindSomethingNearerIsKept) {
   EXPECT_FALSE(sees_through(just_behind.data(), camera, jar, 0.06)) << "within the jar's radius";
   EXPECT_FALSE(sees_through(far.data(), camera, {-1.0, 0.0, 0.0}, 0.06)) << "behind the camera";
   EXPECT_FALSE(sees_through(far.data(), camera, {1.0, 2.0, 0.0}, 0.06)) << "out of the picture";
+}
+
+TEST(Locate, ASightingCutByTheBorderOrBySomethingNearerIsPartial) {
+  const CameraModel camera = pinhole(20, 20, 1.0);
+  // A 6 x 6 blob in the middle at 1 m, the background at 2 m.
+  Blob blob;
+  blob.box = {7, 7, 6, 6};
+  for (int v = 7; v < 13; ++v)
+    for (int u = 7; u < 13; ++u) blob.pixels.push_back(v * 20 + u);
+  std::vector<float> depth(400, 2.0f);
+  for (int i : blob.pixels) depth[static_cast<std::size_t>(i)] = 1.0f;
+  EXPECT_FALSE(partial(blob, depth.data(), camera)) << "all of it in view";
+  auto below = depth;
+  for (int u = 7; u < 13; ++u) below[13 * 20 + u] = 0.9f;  // the surface it stands on, in front of its foot
+  EXPECT_FALSE(partial(blob, below.data(), camera)) << "what is below it does not hide it";
+  auto left = depth;
+  for (int v = 7; v < 13; ++v) left[static_cast<std::size_t>(v * 20 + 6)] = 0.6f;  // another jar in front
+  EXPECT_TRUE(partial(blob, left.data(), camera));
+  auto above = depth;
+  above[6 * 20 + 9] = 0.5f;  // the arm
+  EXPECT_TRUE(partial(blob, above.data(), camera));
+  Blob at_border = blob;
+  at_border.box.x = 0;
+  for (auto& i : at_border.pixels) i -= 7;
+  EXPECT_TRUE(partial(at_border, depth.data(), camera)) << "cut by the image's edge";
 }
 
 TEST(PerceptionConfig, RejectsAFileWithoutClassesOrWithARepeatedLabel) {
