@@ -1,5 +1,6 @@
 # tiago_manipulation settings (every key optional; these are the defaults).
 joint_tolerance: 0.01      # rad (m for the torso): a move is done within this of its targets
+fine_tolerance: 0.002      # the same for the slow moves round a jar (the fingers clear it by 5 mm)
 speed_scale: 0.8           # of each joint's speed limit, for the slowest joint of a move (all arrive together)
 slow_scale: 0.3            # the same for the last few centimetres onto a jar or a surface
 move_timeout: 15.0         # s per move

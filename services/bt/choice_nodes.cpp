@@ -397,7 +397,8 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
     const auto plan =
         place ? manipulation::plan_place_from(*m.ik, *m.arm, scene, base, target,
                                               manipulation::HeldObject{kJarRadius, m.jar_height}, start, m.task)
-              : manipulation::plan_grasp_from(*m.ik, *m.arm, scene, base, target, start, m.task);
+              : manipulation::plan_grasp_from(*m.ik, *m.arm, scene, base, target,
+                                              manipulation::HeldObject{kJarRadius, m.jar_height}, start, m.task);
     if (plan.error != manipulation::TaskError::kOk) {
       why = plan.message;
       return std::nullopt;

@@ -16,6 +16,7 @@ using dds::Qos;
 
 template <class V> void ManipulationConfig::visit(V& v) {
   v("joint_tolerance", task.joint_tolerance, config::Range{1e-4, 0.2});
+  v("fine_tolerance", task.fine_tolerance, config::Range{1e-4, 0.2});
   v("speed_scale", task.speed_scale, config::Range{0.01, 1});
   v("slow_scale", task.slow_scale, config::Range{0.01, 1});
   v("move_timeout", task.move_timeout, config::GreaterThan{0});
@@ -239,6 +240,11 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
                            holding ? std::optional<HeldObject>(HeldObject{config_.jar_radius, config_.jar_height})
                                    : std::nullopt);
   MotionChecks checks{checker, config_.planner, config_.ik_candidates};
+  if (g.action() == Action::GRASP) {
+    const Eigen::Vector3d jar = base * target;
+    checks.target = SceneObject{target_label.empty() ? "the jar to grasp" : target_label, jar.head<2>(),
+                                config_.jar_radius, jar.z() + config_.jar_height / 2};
+  }
   const MotionChecks* guard = config_.check_motions ? &checks : nullptr;
   Plan plan;
   switch (g.action()) {

@@ -89,13 +89,36 @@ ArmChecker::ArmChecker(const ArmModel& model, const ArmScene& scene, const BaseP
   if (held_) held_spheres_ = model.held_spheres(*held_);
 }
 
+ArmChecker ArmChecker::holding(std::optional<HeldObject> held) const {
+  ArmChecker out(*model_, *scene_, base_, held);
+  out.extra_ = extra_;
+  return out;
+}
+
+ArmChecker ArmChecker::with_object(const SceneObject& object, double margin) const {
+  ArmChecker out = *this;
+  out.extra_.push_back({object, margin});
+  return out;
+}
+
 std::optional<Collision> ArmChecker::check(const Eigen::VectorXd& q) const {
-  if (scene_->empty()) return std::nullopt;
+  if (scene_->empty() && extra_.empty()) return std::nullopt;
   const auto poses = model_->kinematics().link_poses(q);
   const auto& info = scene_->info();
   const double max_margin = scene_->max_margin();
   auto test = [&](const ArmSphere& s, bool held) -> std::optional<Collision> {
     const Eigen::Vector3d c = base_in_world_ * (poses[static_cast<std::size_t>(s.link)] * s.centre);
+    const auto name = [&] {
+      return held ? std::string("the held jar") : model_->kinematics().link_names()[static_cast<std::size_t>(s.link)];
+    };
+    for (const auto& [o, margin] : extra_) {
+      const double d = std::max(0.0, (c.head<2>() - o.centre).norm() - o.radius);
+      const double dz = std::max(0.0, c.z() - o.top);
+      const double R = s.radius + margin;
+      if (d * d + dz * dz < R * R)
+        return Collision{name(), c, scene_->empty() ? grid::Cell{} : info.cell_of(c.head<2>()), o.name, o.top};
+    }
+    if (scene_->empty()) return std::nullopt;
     const double R_max = s.radius + max_margin;
     const double lowest = c.z() - R_max;
     const auto a = info.cell_of(c.head<2>() - Eigen::Vector2d::Constant(R_max));
@@ -111,8 +134,7 @@ std::optional<Collision> ArmChecker::check(const Eigen::VectorXd& q) const {
         const double dz = std::max(0.0, c.z() - top);
         const double R = s.radius + scene_->margin(scene_->kind({x, y}));
         if (d.squaredNorm() + dz * dz < R * R)
-          return Collision{held ? "the held jar" : model_->kinematics().link_names()[static_cast<std::size_t>(s.link)],
-                           c, {x, y}, scene_->what({x, y}), top};
+          return Collision{name(), c, {x, y}, scene_->what({x, y}), top};
       }
     return std::nullopt;
   };

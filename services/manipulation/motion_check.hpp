@@ -102,7 +102,11 @@ class ArmChecker {
   ArmChecker(const ArmModel& model, const ArmScene& scene, const BasePose& base,
              std::optional<HeldObject> held = std::nullopt);
   /// The same, holding `held` (or nothing).
-  ArmChecker holding(std::optional<HeldObject> held) const { return {*model_, *scene_, base_, held}; }
+  ArmChecker holding(std::optional<HeldObject> held) const;
+  /// The same, with `object` (a vertical column, world) grown by `margin`
+  /// checked besides the scene: the jar about to be grasped, which the
+  /// scene leaves out for the approach onto it, on the way to the pre-grasp.
+  ArmChecker with_object(const SceneObject& object, double margin) const;
 
   /// Where the arm at q (every moving joint, Kinematics order) touches the
   /// scene grown by its margin, or nothing.
@@ -128,6 +132,11 @@ class ArmChecker {
   std::optional<HeldObject> held_;
   std::vector<ArmSphere> held_spheres_;
   Eigen::Isometry3d base_in_world_;
+  struct Extra {
+    SceneObject object;
+    double margin;
+  };
+  std::vector<Extra> extra_;
 };
 
 }  // namespace tiago::manipulation

@@ -46,6 +46,13 @@ Step move(std::string name, Eigen::VectorXd target, double scale) {
   return s;
 }
 
+/// A slow move round a jar: at slow_scale, done within fine_tolerance.
+Step slow(std::string name, Eigen::VectorXd target, const TaskConfig& c) {
+  Step s = move(std::move(name), std::move(target), c.slow_scale);
+  s.fine = true;
+  return s;
+}
+
 Step gripper(std::string name, double position, double duration) {
   Step s;
   s.kind = Step::Kind::kGripper;
@@ -114,7 +121,7 @@ ArmCommand Task::update(const ArmState& s, double t) {
           cmd.joints = step.target;
           cmd.velocities = v;
         }
-        if (worst <= config_.joint_tolerance) next = true;
+        if (worst <= (step.fine ? config_.fine_tolerance : config_.joint_tolerance)) next = true;
         else if (elapsed > config_.move_timeout)
           fail(TaskError::kTimeout, fmt::format("{}: joints {:.3f} from their targets after {:.0f} s", step.name,
                                                 worst, config_.move_timeout));
@@ -336,8 +343,12 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   const auto targets = jar_grasp(jar_centre, g);
   Eigen::Isometry3d lifted = targets.grasp;
   lifted.translation().z() += c.lift;
-  std::optional<ArmChecker> empty_hand;
-  if (checks) empty_hand.emplace(checks->checker.holding(std::nullopt));
+  std::optional<ArmChecker> empty_hand, to_pre_grasp;
+  if (checks) {
+    empty_hand.emplace(checks->checker.holding(std::nullopt));
+    to_pre_grasp.emplace(checks->target ? empty_hand->with_object(*checks->target, checks->target_margin)
+                                        : *empty_hand);
+  }
   const auto seeds = ik_seeds(ik, start, checks);
   std::optional<std::string> first_collision;
   for (std::size_t i = 0; i < seeds.size(); ++i) {
@@ -360,7 +371,8 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       at = line.back();
       up = with_fingers(k, up, c.open_position);
       const double step = checks->planner.max_step;
-      auto why = pose_collision(*empty_hand, {{"the pre-grasp pose", &pre}, {"the grasp pose", &at}, {"the lift", &up}});
+      auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
+      if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
       for (std::size_t j = 0; j < line.size() && !why; ++j)
         why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
       if (!why) why = straight_collision(*empty_hand, "the lift", at, up, step);
@@ -370,14 +382,14 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       }
     }
     p.steps = {gripper("open", c.open_position, 0.5)};
-    if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, empty_hand ? &*empty_hand : nullptr)) {
+    if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
       if (!first_collision) first_collision = p.message;
       continue;
     }
-    for (const auto& q : line) p.steps.push_back(move("approach", q, c.slow_scale));
+    for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
     p.steps.push_back(gripper("close", 0.0, c.close_time));
     p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
-    p.steps.push_back(move("lift", up, c.slow_scale));
+    p.steps.push_back(slow("lift", up, c));
     p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
     p.cost += travel(k, pre, at) + travel(k, at, up);
     p.planning_seconds = since(t0);
@@ -405,23 +417,26 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd over, down, back;
-    // The retreat is one joint-space move: on the straight line the open
-    // fingers, tangent to the jar let go, dragged it 2-3 cm along (23 of 41
-    // level-1 runs moved a placed jar); the joint move's bow frees it.
+    std::vector<Eigen::VectorXd> away;  // the place back to the pre-grasp distance, straight
+    // The retreat keeps the open fingers on the line they came in on, as
+    // the approach onto a jar does: one joint-space move bowed sideways
+    // and the fingers met the jar let go (3 of 20 level-1 runs).
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
         !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
-        !solve(ik, targets.pre_grasp, down, IkGoal::kPose, "the retreat", back, p)) {
+        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
       if (i == 0) return p;
       continue;
     }
+    for (auto& q : away) q = with_fingers(k, q, c.open_position);
+    back = away.back();
     if (checks) {
       const double step = checks->planner.max_step;
       const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
-      back = with_fingers(k, back, c.open_position);
       auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
       if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
       if (!why) why = straight_collision(checks->checker, "lowering onto the place", over, down, step);
-      if (!why) why = straight_collision(*let_go, "the retreat", open_down, back, step);
+      for (std::size_t j = 0; j < away.size() && !why; ++j)
+        why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
       if (why) {
         if (!first_collision) first_collision = why;
         continue;
@@ -431,9 +446,9 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
       if (!first_collision) first_collision = p.message;
       continue;
     }
-    p.steps.push_back(move("lower", down, c.slow_scale));
+    p.steps.push_back(slow("lower", down, c));
     p.steps.push_back(gripper("open", c.open_position, 0.5));
-    p.steps.push_back(move("retreat", back, c.slow_scale));
+    for (const auto& q : away) p.steps.push_back(slow("retreat", q, c));
     p.cost += travel(k, over, down) + travel(k, down, back);
     p.planning_seconds = since(t0);
     return p;
@@ -450,10 +465,11 @@ Plan plan_release(const TaskConfig& c) {
 }
 
 Plan plan_grasp_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
-                     const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start, const TaskConfig& c,
-                     const JointPlannerConfig& planner) {
+                     const Eigen::Vector3d& jar_centre, const HeldObject& jar, const Eigen::VectorXd& start,
+                     const TaskConfig& c, const JointPlannerConfig& planner) {
   const ArmChecker checker(model, scene, base);
-  const MotionChecks checks{checker, planner};
+  MotionChecks checks{checker, planner};
+  checks.target = SceneObject{"the jar to grasp", jar_centre.head<2>(), jar.radius, jar_centre.z() + jar.height / 2};
   const auto world_to_base = ik.kinematics().base_link_in_world(base.x, base.y, base.yaw).inverse();
   return plan_grasp(ik, world_to_base * jar_centre, start, c, &checks);
 }

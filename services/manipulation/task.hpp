@@ -41,6 +41,10 @@ const char* to_string(TaskError e);
 
 struct TaskConfig {
   double joint_tolerance{0.01};      ///< rad (m for the torso): a move is done within this of its targets
+  /// rad (m): the same for the slow moves round a jar (onto it, down onto
+  /// a surface, back off it), whose fingers clear the jar by 5 mm: 0.01 rad
+  /// at the shoulder is 6 mm at the fingers.
+  double fine_tolerance{0.002};
   double speed_scale{0.8};           ///< of each joint's speed limit, for the slowest joint of a move
   double slow_scale{0.3};            ///< for the last few centimetres onto a jar or a table
   double move_timeout{15.0};         ///< s per move
@@ -62,6 +66,7 @@ struct Step {
   std::string name;                  ///< for feedback and logs: "pre-grasp", "close", ...
   Eigen::VectorXd target;            ///< kMove
   double scale{0.5};                 ///< kMove: of each joint's speed limit
+  bool fine{false};                  ///< kMove: done within fine_tolerance, not joint_tolerance
   double gripper_position{0};        ///< kGripper
   double duration{1.0};              ///< kGripper: s to wait
 };
@@ -103,6 +108,12 @@ struct MotionChecks {
   /// and slow straight moves are all free is kept.
   int ik_candidates{32};
   std::uint32_t seed{1};  ///< of the random IK seeds
+  /// plan_grasp: the jar to grasp (world), which the checker's scene must
+  /// not hold; checked with `target_margin` in the pre-grasp pose and on
+  /// the way there (a joint-space move from afar sweeps the fingers past
+  /// it), and left out from there on.
+  std::optional<SceneObject> target{};
+  double target_margin{0.01};  ///< m
 };
 
 /// The steps of each request, or why there are none. `start` is the
@@ -144,13 +155,14 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
 Plan plan_release(const TaskConfig& c);
 
 /// For choosing where to stand (the behaviour tree, no DDS): plan_grasp of
-/// the jar whose centre is `jar_centre` (world, m) with the base at `base`,
-/// checked against `scene` (which must not hold that jar). Success and
+/// the jar whose centre is `jar_centre` (world, m; its size `jar`) with the
+/// base at `base`, checked against `scene` (which must not hold that jar)
+/// and, on the way to the pre-grasp, against the jar. Success and
 /// Plan::cost say whether and at what arm travel; a few ms when the
 /// straight moves are free, up to the planner's time limit when not.
 Plan plan_grasp_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
-                     const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start, const TaskConfig& c,
-                     const JointPlannerConfig& planner = {});
+                     const Eigen::Vector3d& jar_centre, const HeldObject& jar, const Eigen::VectorXd& start,
+                     const TaskConfig& c, const JointPlannerConfig& planner = {});
 /// The same for plan_place of a held jar (`held`) onto `surface_point` (world, m).
 Plan plan_place_from(const IkSolver& ik, const ArmModel& model, const ArmScene& scene, const BasePose& base,
                      const Eigen::Vector3d& surface_point, const HeldObject& held, const Eigen::VectorXd& start,

@@ -282,8 +282,8 @@ TEST(ManipulationTask, ACandidateBasePoseIsRatedWithTheSamePlanEveryTime) {
   const auto& p = b.sim.base_pose();
   const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
   const auto q = b.state().q;
-  const auto first = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, q, b.config);
-  const auto again = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, q, b.config);
+  const auto first = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, HeldObject{}, q, b.config);
+  const auto again = plan_grasp_from(b.ik, model, scene, {p.x, p.y, p.yaw}, centre, HeldObject{}, q, b.config);
   ASSERT_EQ(first.error, TaskError::kOk) << first.message;
   ASSERT_EQ(first.steps.size(), again.steps.size());
   for (std::size_t i = 0; i < first.steps.size(); ++i) EXPECT_EQ(first.steps[i].target, again.steps[i].target) << i;
@@ -291,7 +291,7 @@ TEST(ManipulationTask, ACandidateBasePoseIsRatedWithTheSamePlanEveryTime) {
   EXPECT_GT(first.cost, 0.5);
   EXPECT_LT(first.planning_seconds, 0.05);
   // Two metres back the jar is out of reach.
-  EXPECT_EQ(plan_grasp_from(b.ik, model, scene, {p.x - 2, p.y, p.yaw}, centre, q, b.config).error,
+  EXPECT_EQ(plan_grasp_from(b.ik, model, scene, {p.x - 2, p.y, p.yaw}, centre, HeldObject{}, q, b.config).error,
             TaskError::kUnreachable);
 }
 
@@ -309,6 +309,31 @@ TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndS
   EXPECT_NE(plan.message.find("east_counter"), std::string::npos) << plan.message;
   // Unchecked, the same request has a plan.
   EXPECT_EQ(plan_grasp(b.ik, b.in_base(low), b.state().q, b.config).error, TaskError::kOk);
+}
+
+TEST(ManipulationTask, TheWayToThePreGraspIsCheckedAgainstTheJarToGrasp) {
+  Bench b;
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {}, {});
+  const ArmModel model(b.sim.kinematics());
+  const auto& p = b.sim.base_pose();
+  const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+  const auto& honey = b.sim.world().jars[0];
+  const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  MotionChecks checks{checker};
+  // The jar where it is: the pre-grasp pose and the way there clear it.
+  checks.target = SceneObject{"honey", centre.head<2>(), honey.radius, centre.z() + honey.height / 2};
+  const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  // A jar as wide as the pre-grasp's reach back from its centre: the fingers
+  // there would be in it, and the plan says so.
+  checks.target->radius = b.config.pre_grasp_distance;
+  const auto refused = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
+  EXPECT_EQ(refused.error, TaskError::kUnreachable);
+  EXPECT_NE(refused.message.find("the pre-grasp pose: "), std::string::npos) << refused.message;
+  EXPECT_NE(refused.message.find("honey"), std::string::npos) << refused.message;
+  // Without it, only the scene counts.
+  checks.target.reset();
+  EXPECT_EQ(plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks).error, TaskError::kOk);
 }
 
 }  // namespace
