@@ -346,14 +346,22 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
     cells = std::move(g.data);
   }
   std::vector<manipulation::SceneObject> objects;
-  if (const auto d = m.settled(m.detections))
+  if (const auto d = m.settled(m.detections)) {
+    // The target is no obstacle, nor is any other track of its label (a
+    // part of it seen from aside, a ghost): as the manipulation service has it.
+    std::string target_label;
+    for (const auto& det : d->detections())
+      if ((Eigen::Vector2d(det.position().x(), det.position().y()) - target.head<2>()).norm() < kSameObject)
+        target_label = det.label();
     for (const auto& det : d->detections()) {
       const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
       if ((p.head<2>() - target.head<2>()).norm() < kSameObject || !m.places->under(p.head<2>())) continue;
+      if (!target_label.empty() && det.label() == target_label) continue;
       const bool box = det.object_class() == "cereal_box";
       objects.push_back({det.label(), p.head<2>(), box ? kBoxRadius : kJarRadius,
                          p.z() + (box ? kBoxHeight : m.jar_height) / 2});
     }
+  }
   // The jars placed in this run, whether or not perception has seen them there yet.
   for (const auto& at : m.placed)
     if (const auto* s = m.places->under(at); s && (at - target.head<2>()).norm() >= kSameObject)
