@@ -132,6 +132,24 @@ void ArmScene::add_seen_heights(const grid::GridInfo& seen, const std::vector<st
     throw std::invalid_argument(fmt::format("scene: the height map has {} cells, its info says {}", cm.size(),
                                             seen.size()));
   if (empty() || seen.size() == 0) return;
+  // The highest top within seen_edge of each cell (a max filter, rows then
+  // columns): a surface's edge seen from a pose known to a centimetre or
+  // two (gps, compass) is the surface, whichever cell near it it falls in.
+  const int k = static_cast<int>(std::ceil(config_.seen_edge / info_.resolution - 1e-9));
+  std::vector<float> rows(tops_.size(), kNothing), near(tops_.size(), kNothing);
+  for (int y = 0; y < info_.height; ++y)
+    for (int x = 0; x < info_.width; ++x) {
+      float m = kNothing;
+      for (int d = std::max(0, x - k); d <= std::min(info_.width - 1, x + k); ++d) m = std::max(m, top({d, y}));
+      rows[static_cast<std::size_t>(info_.index({x, y}))] = m;
+    }
+  for (int y = 0; y < info_.height; ++y)
+    for (int x = 0; x < info_.width; ++x) {
+      float m = kNothing;
+      for (int d = std::max(0, y - k); d <= std::min(info_.height - 1, y + k); ++d)
+        m = std::max(m, rows[static_cast<std::size_t>(info_.index({x, d}))]);
+      near[static_cast<std::size_t>(info_.index({x, y}))] = m;
+    }
   const double eps = 1e-6;
   for (std::size_t i = 0; i < cm.size(); ++i) {
     if (cm[i] < 0) continue;
@@ -147,11 +165,8 @@ void ArmScene::add_seen_heights(const grid::GridInfo& seen, const std::vector<st
     const auto b = info_.cell_of(corner + Eigen::Vector2d::Constant(seen.resolution - eps));
     for (int y = a.y; y <= b.y; ++y)
       for (int x = a.x; x <= b.x; ++x) {
-        // What the scene knows there, or one cell away: a surface's edge
-        // seen from above is the surface, whichever cell it falls in.
-        float known = kNothing;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) known = std::max(known, top({x + dx, y + dy}));
+        if (!info_.contains({x, y})) continue;
+        const float known = near[static_cast<std::size_t>(info_.index({x, y}))];
         if (h > known + config_.seen_tolerance) raise({x, y}, static_cast<float>(h), SourceKind::kSeen, 0);
       }
   }

@@ -55,6 +55,12 @@ struct SceneConfig {
   /// A seen height within this of what the cell already holds (a surface
   /// seen from above, a detected jar) adds nothing, m: the camera's noise.
   double seen_tolerance{0.03};
+  /// ... nor within seen_tolerance of the highest top within this of the
+  /// cell, m: a surface's edge seen from a pose that gps (1 cm) and the
+  /// compass (5 mrad, 7.5 mm at 1.5 m) give is the surface, a few cm out
+  /// (at level 2, "would touch something the camera saw" 7 cm in front of
+  /// a worktop's edge refused grasps).
+  double seen_edge{0.08};
   /// Seen cells this close to a point to clear (the jar being grasped, the
   /// place spot) are left out, m.
   double seen_clear_radius{0.08};
@@ -79,7 +85,7 @@ class ArmScene {
   /// Adds what the head camera saw (perception's height_map: `cm` in
   /// nav_msgs/OccupancyGrid's layout over `info`, each cell the height seen
   /// in cm, -1 unseen) where it stands higher than the cell's top so far
-  /// (and its neighbours': a surface's edge) by more than seen_tolerance
+  /// (and any within seen_edge: a surface's edge) by more than seen_tolerance
   /// and above seen_min_height: a chair's back, a
   /// box on the table. Cells within seen_clear_radius of a point of `clear`
   /// (world x, y) are left out.

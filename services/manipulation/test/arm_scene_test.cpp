@@ -91,6 +91,29 @@ TEST(ArmScene, WhatTheCameraSawAddsWhatStandsAboveTheKnownTops) {
   EXPECT_THROW(scene.add_seen_heights(info, std::vector<std::int8_t>(3, 0)), std::invalid_argument);
 }
 
+TEST(ArmScene, ASurfacesEdgeSeenAFewCentimetresOutIsTheSurface) {
+  ArmScene scene(two_surfaces(), {}, {}, {});
+  const auto info = map_info();
+  std::vector<std::int8_t> cm(info.size(), -1);
+  auto see = [&](const Eigen::Vector2d& p, int h) { cm[static_cast<std::size_t>(info.index(info.cell_of(p)))] = static_cast<std::int8_t>(h); };
+  // The counter's edge is at x = 1.0, its top at 0.89 m.
+  see({0.94, 0.51}, 89);   // its edge, from a pose known to a centimetre or two
+  see({0.94, 0.21}, 100);  // something higher, just as near
+  see({0.80, 0.51}, 89);   // as high, but 20 cm out: something else
+  scene.add_seen_heights(info, cm);
+  // The highest top the scene holds within half a cell of p (its cells and
+  // the height map's need not line up).
+  auto top_at = [&](const Eigen::Vector2d& p) {
+    float t = ArmScene::kNothing;
+    for (double dx : {-0.012, 0.0, 0.012})
+      for (double dy : {-0.012, 0.0, 0.012}) t = std::max(t, scene.top(scene.info().cell_of(p + Eigen::Vector2d(dx, dy))));
+    return t;
+  };
+  EXPECT_EQ(top_at({0.94, 0.51}), ArmScene::kNothing);
+  EXPECT_FLOAT_EQ(top_at({0.94, 0.21}), 1.00f);
+  EXPECT_FLOAT_EQ(top_at({0.80, 0.51}), 0.89f);
+}
+
 TEST(ArmScene, AMapOfTheWrongSizeIsRefused) {
   EXPECT_THROW(ArmScene(two_surfaces(), map_info(), std::vector<std::int8_t>(10, 0), {}), std::invalid_argument);
   SceneConfig bad;
