@@ -8,7 +8,8 @@ grasp_force: 14.0          # N per finger when closing (the gripper gives at mos
 force_threshold: 10.0      # N per finger for a grasp to count
 closed_below: 0.002        # m: fingers closed this far hold nothing
 close_time: 1.0            # s to close the fingers
-pre_grasp_distance: 0.12   # m back from the jar along the horizontal approach
+pre_grasp_distance: 0.12   # m back from the jar along the approach
+grasp_pitch: 0.25          # rad the gripper points down, grasping and placing (the forearm clears a worktop's edge)
 lift: 0.10                 # m to lift a grasped jar
 place_above: 0.012         # m: a held jar is let go this far above the surface (from 3 cm it fell, and the judge saw it move 2.6 cm)
 line_spacing: 0.03         # m between IK solutions along the straight approach onto a jar

@@ -396,7 +396,7 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
     // (the tucked elbow reaches past the footprint, over a worktop's edge).
     const manipulation::ArmChecker arrival(
         *m.arm, scene, base,
-        place ? std::optional<manipulation::HeldObject>(manipulation::HeldObject{kJarRadius, m.jar_height})
+        place ? std::optional<manipulation::HeldObject>(manipulation::HeldObject{kJarRadius, m.jar_height, m.task.grasp_pitch})
               : std::nullopt);
     if (const auto hit = arrival.check(start)) {
       why = "arriving tucked: " + manipulation::describe(*hit);
@@ -404,7 +404,8 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
     }
     const auto plan =
         place ? manipulation::plan_place_from(*m.ik, *m.arm, scene, base, target,
-                                              manipulation::HeldObject{kJarRadius, m.jar_height}, start, m.task)
+                                              manipulation::HeldObject{kJarRadius, m.jar_height, m.task.grasp_pitch},
+                                              start, m.task)
               : manipulation::plan_grasp_from(*m.ik, *m.arm, scene, base, target,
                                               manipulation::HeldObject{kJarRadius, m.jar_height}, start, m.task);
     if (plan.error != manipulation::TaskError::kOk) {

@@ -288,14 +288,18 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd&
 GraspTargets jar_grasp(const Eigen::Vector3d& jar_centre, const JarGraspConfig& config) {
   if (!jar_centre.allFinite() || !config.approach_from.allFinite() || !std::isfinite(config.pre_grasp_distance_m))
     throw std::invalid_argument("jar_grasp: jar centre, approach origin and pre-grasp distance must be finite");
+  if (!(std::abs(config.pitch_rad) < M_PI / 2))
+    throw std::invalid_argument(fmt::format("jar_grasp: pitch {} rad is not within (-pi/2, pi/2)", config.pitch_rad));
   const Eigen::Vector2d horizontal = jar_centre.head<2>() - config.approach_from;
   if (horizontal.norm() < 0.01)
     throw std::invalid_argument("jar_grasp: the jar is above the approach origin, no horizontal approach");
   GraspTargets t;
-  t.approach = Eigen::Vector3d(horizontal.x(), horizontal.y(), 0).normalized();
+  const Eigen::Vector3d level = Eigen::Vector3d(horizontal.x(), horizontal.y(), 0).normalized();
+  const double c = std::cos(config.pitch_rad), s = std::sin(config.pitch_rad);
+  t.approach = c * level - s * Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d R;
   R.col(0) = t.approach;
-  R.col(2) = Eigen::Vector3d::UnitZ();
+  R.col(2) = s * level + c * Eigen::Vector3d::UnitZ();
   R.col(1) = R.col(2).cross(R.col(0));
   t.grasp.linear() = R;
   t.grasp.translation() = jar_centre;

@@ -135,27 +135,33 @@ class IkSolver {
   Eigen::VectorXd preferred_;
 };
 
-/// The grasp-frame targets for a horizontal jar grasp.
+/// The grasp-frame targets for a side grasp of a jar.
 struct GraspTargets {
   Eigen::Isometry3d grasp{Eigen::Isometry3d::Identity()};      ///< grasp_frame at the jar's centre
   Eigen::Isometry3d pre_grasp{Eigen::Isometry3d::Identity()};  ///< the same, backed off along the approach
-  Eigen::Vector3d approach{1, 0, 0};                           ///< unit, horizontal, base_link
+  Eigen::Vector3d approach{1, 0, 0};                           ///< unit, the gripper's x axis, base_link
 };
 
 struct JarGraspConfig {
   double pre_grasp_distance_m{0.12};  ///< m back from the grasp along the approach
   /// Where the approach comes from (base_link, only x and y are used): the
-  /// gripper points horizontally from here towards the jar.
+  /// gripper points from here towards the jar.
   Eigen::Vector2d approach_from{0, 0};
+  /// How far the gripper points down, rad, about the fingers' sliding axis
+  /// (which stays horizontal, so the fingers still close level round the
+  /// jar's side): the wrist and the forearm behind the fingers ride higher
+  /// over the surface the jar stands on, and over its edge.
+  double pitch_rad{0};
 };
 
 /// Targets for grasp_frame that close the fingers horizontally round a jar
 /// whose centre is at `jar_centre` (base_link, m): the gripper's x axis
-/// (out of the wrist) points horizontally from config.approach_from towards
-/// the jar, its y axis (the fingers' sliding axis) is horizontal and its z
-/// axis points up.
+/// (out of the wrist) points from config.approach_from towards the jar,
+/// tilted down by config.pitch_rad, its y axis (the fingers' sliding axis)
+/// is horizontal and its z axis points up (tilted alike).
 /// @throws std::invalid_argument if the jar is within 1 cm (horizontally)
-/// of approach_from, or a value is not finite.
+/// of approach_from, the pitch is not within (-pi/2, pi/2), or a value is
+/// not finite.
 GraspTargets jar_grasp(const Eigen::Vector3d& jar_centre, const JarGraspConfig& config = {});
 
 }  // namespace tiago::manipulation

@@ -25,6 +25,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("closed_below", task.closed_below, config::Range{0, 0.045});
   v("close_time", task.close_time, config::GreaterThan{0});
   v("pre_grasp_distance", task.pre_grasp_distance, config::Range{0, 0.5});
+  v("grasp_pitch", task.grasp_pitch, config::Range{-1.0, 1.0});
   v("lift", task.lift, config::Range{0, 0.5});
   v("place_above", task.place_above, config::Range{0, 0.1});
   v("line_spacing", task.line_spacing, config::Range{0.005, 0.2});
@@ -237,7 +238,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)
                                                : ArmScene();
   const ArmChecker checker(arm_model_, scene, base_pose,
-                           holding ? std::optional<HeldObject>(HeldObject{config_.jar_radius, config_.jar_height})
+                           holding ? std::optional<HeldObject>(HeldObject{config_.jar_radius, config_.jar_height, c.grasp_pitch})
                                    : std::nullopt);
   MotionChecks checks{checker, config_.planner, config_.ik_candidates};
   if (g.action() == Action::GRASP) {

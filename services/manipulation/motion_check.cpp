@@ -70,7 +70,8 @@ std::vector<ArmSphere> ArmModel::held_spheres(const HeldObject& held) const {
   s.size[0] = s.size[1] = held.radius;
   s.size[2] = held.height;
   std::vector<ArmSphere> out = decompose(s, grasp_link_, config_.min_radius);
-  for (auto& sphere : out) sphere.centre = grasp_in_link_ * sphere.centre;
+  const Eigen::Isometry3d upright(Eigen::AngleAxisd(-held.grasp_pitch, Eigen::Vector3d::UnitY()));
+  for (auto& sphere : out) sphere.centre = grasp_in_link_ * (upright * sphere.centre);
   return out;
 }
 

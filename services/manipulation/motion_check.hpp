@@ -37,9 +37,12 @@ std::vector<ArmSphere> decompose(const robot::Shape& shape, int link, double min
 
 /// A jar in the gripper: a vertical cylinder centred at grasp_frame, along
 /// the gripper's z axis.
+/// A jar, upright; when held by a grasp of `grasp_pitch` (TaskConfig), its
+/// axis leans by that from the grasp frame's z axis.
 struct HeldObject {
-  double radius{0.045};  ///< m
-  double height{0.115};  ///< m
+  double radius{0.045};   ///< m
+  double height{0.115};   ///< m
+  double grasp_pitch{0};  ///< rad
 };
 
 struct ArmModelConfig {

@@ -340,6 +340,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   const auto& k = ik.kinematics();
   JarGraspConfig g;
   g.pre_grasp_distance_m = c.pre_grasp_distance;
+  g.pitch_rad = c.grasp_pitch;
   const auto targets = jar_grasp(jar_centre, g);
   Eigen::Isometry3d lifted = targets.grasp;
   lifted.translation().z() += c.lift;
@@ -406,6 +407,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   const auto& k = ik.kinematics();
   JarGraspConfig g;
   g.pre_grasp_distance_m = c.pre_grasp_distance;
+  g.pitch_rad = c.grasp_pitch;
   const auto targets =
       jar_grasp(surface_point + Eigen::Vector3d(0, 0, held_jar_centre_height + c.place_above), g);
   Eigen::Isometry3d above = targets.grasp;

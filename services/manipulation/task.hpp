@@ -54,6 +54,10 @@ struct TaskConfig {
   double close_time{1.0};            ///< s to close the fingers
   double open_position{0.045};       ///< m per finger
   double pre_grasp_distance{0.12};   ///< m back from the jar along the approach
+  /// rad the gripper points down in a grasp and in a place (JarGraspConfig::
+  /// pitch_rad; one value for both, so that a jar grasped upright is put
+  /// down upright): the forearm clears a worktop's edge it crosses aslant
+  double grasp_pitch{0.25};
   double lift{0.10};                 ///< m to lift a grasped jar
   double place_above{0.012};         ///< m: a held jar's base is released this far above the surface
   double line_spacing{0.03};         ///< m between the IK solutions of the straight approach onto a jar

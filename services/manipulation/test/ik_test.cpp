@@ -130,6 +130,24 @@ TEST_F(TiagoIk, JarGraspTargetsApproachHorizontallyWithTheFingersClosingHorizont
   EXPECT_THROW(jar_grasp({NAN, 0.0, 0.8}), std::invalid_argument);
 }
 
+TEST_F(TiagoIk, APitchedGraspPointsDownButStillClosesTheFingersHorizontally) {
+  const Eigen::Vector3d jar = jar_on_counter(0.65, 0.1);
+  JarGraspConfig c;
+  c.pitch_rad = 0.25;
+  const GraspTargets t = jar_grasp(jar, c);
+  const GraspTargets level = jar_grasp(jar);
+  EXPECT_TRUE(t.grasp.translation().isApprox(jar));
+  EXPECT_NEAR(t.approach.z(), -std::sin(0.25), 1e-12) << "pointing down";
+  EXPECT_TRUE(t.approach.head<2>().normalized().isApprox(level.approach.head<2>())) << "from the same side";
+  EXPECT_TRUE(t.grasp.linear().col(1).isApprox(level.grasp.linear().col(1))) << "the fingers' axis unchanged";
+  EXPECT_NEAR(t.grasp.linear().col(2).z(), std::cos(0.25), 1e-12);
+  EXPECT_NEAR(t.grasp.linear().determinant(), 1.0, 1e-12);
+  EXPECT_NEAR(t.pre_grasp.translation().z() - jar.z(), c.pre_grasp_distance_m * std::sin(0.25), 1e-12)
+      << "the pre-grasp pose higher, behind";
+  c.pitch_rad = M_PI / 2;
+  EXPECT_THROW(jar_grasp(jar, c), std::invalid_argument);
+}
+
 TEST_F(TiagoIk, AJarOnTheCounterInFrontOfTheRobotIsReachable) {
   for (const double ahead : {0.6, 0.65, 0.7}) {
     for (const double left : {-0.15, 0.0, 0.15}) {

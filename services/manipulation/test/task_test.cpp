@@ -302,8 +302,9 @@ TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndS
   const auto& p = b.sim.base_pose();
   const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
   const MotionChecks checks{checker};
-  // A jar centre 3 cm above the worktop: the gripper's body would be in it.
-  const Eigen::Vector3d low = b.jar(0).translation() + Eigen::Vector3d(0, 0, 0.03);
+  // A grasp point 1.5 cm above the worktop: the fingers, pointing down,
+  // would be in it.
+  const Eigen::Vector3d low = b.jar(0).translation() + Eigen::Vector3d(0, 0, 0.015);
   const auto plan = plan_grasp(b.ik, b.in_base(low), b.state().q, b.config, &checks);
   EXPECT_EQ(plan.error, TaskError::kUnreachable);
   EXPECT_NE(plan.message.find("east_counter"), std::string::npos) << plan.message;
