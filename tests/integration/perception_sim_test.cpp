@@ -28,9 +28,11 @@ TEST(PerceptionInSimulator, FindsEachJarOnTheCounterOnceAndPlacesItWithin2cm) {
   const int domain = test::test_domain(53);
   const auto dir = std::filesystem::temp_directory_path() / ("perception_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  // The robot starts in the middle of the kitchen, facing the counter.
+  // The robot starts in the middle of the kitchen, facing the counter, far
+  // enough back for the three jars to be whole in the picture (a jar cut by
+  // its border is a partial sighting, which never joins a track).
   YAML::Node world = YAML::LoadFile(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
-  world["robot_start"]["x"] = 0.6;
+  world["robot_start"]["x"] = 0.3;
   world["robot_start"]["y"] = 0.2;
   std::ofstream(dir / "world.yaml") << world;
   const auto sim_log = (dir / "sim.log").string(), perception_log = (dir / "perception.log").string();

@@ -1,6 +1,7 @@
 // The mission trees shipped in services/bt/trees load with the mission's
 // nodes: every node type known, every port given, every SubTree found.
 #include "services/bt/mission_nodes.hpp"
+#include "services/bt/target_tally.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +23,9 @@ TEST(MissionTrees, TheShippedTreesLoadWithTheMissionNodes) {
     const auto tree = factory.load_file(std::string(TIAGO_SOURCE_DIR "/services/bt/trees/") + file, options);
     int grasps = 0;
     tree.visit([&](const Node& n, int) { grasps += n.type() == "Grasp"; });
-    EXPECT_EQ(grasps, std::string(file) == "one_jar.xml" ? 1 : 3) << "one grasp per jar";
+    const bool one = std::string(file) == "one_jar.xml";
+    EXPECT_EQ(grasps, one ? 1 : 6) << "one grasp per jar, in each of three_jars' two passes";
+    EXPECT_EQ(count_targets(tree), one ? 1u : 3u);
   }
 }
 
