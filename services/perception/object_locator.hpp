@@ -47,12 +47,13 @@ struct Observation {
   int pixels{0};                      ///< with a valid depth
   /// Cut by the image's border or by something nearer (another jar, the
   /// arm): what is seen of it is not all of it, and its place is biased
-  /// towards what is; its sigma is then at least kPartialSigma.
+  /// towards what is; its sigma is then at least kPartialSigma (the
+  /// tracker lets it start a track, never join one).
   bool partial{false};
 };
 
-/// m: the sigma of a partial sighting, so that it hardly moves a track
-/// that whole sightings made.
+/// m: the sigma of a partial sighting, so that a track it starts gives
+/// way to the whole sightings that join it later.
 constexpr double kPartialSigma = 0.03;
 /// m: a neighbouring pixel this much nearer than a blob's is in front of it.
 constexpr double kOccluderStep = 0.03;

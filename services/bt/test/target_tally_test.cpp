@@ -9,8 +9,18 @@
 namespace tiago::bt {
 namespace {
 
+// The carry both trees below share: a step, then the target recorded.
+const std::string kCarry = R"(
+  <BehaviorTree ID="Carry">
+    <Sequence>
+      <Step name="carry"/>
+      <TargetCarried target="{label}"/>
+    </Sequence>
+  </BehaviorTree>
+</root>)";
+
 // Two carries, each with a give-up fallback, as the mission trees have them.
-const char* kTwoTargets = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+const std::string kTwoTargets = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">
     <Sequence>
       <Fallback>
@@ -22,14 +32,7 @@ const char* kTwoTargets = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
         <TargetGivenUp target="jam_red"/>
       </Fallback>
     </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Carry">
-    <Sequence>
-      <Step name="carry"/>
-      <TargetCarried target="{label}"/>
-    </Sequence>
-  </BehaviorTree>
-</root>)";
+  </BehaviorTree>)" + kCarry;
 
 TEST(TargetTally, ATreeThatGivesUpATargetSucceedsButTheTallySaysSo) {
   testing::Probes probes;
@@ -48,7 +51,7 @@ TEST(TargetTally, ATreeThatGivesUpATargetSucceedsButTheTallySaysSo) {
 
 // The mission trees' two passes: a target put off in the first is tried
 // again in the second, and one carried in the first is not.
-const char* kTwoPasses = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
+const std::string kTwoPasses = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">
     <Sequence>
       <ForceSuccess><SubTree ID="Carry" label="honey"/></ForceSuccess>
@@ -64,14 +67,7 @@ const char* kTwoPasses = R"(<root BTCPP_format="4" main_tree_to_execute="Main">
         <TargetGivenUp target="jam_red"/>
       </Fallback>
     </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Carry">
-    <Sequence>
-      <Step name="carry"/>
-      <TargetCarried target="{label}"/>
-    </Sequence>
-  </BehaviorTree>
-</root>)";
+  </BehaviorTree>)" + kCarry;
 
 TEST(TargetTally, ATargetPutOffIsCarriedOnTheSecondPassAndCountedOnce) {
   testing::Probes probes;
