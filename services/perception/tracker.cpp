@@ -5,6 +5,15 @@
 
 namespace tiago::perception {
 
+namespace {
+
+// Objects stand on surfaces, and a sighting sits at the middle height of
+// what is visible of it, which moves with the view (a box seen over the
+// counter's edge, then whole): the gate is the distance on the floor.
+double apart(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).head<2>().norm(); }
+
+}  // namespace
+
 std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double t, const SeenEmpty& seen_empty) {
   std::vector<bool> taken(tracks_.size(), false);  // one sighting per track per image
   for (const auto& o : seen) {
@@ -12,7 +21,7 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
     double best_d = gate_;
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       if (taken[i] || tracks_[i].class_index != o.class_index) continue;
-      const double d = (tracks_[i].position - o.position).norm();
+      const double d = apart(tracks_[i].position, o.position);
       if (d < best_d) {
         best_d = d;
         best = i;
@@ -23,7 +32,7 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
     // seen of it: it may start a track, never move one.
     // Biased by up to its radius: within twice the gate it is of a track.
     const bool near_a_track = std::ranges::any_of(tracks_, [&](const Track& tr) {
-      return tr.class_index == o.class_index && (tr.position - o.position).norm() < 2 * gate_;
+      return tr.class_index == o.class_index && apart(tr.position, o.position) < 2 * gate_;
     });
     if (o.partial && near_a_track) continue;
     if (best == tracks_.size()) {

@@ -2,11 +2,12 @@
 /// @file
 /// Fuses repeated sightings into tracks, so that a jar seen twice is one
 /// jar: a sighting joins the nearest track of its label within the gate
+/// (a distance on the floor: what is seen of an object sets its height),
 /// and the track's position becomes the inverse-variance weighted mean.
 /// A partial sighting (Observation::partial) may start a track but never
-/// joins one. A track whose place the camera sees through, image after image, with
-/// nothing of its label there, is forgotten: a jar carried away leaves no
-/// ghost where it stood. Knows nothing of DDS.
+/// joins one. A track whose place the camera sees through, image after
+/// image, with nothing of its label there, is forgotten: a jar carried
+/// away leaves no ghost where it stood. Knows nothing of DDS.
 
 #include "services/perception/object_locator.hpp"
 

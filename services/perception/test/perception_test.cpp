@@ -134,6 +134,20 @@ TEST(Tracker, ASightingNearATrackOfItsLabelJoinsItAndNarrowsIt) {
   EXPECT_EQ(t.tracks().size(), 3u) << "another label, or beyond the gate, is another object";
 }
 
+TEST(Tracker, TheGateIsOnTheFloorForWhatIsSeenOfAnObjectSetsItsHeight) {
+  Tracker t(0.08);
+  Observation top;  // a box's upper part, seen over the counter's edge
+  top.class_index = 0;
+  top.position = {2.025, 0.413, 0.904};
+  top.sigma = 0.01;
+  t.update({top}, 0.0);
+  Observation whole = top;  // the whole box, from nearer: 14 cm higher
+  whole.position = {2.024, 0.340, 1.040};
+  t.update({whole}, 0.2);
+  ASSERT_EQ(t.tracks().size(), 1u) << "7 cm apart on the floor: the same box";
+  EXPECT_EQ(t.tracks()[0].sightings, 2u);
+}
+
 /// The tracks of `tracker` by label, with how many there are of each.
 std::multiset<std::string> track_labels(const Tracker& t, const std::vector<ColourClass>& classes) {
   std::multiset<std::string> out;
