@@ -19,14 +19,21 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
   for (const auto& o : seen) {
     std::size_t best = tracks_.size();
     double best_d = gate_;
+    bool piece = false;  // of a track another sighting of this image joined
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
-      if (taken[i] || tracks_[i].class_index != o.class_index) continue;
+      if (tracks_[i].class_index != o.class_index) continue;
       const double d = apart(tracks_[i].position, o.position);
-      if (d < best_d) {
+      if (d >= gate_) continue;
+      if (taken[i]) {
+        piece = true;
+      } else if (d < best_d) {
         best_d = d;
         best = i;
       }
     }
+    // An object cut in two by something in front of it (a jar before a
+    // box) is two blobs of one label: the second is no new object.
+    if (best == tracks_.size() && piece) continue;
     // A partial sighting (cut by the border, or by the arm, a jar in front,
     // the fingers round a jar being carried) is biased towards what is
     // seen of it: it may start a track, never move one.

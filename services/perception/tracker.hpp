@@ -3,7 +3,9 @@
 /// Fuses repeated sightings into tracks, so that a jar seen twice is one
 /// jar: a sighting joins the nearest track of its label within the gate
 /// (a distance on the floor: what is seen of an object sets its height),
-/// and the track's position becomes the inverse-variance weighted mean.
+/// and the track's position becomes the inverse-variance weighted mean; a
+/// second sighting of one image within the gate of a track another joined
+/// is a piece of the same object (cut in two by something in front).
 /// A partial sighting (Observation::partial) may start a track but never
 /// joins one. A track whose place the camera sees through, image after
 /// image, with nothing of its label there, is forgotten: a jar carried

@@ -146,6 +146,12 @@ TEST(Tracker, TheGateIsOnTheFloorForWhatIsSeenOfAnObjectSetsItsHeight) {
   t.update({whole}, 0.2);
   ASSERT_EQ(t.tracks().size(), 1u) << "7 cm apart on the floor: the same box";
   EXPECT_EQ(t.tracks()[0].sightings, 2u);
+  // A jar in front cuts the box in two blobs: one joins the track, the other is no new box.
+  Observation left = top, right = top;
+  left.position = {2.025, 0.30, 1.0};
+  right.position = {2.025, 0.38, 1.0};
+  t.update({left, right}, 0.4);
+  EXPECT_EQ(t.tracks().size(), 1u) << "one box seen in two pieces";
 }
 
 /// The tracks of `tracker` by label, with how many there are of each.
