@@ -29,6 +29,7 @@ tiago_warnings(tiago_dds)
 # tiago::robot — the robot description and its forward kinematics.
 add_library(tiago_robot STATIC
   robot/kinematics.cpp
+  robot/pose_filter.cpp
   robot/robot_description.cpp)
 add_library(tiago::robot ALIAS tiago_robot)
 target_link_libraries(tiago_robot PUBLIC tiago::common Eigen3::Eigen)
@@ -50,7 +51,7 @@ if(TIAGO_BUILD_TESTS)
     LIBS tiago::common
     LABELS "unit;common" TIMEOUT 30)
   tiago_add_gtest(robot_unit_tests
-    SOURCES robot/test/kinematics_test.cpp
+    SOURCES robot/test/kinematics_test.cpp robot/test/pose_filter_test.cpp
     LIBS tiago::robot
     LABELS "unit;common;simulator" TIMEOUT 30)
   tiago_add_gtest(places_unit_tests

@@ -95,6 +95,7 @@ struct LocalisationConfig : Localisation {
   template <class V> void visit(V& v) {
     v("gps_sigma", gps_sigma, config::Range{0, 10});
     v("compass_sigma", compass_sigma, config::Range{0, 3.2});
+    v("odometry_sigma", odometry_sigma, config::Range{0, 0.5});
   }
 };
 

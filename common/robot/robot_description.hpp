@@ -70,6 +70,9 @@ struct Camera {
 struct Localisation {
   double gps_sigma{0};      ///< m, Gaussian on x and y each
   double compass_sigma{0};  ///< rad, Gaussian on the heading
+  /// Fraction: each wheel's effective radius is off by a Gaussian this
+  /// wide, drawn once a run, so the wheel odometry drifts.
+  double odometry_sigma{0};
 };
 
 struct Gripper {

@@ -111,12 +111,14 @@ camera:
   depth_noise_quadratic: 0.0019 # 1/m
   depth_noise_offset: 0.4       # m
 
-# Where the base is, from the simulator's gps and compass topics. Noise
-# when the simulator's sensor noise is on: 1 cm and 0.005 rad (0.3 deg),
-# about what a laser localisation on a good map reports.
+# Where the base is, from the simulator's gps, compass and odom topics.
+# Noise when the simulator's sensor noise is on: 1 cm and 0.005 rad
+# (0.3 deg), about what a laser localisation on a good map reports, and
+# wheel odometry with each wheel's radius 1 % off (worn or loaded tyres).
 localisation:
   gps_sigma: 0.01               # m, Gaussian on x and y each
   compass_sigma: 0.005          # rad, Gaussian on the heading
+  odometry_sigma: 0.01          # of each wheel's radius, drawn once a run
 
 gripper:
   finger_joints: [gripper_left_finger_joint, gripper_right_finger_joint]
