@@ -6,7 +6,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "tiago_sim: the simulated Tiago in its kitchen. Publishes clock, scan, gps, compass, joint_states,\n"
+      "tiago_sim: the simulated Tiago in its kitchen. Publishes clock, scan, gps, compass, odom, joint_states,\n"
       "gripper/state, head_camera/{rgb,depth,info} and sim/ground_truth; obeys cmd/wheels, cmd/joints and\n"
       "cmd/gripper. Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file, world, robot, mode;
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     tiago::log::info("tiago_sim: world '{}' ({} fixtures, {} jars, {} boxes) from {}", w.name, w.fixtures.size(),
                      w.jars.size(), w.boxes.size(), w.file);
     tiago::log::info("tiago_sim: {} mode, {} s steps, domain {}, profile {}; publishing on rt/clock, rt/scan, "
-                     "rt/gps, rt/compass, rt/joint_states, rt/gripper/state, rt/head_camera/*, rt/sim/ground_truth, "
+                     "rt/gps, rt/compass, rt/odom, rt/joint_states, rt/gripper/state, rt/head_camera/*, rt/sim/ground_truth, "
                      "rt/sim/contacts",
                      cfg.mode, cfg.control_period, node.domain(), node.profile());
     sim.run();

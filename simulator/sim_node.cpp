@@ -75,9 +75,9 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
   using dds::Qos;
   const auto& d = sim_.description();
   if (sim_.options().sensor_noise)
-    log::info("sim: sensor noise on (seed {}): gps {} m, compass {} rad, lidar {} m with {} % dropouts, depth "
-              "{} + {} (z - {})^2 m",
-              config.seed, d.localisation.gps_sigma, d.localisation.compass_sigma,
+    log::info("sim: sensor noise on (seed {}): gps {} m, compass {} rad, wheel odometry {} %, lidar {} m with {} % "
+              "dropouts, depth {} + {} (z - {})^2 m",
+              config.seed, d.localisation.gps_sigma, d.localisation.compass_sigma, 100 * d.localisation.odometry_sigma,
               config.lidar_noise > 0 ? config.lidar_noise : d.lidar.noise_sigma, 100 * d.lidar.dropout,
               d.camera.depth_noise_base, d.camera.depth_noise_quadratic, d.camera.depth_noise_offset);
   else
@@ -86,6 +86,7 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
   scan_pub_ = node.publisher<sensor_msgs::msg::LaserScan>("scan", Qos::sensor());
   gps_pub_ = node.publisher<geometry_msgs::msg::PointStamped>("gps", Qos::sensor());
   compass_pub_ = node.publisher<tiago_msgs::msg::Compass>("compass", Qos::sensor());
+  odom_pub_ = node.publisher<nav_msgs::msg::Odometry>("odom", Qos::sensor());
   joints_pub_ = node.publisher<sensor_msgs::msg::JointState>("joint_states", Qos::sensor());
   gripper_pub_ = node.publisher<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5));
   rgb_pub_ = node.publisher<sensor_msgs::msg::Image>("head_camera/rgb", Qos::sensor(1));
@@ -295,6 +296,17 @@ void SimNode::publish_tick(bool lidar_due, bool camera_due, bool truth_due) {
   compass.header(header(t, "world"));
   compass.yaw(measured.yaw);
   compass_pub_->publish(compass);
+  const Pose2& wheels = sim_.odometry();
+  nav_msgs::msg::Odometry odom;
+  odom.header(header(t, "odom"));
+  odom.child_frame_id("base_link");
+  odom.pose().pose().position().x(wheels.x);
+  odom.pose().pose().position().y(wheels.y);
+  odom.pose().pose().orientation().z(std::sin(wheels.yaw / 2));
+  odom.pose().pose().orientation().w(std::cos(wheels.yaw / 2));
+  odom.twist().twist().linear().x(sim_.base().linear_velocity());
+  odom.twist().twist().angular().z(sim_.base().angular_velocity());
+  odom_pub_->publish(odom);
 
   sensor_msgs::msg::JointState js;
   js.header(header(t, "base_link"));

@@ -91,6 +91,7 @@ class SimNode {
   std::unique_ptr<dds::Publisher<rosgraph_msgs::msg::Clock>> clock_pub_;
   std::unique_ptr<dds::Publisher<sensor_msgs::msg::LaserScan>> scan_pub_;
   std::unique_ptr<dds::Publisher<geometry_msgs::msg::PointStamped>> gps_pub_;
+  std::unique_ptr<dds::Publisher<nav_msgs::msg::Odometry>> odom_pub_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::Compass>> compass_pub_;
   std::unique_ptr<dds::Publisher<sensor_msgs::msg::JointState>> joints_pub_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::GripperState>> gripper_pub_;

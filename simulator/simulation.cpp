@@ -70,6 +70,13 @@ Simulation::Simulation(World world, robot::RobotDescription description, Simulat
   // that begins in a collision; the body reaches 1.6 m, as base_collides()
   // models it.
   validate_robot_start(world_, kinematics_.description().base.footprint_radius, 1.6);
+  if (options_.sensor_noise) {
+    // A generator of its own, so that the other sensors' noise is the same
+    // sequence whatever the odometry draws.
+    std::mt19937 wheels(options_.seed ^ 0x0d0e7u);
+    std::normal_distribution<double> error(0.0, description.localisation.odometry_sigma);
+    for (double& scale : wheel_scale_) scale = 1 + error(wheels);
+  }
   if (!description.start_pose.empty())
     servos_.set_positions(kinematics_.with_pose(description.start_pose, servos_.positions()));
   // The robot's links join the scene so that sensors see the robot itself.
@@ -164,6 +171,7 @@ void Simulation::step(double dt) {
   } else {
     in_contact_ = false;
   }
+  count_wheels(before, base_.pose());
   step_joints(dt);
   update_gripper();
   push_objects();
@@ -459,6 +467,21 @@ void Simulation::update_scene() {
     scene_.scene.set_pose(prim, base_link * links[static_cast<std::size_t>(link)] * robot_shape_offsets_[i]);
   }
   scene_.scene.build();
+}
+
+void Simulation::count_wheels(const Pose2& from, const Pose2& to) {
+  // What each wheel rolled to take the base from `from` to `to`, as the
+  // encoders count it, integrated from the odometry's last pose.
+  const double c = std::cos(from.yaw), s = std::sin(from.yaw);
+  const double fwd = c * (to.x - from.x) + s * (to.y - from.y);
+  const double turn = std::remainder(to.yaw - from.yaw, 2 * std::numbers::pi);
+  const double half = description().base.wheel_separation / 2;
+  const double left = (fwd - turn * half) * wheel_scale_[0], right = (fwd + turn * half) * wheel_scale_[1];
+  const double along = (left + right) / 2, rotation = (right - left) / (2 * half);
+  const double mid = odometry_.yaw + rotation / 2;
+  odometry_.x += along * std::cos(mid);
+  odometry_.y += along * std::sin(mid);
+  odometry_.yaw = std::remainder(odometry_.yaw + rotation, 2 * std::numbers::pi);
 }
 
 Pose2 Simulation::measured_pose() {

@@ -69,6 +69,10 @@ class Simulation {
   /// The base's pose as the gps and the compass read it: base_pose() with
   /// their noise when sensor noise is on (yaw in [-pi, pi]).
   Pose2 measured_pose();
+  /// The base's pose as its wheels count it (the odom frame: where the run
+  /// began is the origin): exact with sensor noise off; with it on each
+  /// wheel's radius is off by odometry_sigma, so it drifts.
+  const Pose2& odometry() const { return odometry_; }
   const SimulationOptions& options() const { return options_; }
   const DiffDrive& base() const { return base_; }
   const JointServos& joints() const { return servos_; }
@@ -118,6 +122,7 @@ class Simulation {
   void update_scene();
   void update_gripper();
   void step_joints(double dt);
+  void count_wheels(const Pose2& from, const Pose2& to);
   void push_objects();
   void detect_contacts();
   /// Moves the chairs that the world file's `motions:` push, to where they
@@ -145,6 +150,8 @@ class Simulation {
   int base_prim_{-1};
   int camera_prim_{-1};  ///< the shape of the link the camera sits in
   std::mt19937 rng_;
+  Pose2 odometry_{};
+  double wheel_scale_[2]{1, 1};  ///< left, right: the odometry's radius over the true one
   Nanos time_{0};
   ContactLog contacts_;
   std::vector<ContactLog::Body> fixture_bodies_;  ///< the fixtures as contact shapes

@@ -31,6 +31,7 @@ TIAGO_DDS_TYPE(sensor_msgs::msg, CameraInfo);
 TIAGO_DDS_TYPE(sensor_msgs::msg, JointState);
 TIAGO_DDS_TYPE(nav_msgs::msg, OccupancyGrid);
 TIAGO_DDS_TYPE(nav_msgs::msg, Path);
+TIAGO_DDS_TYPE(nav_msgs::msg, Odometry);
 TIAGO_DDS_TYPE(rosgraph_msgs::msg, Clock);
 TIAGO_DDS_TYPE(tiago_msgs::msg, WheelSpeeds);
 TIAGO_DDS_TYPE(tiago_msgs::msg, JointCommand);

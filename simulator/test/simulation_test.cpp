@@ -1,9 +1,12 @@
 #include "simulator/simulation.hpp"
 
+#include "common/robot/pose_filter.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <iostream>
 
 namespace tiago::sim {
 namespace {
@@ -101,6 +104,68 @@ TEST(Simulation, FurnitureStopsTheBase) {
       << "pressing on counts one contact of the base";
   EXPECT_EQ(sim.contacts().back().other, "counter_plinth");
   EXPECT_EQ(sim.base().left_speed(), 0.0);
+}
+
+TEST(Simulation, TheOdometryCountsTheWheelsExactlyWithoutNoiseAndDriftsWithIt) {
+  auto exact = kitchen_sim();
+  SimulationOptions noisy_options;
+  noisy_options.sensor_noise = true;
+  noisy_options.seed = 3;
+  Simulation noisy(load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"),
+                   robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"), noisy_options);
+  for (Simulation* sim : {&exact, &noisy}) {
+    // An arc, then on into the counter's plinth: the wheels count no move the base did not make.
+    ASSERT_FALSE(sim->command_wheels(4, 5));
+    for (int i = 0; i < 300; ++i) sim->step(kDt);
+    ASSERT_FALSE(sim->command_wheels(8, 8));
+    for (int i = 0; i < 600; ++i) sim->step(kDt);
+  }
+  ASSERT_GT(exact.collisions(), 0u);
+  // The odom frame starts where the run did: the stock kitchen's robot_start
+  // is the origin, facing +x. Step by step along the chord, as encoders are
+  // integrated, it stays within a micrometre of the arcs driven.
+  EXPECT_NEAR(exact.odometry().x, exact.base_pose().x, 1e-5);
+  EXPECT_NEAR(exact.odometry().y, exact.base_pose().y, 1e-5);
+  EXPECT_NEAR(exact.odometry().yaw, exact.base_pose().yaw, 1e-9);
+  const double off = std::hypot(noisy.odometry().x - noisy.base_pose().x, noisy.odometry().y - noisy.base_pose().y);
+  EXPECT_GT(off, 1e-4) << "each wheel's radius off by its drawn fraction";
+  EXPECT_LT(off, 0.1) << "a percent or so of the path";
+}
+
+TEST(Simulation, ThePoseFilterOnTheNoisySensorsStaysNearerTheTruthThanTheGps) {
+  SimulationOptions options;
+  options.sensor_noise = true;
+  options.seed = 5;
+  const auto robot = robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml");
+  Simulation sim(load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"), robot, options);
+  robot::PoseFilter filter(robot.base, robot.localisation);
+  double raw_sq = 0, filtered_sq = 0, heading_sq = 0, worst = 0;
+  int n = 0;
+  // Still, then a turn on the spot, an arc, a turn the other way: 12 s.
+  for (int i = 0; i < 1200; ++i) {
+    const int phase = i / 200;
+    const double l[] = {0, -3, 5, 5, 3, 0}, r[] = {0, 3, 6, 4, -3, 0};
+    if (i % 200 == 0) ASSERT_FALSE(sim.command_wheels(l[phase], r[phase]));
+    sim.step(kDt);
+    const Pose2 gps = sim.measured_pose();
+    const Pose2& odom = sim.odometry();
+    const auto e = filter.step({odom.x, odom.y, odom.yaw}, gps.x, gps.y, gps.yaw);
+    const Pose2& truth = sim.base_pose();
+    if (i < 100) continue;
+    const double err = std::hypot(e.x - truth.x, e.y - truth.y);
+    raw_sq += std::pow(gps.x - truth.x, 2) + std::pow(gps.y - truth.y, 2);
+    filtered_sq += err * err;
+    heading_sq += std::pow(std::remainder(e.yaw - truth.yaw, 2 * M_PI), 2);
+    worst = std::max(worst, err);
+    ++n;
+  }
+  const double raw = std::sqrt(raw_sq / n), filtered = std::sqrt(filtered_sq / n);
+  std::cout << "FIGURE pose_gps_rms_m " << raw << "\nFIGURE pose_filtered_rms_m " << filtered
+            << "\nFIGURE pose_filtered_max_m " << worst << "\nFIGURE pose_filtered_heading_rms_rad "
+            << std::sqrt(heading_sq / n) << "\n";
+  EXPECT_LT(filtered, raw / 3);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(std::sqrt(heading_sq / n), robot.localisation.compass_sigma / 2);
 }
 
 TEST(Simulation, BadCommandsAreRejectedAndChangeNothing) {
