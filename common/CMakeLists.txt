@@ -18,10 +18,11 @@ add_library(tiago_dds STATIC
   dds/conversions.cpp
   dds/lockstep.cpp
   dds/node.cpp
+  dds/pose_source.cpp
   dds/qos.cpp
   dds/sim_clock.cpp)
 add_library(tiago::dds ALIAS tiago_dds)
-target_link_libraries(tiago_dds PUBLIC tiago::common tiago::msgs fastrtps fastcdr Eigen3::Eigen)
+target_link_libraries(tiago_dds PUBLIC tiago::common tiago::robot tiago::msgs fastrtps fastcdr Eigen3::Eigen)
 target_compile_definitions(tiago_dds PRIVATE
   TIAGO_DDS_PROFILES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/deploy/dds")
 tiago_warnings(tiago_dds)

@@ -48,18 +48,19 @@ int main(int argc, char** argv) {
       std::unique_ptr<bt::Tree> tree;
       bt::MissionContext context;
       const auto places = tiago::places::load_places(places_file);
-      const tiago::robot::Kinematics kinematics(tiago::robot::load_robot(
-          robot_file.empty() ? tiago::robot::default_robot_file() : std::filesystem::path(robot_file)));
+      const auto robot = tiago::robot::load_robot(robot_file.empty() ? tiago::robot::default_robot_file()
+                                                                     : std::filesystem::path(robot_file));
+      const tiago::robot::Kinematics kinematics(robot);
       const tiago::manipulation::IkSolver ik(kinematics);
       const tiago::manipulation::ArmModel arm(kinematics);
       context.places = &places;
       context.ik = &ik;
       context.arm = &arm;
       // Eight stamps span dds::kSettled and a period of each (the maps come
-      // every 0.25 s, the detections every 0.5 s, the pose every 10 ms).
+      // every 0.25 s, the detections every 0.5 s); the pose keeps a second.
       constexpr std::size_t kKept = 8;
       dds::History<tiago_msgs::msg::Detections> detections(node, "detections", dds::Qos::latched(), kKept);
-      dds::History<geometry_msgs::msg::PointStamped> gps(node, "gps", dds::Qos::sensor(), kKept);
+      const dds::PoseSource pose(node, robot);
       dds::History<nav_msgs::msg::OccupancyGrid> map(node, "map", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> cspace(node, "cspace", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> height_map(node, "height_map", dds::Qos::latched(), kKept);
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
       context.navigate = navigate.get();
       context.manipulate = manipulate.get();
       context.detections = &detections;
-      context.gps = &gps;
+      context.pose = &pose;
       context.map = &map;
       context.cspace = &cspace;
       context.height_map = &height_map;

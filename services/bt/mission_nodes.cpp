@@ -10,9 +10,9 @@ namespace tiago::bt {
 std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
 
 std::optional<Eigen::Vector2d> MissionContext::position() const {
-  const auto p = gps ? gps->as_of(now - std::chrono::milliseconds(20)) : std::nullopt;
+  const auto p = pose ? pose->as_of(now - std::chrono::milliseconds(20)) : std::nullopt;
   if (!p) return std::nullopt;
-  return Eigen::Vector2d(p->point().x(), p->point().y());
+  return Eigen::Vector2d(p->pose.x, p->pose.y);
 }
 
 std::vector<double> jar_centre(const MissionContext& c, double x, double y, double z) {

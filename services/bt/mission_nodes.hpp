@@ -26,6 +26,7 @@
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
+#include "common/dds/pose_source.hpp"
 #include "common/dds/stamped_history.hpp"
 #include "common/places/places.hpp"
 #include "services/bt/factory.hpp"
@@ -42,7 +43,7 @@ struct MissionContext {
   // The topics, read through settled() and position() so that a run's
   // choices do not hang on which message DDS delivered by this tick.
   dds::History<tiago_msgs::msg::Detections>* detections{nullptr};
-  dds::History<geometry_msgs::msg::PointStamped>* gps{nullptr};
+  const dds::PoseSource* pose{nullptr};
   dds::History<nav_msgs::msg::OccupancyGrid>* map{nullptr};
   dds::History<nav_msgs::msg::OccupancyGrid>* cspace{nullptr};
   dds::History<nav_msgs::msg::OccupancyGrid>* height_map{nullptr};  ///< perception's, cm a cell

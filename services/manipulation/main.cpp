@@ -8,7 +8,7 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "tiago_manipulation: serves rt/manipulate (named pose, reach, grasp, place, release) with the arm and the\n"
-      "gripper, from rt/joint_states, rt/gripper/state, rt/gps and rt/compass; commands rt/cmd/joints and\n"
+      "gripper, from rt/joint_states, rt/gripper/state, rt/odom, rt/gps, rt/compass; commands rt/cmd/joints and\n"
       "rt/cmd/gripper. Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file;
   bool free_running = false;

@@ -94,8 +94,7 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   };
   joints_sub_ = node.subscribe<sensor_msgs::msg::JointState>("joint_states", Qos::sensor(), keep(joints_));
   gripper_sub_ = node.subscribe<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5), keep(gripper_));
-  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
-  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
+  pose_source_ = std::make_unique<dds::PoseSource>(node, kinematics_.description());
   // Eight stamps span dds::kSettled and a period (0.25 s, 0.5 s) of each.
   map_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "map", Qos::latched(), 8);
   detections_ = std::make_unique<dds::History<tiago_msgs::msg::Detections>>(node, "detections", Qos::latched(), 8);
@@ -103,7 +102,7 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
         return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
-               gps_sub_->matched() > 0;
+               pose_source_->matched();
       });
   server_ = std::make_unique<dds::ManipulateServer>(
       node, "manipulate",
@@ -219,10 +218,11 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   active_->goal = g;
   active_->id = dds::to_string(g.goal_id());
   const auto state = state_locked();
-  if (!state || !gps_ || !compass_)
-    return finish_locked(Code::INTERNAL, "no joint states, gripper state or pose yet");
+  const auto pose = pose_source_->latest();
+  if (!state || !pose) return finish_locked(Code::INTERNAL, "no joint states, gripper state or pose yet");
   // The target in base_link, from the robot's own pose.
-  const auto base = kinematics_.base_link_in_world(gps_->point().x(), gps_->point().y(), compass_->yaw());
+  const BasePose base_pose = pose->pose;
+  const auto base = kinematics_.base_link_in_world(base_pose.x, base_pose.y, base_pose.yaw);
   const Eigen::Vector3d world(g.target().x(), g.target().y(), g.target().z());
   if (!world.allFinite()) return finish_locked(Code::INVALID_GOAL, "the target is not finite");
   const Eigen::Vector3d target = base.inverse() * world;
@@ -232,7 +232,6 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   // base stands, carrying a jar if the fingers hold one.
   const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&
                        !(state->left_finger < c.closed_below && state->right_finger < c.closed_below);
-  const BasePose base_pose{gps_->point().x(), gps_->point().y(), compass_->yaw()};
   const Eigen::Vector3d grasp_point = base * kinematics_.pose("grasp_frame", state->q).translation();
   std::string target_label;
   const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)

@@ -4,8 +4,8 @@
 /// reach, grasp, place, release) by running a Task on each control tick
 /// from joint_states and gripper/state, and sending cmd/joints and
 /// cmd/gripper. World targets are put in base_link with the robot's own
-/// pose (gps, compass). Each request's moves are checked against the scene
-/// the robot knows, built when the request starts from the places file,
+/// pose (odom, gps and compass filtered). Each request's moves are checked
+/// against the scene the robot knows, built when the request starts from the places file,
 /// the map, the camera's height map and the detections (the jar being grasped or
 /// carried left out), and planned round it (task.hpp, MotionChecks). The
 /// topics are read as they were dds::kSettled before the request's tick,
@@ -14,6 +14,7 @@
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/dds/pose_source.hpp"
 #include "common/dds/stamped_history.hpp"
 #include "common/places/places.hpp"
 #include "services/manipulation/arm_scene.hpp"
@@ -72,8 +73,6 @@ class ManipulationNode {
   mutable std::mutex mutex_;
   std::optional<sensor_msgs::msg::JointState> joints_;
   std::optional<tiago_msgs::msg::GripperState> gripper_;
-  std::optional<geometry_msgs::msg::PointStamped> gps_;
-  std::optional<tiago_msgs::msg::Compass> compass_;
   std::vector<tiago_msgs::msg::ManipulateGoal> goals_;
   std::vector<tiago_msgs::msg::GoalId> cancels_;
   std::unique_ptr<Active> active_;
@@ -83,8 +82,7 @@ class ManipulationNode {
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::GripperCommand>> gripper_pub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::JointState>> joints_sub_;
   std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GripperState>> gripper_sub_;
-  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> map_;
   std::unique_ptr<dds::History<tiago_msgs::msg::Detections>> detections_;
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> height_map_;

@@ -13,6 +13,7 @@
 /// the sphere radius), which the scene's margin is there to cover.
 
 #include "common/robot/kinematics.hpp"
+#include "common/robot/pose_filter.hpp"
 #include "services/manipulation/arm_scene.hpp"
 
 #include <Eigen/Core>
@@ -74,9 +75,7 @@ class ArmModel {
 };
 
 /// The base on the floor, world frame.
-struct BasePose {
-  double x{0}, y{0}, yaw{0};  ///< m, m, rad
-};
+using BasePose = robot::PlanarPose;
 
 /// Where the arm would touch the scene.
 struct Collision {

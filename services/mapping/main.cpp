@@ -7,8 +7,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "tiago_mapping: builds an occupancy grid from rt/scan, rt/gps and rt/compass and publishes it on rt/map,\n"
-      "with the configuration space (obstacles grown by the robot's radius, then a cost gradient) on rt/cspace.\n"
+      "tiago_mapping: builds an occupancy grid from rt/scan and the pose (rt/odom, rt/gps, rt/compass) and\n"
+      "publishes it on rt/map, with the configuration space (obstacles grown by the robot's radius, then a cost gradient) on rt/cspace.\n"
       "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file, load, save;
   bool free_running = false;

@@ -91,17 +91,10 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
     std::lock_guard lock(mutex_);
     scan_ = m;
   });
-  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), [this](const auto& m) {
-    std::lock_guard lock(mutex_);
-    gps_ = m;
-  });
-  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), [this](const auto& m) {
-    std::lock_guard lock(mutex_);
-    compass_ = m;
-  });
+  pose_source_ = std::make_unique<dds::PoseSource>(node, robot);
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep,
-      [this] { return scan_sub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0; });
+      [this] { return scan_sub_->matched() > 0 && pose_source_->matched(); });
 }
 
 MappingNode::~MappingNode() {
@@ -122,15 +115,14 @@ void MappingNode::on_tick(Nanos t) {
     now_ = t;
     // The scan of this tick and the pose of this tick: the simulator sends
     // the scan before the pose, so both are here only once the clock is.
-    if (scan_ && gps_ && compass_) {
+    if (scan_) {
       const Nanos ts = dds::from_msg(scan_->header().stamp());
-      if (ts == dds::from_msg(gps_->header().stamp()) && ts == dds::from_msg(compass_->header().stamp())) {
-        const double yaw = compass_->yaw();
-        const double c = std::cos(yaw), s = std::sin(yaw);
-        const Pose2 lidar{gps_->point().x() + c * lidar_in_base_.x - s * lidar_in_base_.y,
-                          gps_->point().y() + s * lidar_in_base_.x + c * lidar_in_base_.y, yaw + lidar_in_base_.yaw};
+      if (const auto base = pose_source_->at(ts)) {
+        const double c = std::cos(base->yaw), s = std::sin(base->yaw);
+        const Pose2 lidar{base->x + c * lidar_in_base_.x - s * lidar_in_base_.y,
+                          base->y + s * lidar_in_base_.x + c * lidar_in_base_.y, base->yaw + lidar_in_base_.yaw};
         mapper_.integrate(lidar, to_scan(*scan_));
-        mapper_.observe_free_disc({gps_->point().x(), gps_->point().y()}, inflation_.robot_radius);
+        mapper_.observe_free_disc({base->x, base->y}, inflation_.robot_radius);
       } else if (ts == t && stale_scans_++ == 0) {
         // A pose sample of this tick was lost (sensor data is best effort).
         // (An older scan is the one of time 0, sent while every participant

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// tiago_mapping's DDS adapter: scans and the robot's pose (gps, compass)
+/// tiago_mapping's DDS adapter: scans and the robot's pose (odom, gps, compass)
 /// in, the occupancy grid and the configuration space out on `map` and
 /// `cspace` (latched, at most once per `publish_period` of simulation time),
 /// and the map on disk in map_server format when asked to. The map is the
@@ -9,6 +9,7 @@
 
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/dds/pose_source.hpp"
 #include "common/dds/types.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/mapping/cspace.hpp"
@@ -71,16 +72,13 @@ class MappingNode {
   mutable std::mutex mutex_;
   OccupancyMapper mapper_;
   std::optional<sensor_msgs::msg::LaserScan> scan_;
-  std::optional<geometry_msgs::msg::PointStamped> gps_;
-  std::optional<tiago_msgs::msg::Compass> compass_;
   Nanos last_publish_{-1'000'000'000'000};
   Nanos last_save_{0};
   Nanos now_{0};
   std::uint64_t stale_scans_{0};
   std::unique_ptr<dds::Publisher<nav_msgs::msg::OccupancyGrid>> map_pub_, cspace_pub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::LaserScan>> scan_sub_;
-  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::LockstepParticipant> lockstep_;  // last: ticks may come at once
 };
 

@@ -8,8 +8,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "tiago_navigation: serves navigate requests (rt/navigate/goal -> rt/navigate/result): follow a path, or\n"
-      "plan one to a goal through rt/plan; drive straight; turn in place; stop. Drives rt/cmd/wheels from rt/gps\n"
-      "and rt/compass, and stops for what rt/scan shows in the way. Domain from TIAGO_DOMAIN_ID, transport\n"
+      "plan one to a goal through rt/plan; drive straight; turn in place; stop. Drives rt/cmd/wheels from rt/gps,\n"
+      "rt/compass and rt/odom, and stops for what rt/scan shows in the way. Domain from TIAGO_DOMAIN_ID, transport\n"
       "from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file;
   bool free_running = false;

@@ -74,25 +74,11 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
 
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
-        return ready_ && wheels_pub_->matched() > 0 && gps_sub_->matched() > 0 && compass_sub_->matched() > 0 &&
+        return ready_ && wheels_pub_->matched() > 0 && pose_source_->matched() &&
                scan_sub_->matched() > 0 && planner_->servers() > 0;
       });
   wheels_pub_ = node.publisher<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", dds::Qos::reliable());
-  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", dds::Qos::sensor(), [this](const auto& m) {
-    std::lock_guard lock(mutex_);
-    Pose2 p = pose_.value_or(Pose2{});
-    p.x = m.point().x();
-    p.y = m.point().y();
-    pose_ = p;
-    gps_stamp_ = dds::from_msg(m.header().stamp());
-  });
-  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", dds::Qos::sensor(), [this](const auto& m) {
-    std::lock_guard lock(mutex_);
-    Pose2 p = pose_.value_or(Pose2{});
-    p.yaw = m.yaw();
-    pose_ = p;
-    compass_stamp_ = dds::from_msg(m.header().stamp());
-  });
+  pose_source_ = std::make_unique<dds::PoseSource>(node, robot);
   scan_sub_ = node.subscribe<sensor_msgs::msg::LaserScan>("scan", dds::Qos::sensor(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
     scan_ = m;
@@ -202,7 +188,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
   a.heading_tolerance = g.heading_tolerance() > 0 ? g.heading_tolerance() : config_.heading_tolerance;
   const Nanos now = lockstep_->now();
   a.started = now;
-  if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on gps and compass");
+  if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on odom, gps and compass");
   a.start = a.last_pose = *pose_;
   a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, last_sent_);
   const auto path = dds::from_path(g.path());
@@ -252,6 +238,10 @@ void NavigationNode::on_tick(Nanos t) {
     if (active_ && active_->id == dds::to_string(id)) finish_locked(Code::CANCELLED, "cancelled");
     return true;
   });
+  if (const auto e = pose_source_->latest()) {
+    pose_ = Pose2{e->pose.x, e->pose.y, e->pose.yaw};
+    pose_stamp_ = e->stamp;
+  }
   std::erase_if(goals_, [&](const tiago_msgs::msg::NavigateGoal& g) {
     if (!dds::sent_before(g.goal_id(), t)) return false;
     start_locked(g);
@@ -261,8 +251,8 @@ void NavigationNode::on_tick(Nanos t) {
   // the scan before the pose, and both before the clock.
   if (scan_ && pose_) {
     const Nanos ts = dds::from_msg(scan_->header().stamp());
-    if (ts == gps_stamp_ && ts == compass_stamp_) obstacles_ = scan_points(mapping::to_scan(*scan_), *pose_, lidar_in_base_);
-    if (ts <= gps_stamp_) scan_.reset();
+    if (ts == pose_stamp_) obstacles_ = scan_points(mapping::to_scan(*scan_), *pose_, lidar_in_base_);
+    if (ts <= pose_stamp_) scan_.reset();
   }
   if (!active_ || !pose_) return;
   auto& a = *active_;

@@ -2,12 +2,13 @@
 /// @file
 /// tiago_navigation's DDS adapter: serves `navigate` (follow a path, or plan
 /// one to a goal through `plan`; drive straight; turn in place; stop) by
-/// sending cmd/wheels each control tick from the pose on gps and compass,
+/// sending cmd/wheels each control tick from the pose (odom, gps and compass),
 /// and stops for anything the lidar sees in the way.
 
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/dds/pose_source.hpp"
 #include "services/navigation/controller.hpp"
 #include "services/navigation/obstacle_guard.hpp"
 
@@ -71,7 +72,7 @@ class NavigationNode {
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::optional<Pose2> pose_;
-  Nanos gps_stamp_{-1}, compass_stamp_{-1};
+  Nanos pose_stamp_{-1};
   std::optional<sensor_msgs::msg::LaserScan> scan_;  ///< arrived, not yet placed in the world
   /// The latest sweep's returns in the world frame, placed with the pose
   /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves on).
@@ -83,8 +84,7 @@ class NavigationNode {
   WheelSpeeds last_sent_;
   std::unique_ptr<dds::LockstepParticipant> lockstep_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::WheelSpeeds>> wheels_pub_;
-  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::LaserScan>> scan_sub_;
   std::unique_ptr<dds::PlanClient> planner_;
   std::unique_ptr<dds::NavigateServer> server_;

@@ -8,8 +8,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "tiago_perception: finds the jars and cereal boxes in rt/head_camera/{rgb,depth,info} by colour, places them\n"
-      "in the world with rt/gps, rt/compass and rt/joint_states, fuses repeated sightings into tracks and publishes\n"
-      "them on rt/detections, and the height of what the depth image saw, cm a cell, on rt/height_map.\n"
+      "in the world with the pose (rt/odom, rt/gps, rt/compass) and rt/joint_states, fuses repeated sightings\n"
+      "into tracks and publishes them on rt/detections, and the height of what the depth image saw, cm a cell, on rt/height_map.\n"
       "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string config_file = tiago::perception::default_perception_file().string();
   bool free_running = false;

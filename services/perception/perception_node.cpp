@@ -32,12 +32,11 @@ PerceptionNode::PerceptionNode(dds::Node& node, const PerceptionConfig& config)
   depth_sub_ = node.subscribe<sensor_msgs::msg::Image>("head_camera/depth", Qos::sensor(1), keep(depth_));
   info_sub_ = node.subscribe<sensor_msgs::msg::CameraInfo>("head_camera/info", Qos::sensor(1), keep(info_));
   joints_sub_ = node.subscribe<sensor_msgs::msg::JointState>("joint_states", Qos::sensor(), keep(joints_));
-  gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), keep(gps_));
-  compass_sub_ = node.subscribe<tiago_msgs::msg::Compass>("compass", Qos::sensor(), keep(compass_));
+  pose_source_ = std::make_unique<dds::PoseSource>(node, kinematics_.description());
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
         return ready_ && rgb_sub_->matched() > 0 && depth_sub_->matched() > 0 && joints_sub_->matched() > 0 &&
-               gps_sub_->matched() > 0 && compass_sub_->matched() > 0;
+               pose_source_->matched();
       });
   ready_ = true;
 }
@@ -52,15 +51,12 @@ std::uint64_t PerceptionNode::frames() const {
   return frames_;
 }
 
-std::optional<Eigen::Isometry3d> PerceptionNode::camera_pose_locked(Nanos t) const {
-  if (!joints_ || !gps_ || !compass_) return std::nullopt;
-  // The pose and the joints of the frame's own tick (the simulator sends
-  // them before the clock): a head moving between ticks would misplace it.
-  if (dds::from_msg(joints_->header().stamp()) != t || dds::from_msg(gps_->header().stamp()) != t ||
-      dds::from_msg(compass_->header().stamp()) != t)
-    return std::nullopt;
+std::optional<Eigen::Isometry3d> PerceptionNode::camera_pose_locked(Nanos t, const robot::PlanarPose& base) const {
+  // The joints of the frame's own tick (the simulator sends them before the
+  // clock): a head moving between ticks would misplace it.
+  if (!joints_ || dds::from_msg(joints_->header().stamp()) != t) return std::nullopt;
   const auto q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
-  return kinematics_.base_link_in_world(gps_->point().x(), gps_->point().y(), compass_->yaw()) *
+  return kinematics_.base_link_in_world(base.x, base.y, base.yaw) *
          kinematics_.pose(kinematics_.description().camera.frame, q);
 }
 
@@ -80,12 +76,13 @@ void PerceptionNode::write_snapshot_locked(Nanos t, std::size_t first_new, const
   }
 }
 
-void PerceptionNode::update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera) {
+void PerceptionNode::update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera,
+                                              const robot::PlanarPose& base) {
   // The same pose and joints as the camera's (camera_pose_locked checked their tick).
   const auto q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
   const auto& c = config_.height_map;
   height_map_.integrate(depth, camera,
-                        robot_body(kinematics_, q, gps_->point().x(), gps_->point().y(), compass_->yaw(),
+                        robot_body(kinematics_, q, base.x, base.y, base.yaw,
                                    c.body_margin, c.load_radius));
   // Due by simulation time only, on a tick that brought a frame: the same
   // frames and the same publications in every lockstep run.
@@ -112,7 +109,9 @@ void PerceptionNode::on_tick(Nanos t) {
     rgb_.reset();
     return;
   }
-  const auto pose = camera_pose_locked(t);
+  // The pose of the frame's own tick, as the joints.
+  const auto base = pose_source_->at(t);
+  const auto pose = base ? camera_pose_locked(t, *base) : std::nullopt;
   if (!pose) {
     log::warn("perception: no pose or joints of the frame's tick {} ms: frame left out", t.count() / 1'000'000);
     rgb_.reset();
@@ -130,7 +129,7 @@ void PerceptionNode::on_tick(Nanos t) {
   camera.camera_in_world = *pose;
   std::vector<float> z(static_cast<std::size_t>(w * h));
   std::memcpy(z.data(), depth.data().data(), z.size() * sizeof(float));
-  update_height_map_locked(t, z.data(), camera);
+  update_height_map_locked(t, z.data(), camera, *base);
   std::vector<Observation> seen;
   for (const auto& b : segment({w, h, rgb.data().data()}, config_.classes))
     if (auto o = locate(b, config_.classes[b.class_index], z.data(), camera)) seen.push_back(*o);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// tiago_perception's DDS adapter: on each tick that brought a head camera
-/// frame, places the camera from the robot's own pose (gps, compass) and
+/// frame, places the camera from the robot's own pose (odom, gps, compass) and
 /// joints (joint_states) through the robot description, segments the image,
 /// locates the blobs with the depth image, folds them into the tracks and
 /// publishes every track on `detections`. The same depth frames build the
@@ -10,6 +10,7 @@
 
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
+#include "common/dds/pose_source.hpp"
 #include "common/robot/kinematics.hpp"
 #include "services/perception/height_map.hpp"
 #include "services/perception/perception_config.hpp"
@@ -32,9 +33,10 @@ class PerceptionNode {
 
  private:
   void on_tick(Nanos t);
-  std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t) const;
+  std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t, const robot::PlanarPose& base) const;
   void write_snapshot_locked(Nanos t, std::size_t first_new, const std::vector<Observation>& seen);
-  void update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera);
+  void update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera,
+                                const robot::PlanarPose& base);
 
   PerceptionConfig config_;
   robot::Kinematics kinematics_;
@@ -47,15 +49,12 @@ class PerceptionNode {
   std::optional<sensor_msgs::msg::Image> rgb_, depth_;
   std::optional<sensor_msgs::msg::CameraInfo> info_;
   std::optional<sensor_msgs::msg::JointState> joints_;
-  std::optional<geometry_msgs::msg::PointStamped> gps_;
-  std::optional<tiago_msgs::msg::Compass> compass_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::Detections>> detections_pub_;
   std::unique_ptr<dds::Publisher<nav_msgs::msg::OccupancyGrid>> height_map_pub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::Image>> rgb_sub_, depth_sub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::CameraInfo>> info_sub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::JointState>> joints_sub_;
-  std::unique_ptr<dds::Subscriber<geometry_msgs::msg::PointStamped>> gps_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::Compass>> compass_sub_;
+  std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::LockstepParticipant> lockstep_;
 };
 
