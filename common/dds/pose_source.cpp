@@ -19,7 +19,11 @@ PoseSource::PoseSource(Node& node, const robot::RobotDescription& robot) : filte
     const auto& p = m.pose().pose();
     const robot::PlanarPose wheels{p.position().x(), p.position().y(),
                                    2 * std::atan2(p.orientation().z(), p.orientation().w())};
-    offer(from_msg(m.header().stamp()), [&](Sample& s) { s.odometry = wheels; });
+    offer(from_msg(m.header().stamp()), [&](Sample& s) {
+      s.odometry = wheels;
+      s.linear = m.twist().twist().linear().x();
+      s.angular = m.twist().twist().angular().z();
+    });
   });
   gps_sub_ = node.subscribe<geometry_msgs::msg::PointStamped>("gps", Qos::sensor(), [this](const auto& m) {
     offer(from_msg(m.header().stamp()), [&](Sample& s) {
@@ -49,7 +53,7 @@ template <class Fill> void PoseSource::offer(Nanos stamp, Fill&& fill) {
   while (!pending_.empty()) {
     const auto& [t, s] = *pending_.begin();
     if (s.odometry && s.x && s.y && s.yaw) {
-      estimates_.push_back({t, filter_.step(*s.odometry, *s.x, *s.y, *s.yaw)});
+      estimates_.push_back({t, filter_.step(*s.odometry, *s.x, *s.y, *s.yaw), s.linear, s.angular});
       if (estimates_.size() > kKept) estimates_.pop_front();
     } else if (pending_.size() <= kWait) {
       return;

@@ -24,6 +24,9 @@ namespace tiago::dds {
 struct StampedPose {
   Nanos stamp{0};
   robot::PlanarPose pose;
+  /// The base's velocity as the odometry reports it (m/s forward, rad/s
+  /// counter-clockwise): what the wheels do, not what they were told.
+  double linear{0}, angular{0};
 };
 
 class PoseSource {
@@ -46,6 +49,7 @@ class PoseSource {
  private:
   struct Sample {
     std::optional<robot::PlanarPose> odometry;
+    double linear{0}, angular{0};
     std::optional<double> x, y, yaw;
   };
   template <class Fill> void offer(Nanos stamp, Fill&& fill);

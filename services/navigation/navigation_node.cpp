@@ -128,6 +128,13 @@ void NavigationNode::send_wheels(const WheelSpeeds& w) {
   wheels_pub_->publish(m);
 }
 
+WheelSpeeds NavigationNode::wheels_now_locked() const {
+  // Ramps start from what the odometry measures, not from what was sent last.
+  if (!wheels_now_) return last_sent_;
+  return {(wheels_now_->first - wheels_now_->second * wheel_separation_ / 2) / wheel_radius_,
+          (wheels_now_->first + wheels_now_->second * wheel_separation_ / 2) / wheel_radius_};
+}
+
 void NavigationNode::finish_locked(std::uint16_t code, const std::string& message) {
   send_wheels({0, 0});
   tiago_msgs::msg::NavigateResult r;
@@ -190,7 +197,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
   a.started = now;
   if (!pose_) return finish_locked(Code::NAV_NO_POSE, "no pose yet on odom, gps and compass");
   a.start = a.last_pose = *pose_;
-  a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, last_sent_);
+  a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, wheels_now_locked());
   const auto path = dds::from_path(g.path());
   double length = 0;
   for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
@@ -218,7 +225,7 @@ void NavigationNode::start_locked(const tiago_msgs::msg::NavigateGoal& g) {
         a.target = path.back();
         a.follower.emplace(follower(), path,
                            g.use_final_heading() ? std::optional<double>(g.goal().theta()) : std::nullopt,
-                           a.tolerance, last_sent_);
+                           a.tolerance, wheels_now_locked());
       }
       break;
     default:
@@ -241,9 +248,19 @@ void NavigationNode::on_tick(Nanos t) {
   if (const auto e = pose_source_->latest()) {
     pose_ = Pose2{e->pose.x, e->pose.y, e->pose.yaw};
     pose_stamp_ = e->stamp;
+    wheels_now_ = {e->linear, e->angular};
   }
+  // A goal starts from rest. After a goal is cancelled or preempted the
+  // wheels still turn, and the robot brakes at their acceleration limit
+  // along the way it was going (up to a metre from full speed); a path
+  // planned or a ramp started before it stops starts somewhere else.
+  const bool rolling = wheels_now_ && (std::abs(wheels_now_->first) > 1e-3 || std::abs(wheels_now_->second) > 1e-3);
   std::erase_if(goals_, [&](const tiago_msgs::msg::NavigateGoal& g) {
     if (!dds::sent_before(g.goal_id(), t)) return false;
+    if (rolling) {
+      if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
+      return false;
+    }
     start_locked(g);
     return true;
   });
@@ -274,7 +291,7 @@ void NavigationNode::on_tick(Nanos t) {
         if (r->error_code() == Code::OK) {
           a.follower.emplace(follower(), dds::from_path(r->path()),
                              a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
-                             a.tolerance, last_sent_);
+                             a.tolerance, wheels_now_locked());
         } else if (!a.follower) {
           return finish_locked(r->error_code(), "planning failed: " + r->message());
         } else {

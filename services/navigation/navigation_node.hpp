@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,8 @@ class NavigationNode {
   void on_tick(Nanos t);
   /// Ends the active goal (caller holds mutex_), and stops the wheels.
   void finish_locked(std::uint16_t code, const std::string& message);
+  /// The wheels' speeds now (rad/s), from the odometry's velocity.
+  WheelSpeeds wheels_now_locked() const;
   /// Asks the planner for a way from `from` to the goal (caller holds mutex_).
   void request_plan_locked(const Pose2& from, const std::string& why);
   void send_wheels(const WheelSpeeds& w);
@@ -73,6 +76,7 @@ class NavigationNode {
   mutable std::mutex mutex_;
   std::optional<Pose2> pose_;
   Nanos pose_stamp_{-1};
+  std::optional<std::pair<double, double>> wheels_now_;  ///< m/s, rad/s: the odometry's, this tick
   std::optional<sensor_msgs::msg::LaserScan> scan_;  ///< arrived, not yet placed in the world
   /// The latest sweep's returns in the world frame, placed with the pose
   /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves on).

@@ -327,5 +327,78 @@ TEST(NavigationInSimulator, ACancelStopsTheWheelsOnTheNextControlTick) {
   if (!HasFailure()) fs::remove_all(run);
 }
 
+// A goal sent while the robot still brakes from a cancelled one waits for
+// the wheels to stop, so that its path starts where the robot is: the
+// robot does not coast off the new path (into a wall, say).
+TEST(NavigationInSimulator, AGoalAfterACancelStartsFromRest) {
+  const auto run = run_folder("nav_after_cancel");
+  Stack stack(test::test_domain(57), run, kKitchen);
+  std::optional<std::uint64_t> first, second;
+  std::optional<tiago_msgs::msg::NavigateResult> result;
+  Nanos cancelled_at{-1};
+  double result_at = 0;
+  Driver driver(test::test_domain(57), [&](Driver& d, Nanos t) {
+    if (!first && t >= 1500ms) {
+      tiago_msgs::msg::NavigateGoal g;
+      g.mode(Mode::DRIVE_STRAIGHT);
+      g.distance(1.2);
+      first = d.client().send(g, 60s, &d.lockstep(), dds::Hold::kUntilAccepted);
+    }
+    if (first && !second && t >= 3000ms) {
+      d.client().cancel(*first, &d.lockstep());
+      cancelled_at = t;
+      // South, on the L path's second leg: a plan from wherever the robot stops.
+      tiago_msgs::msg::NavigateGoal g;
+      g.mode(Mode::FOLLOW_PATH);
+      g.goal().x(0.7);
+      g.goal().y(-0.6);
+      second = d.client().send(g, 60s, &d.lockstep(), dds::Hold::kUntilAccepted);
+    }
+    if (second && !result) {
+      const auto r = d.client().result(*second);
+      if (r && dds::sent_before(r->goal_id(), t)) {
+        result = r;
+        result_at = to_seconds(t);
+      }
+    }
+    return result && to_seconds(t) >= result_at + 0.5;
+  });
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->error_code(), Code::OK) << result->message() << "\n" << stack.log("navigation");
+  // The first command that turns a wheel after the cancel's zero: no
+  // sooner than the wheels could stop from the speed they had, at the
+  // robot's wheel acceleration limit (5.08 rad/s^2, deploy/robots/tiago.yaml).
+  Nanos moved_at{-1};
+  double speed = 0;  // rad/s, the left wheel's at the cancel
+  bool stopped = false;
+  for (const auto& w : driver.wheels()) {
+    if (w.stamp <= cancelled_at) {
+      speed = std::abs(w.left);
+      continue;
+    }
+    const bool zero = w.left == 0 && w.right == 0;
+    if (stopped && !zero) {
+      moved_at = w.stamp;
+      break;
+    }
+    stopped = stopped || zero;
+  }
+  ASSERT_GE(moved_at, Nanos{0}) << "the second goal never drove";
+  ASSERT_GT(speed, 2.0) << "the robot was not driving when cancelled";
+  EXPECT_GE(to_seconds(moved_at - cancelled_at), speed / 5.08 - 0.02)
+      << "the second goal drove while the wheels still turned from the first";
+  const auto truth = driver.truth();
+  ASSERT_GT(truth.size(), 10u);
+  std::optional<TruthSample> at_start;
+  for (const auto& s : truth)
+    if (s.t <= to_seconds(moved_at)) at_start = s;
+  ASSERT_TRUE(at_start);
+  EXPECT_GT(at_start->x, 0.6) << "it braked where it was going, east";
+  EXPECT_EQ(truth.back().collisions, 0u);
+  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 0.6), 0.05);
+  if (!HasFailure()) fs::remove_all(run);
+}
+
 }  // namespace
 }  // namespace tiago
