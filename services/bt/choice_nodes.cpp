@@ -24,6 +24,7 @@
 #include "services/manipulation/motion_check.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace tiago::bt {
 
@@ -41,6 +42,11 @@ constexpr double kJarRadius = 0.045;  ///< m, the world's jars
 constexpr double kBoxRadius = 0.04;
 constexpr double kBoxHeight = 0.30;   ///< m
 constexpr double kArrivalSlack = 0.015;  ///< m added to the scene's margins when choosing a stand pose
+/// m between the footprint and what the lidar saw, or a surface's edge, at
+/// a stand pose in the configuration space's margin and on the straight
+/// line to it: twice the lidar guard's stop margin, which must not stop
+/// the approach.
+constexpr double kCloseClearance = 0.04;
 
 std::optional<grid::OccupancyGrid> cspace_of(const MissionContext& m) {
   const auto msg = m.settled(m.cspace);
@@ -416,6 +422,29 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
   };
 }
 
+/// Whether the footprint with kCloseClearance, its centre at a point, is
+/// clear of every cell of the lidar's `map` that is an obstacle or unseen,
+/// and of every surface of the places file (the body above the base stays
+/// within the footprint; the tucked arm is the reach check's).
+FootprintCheck footprint_check(const grid::OccupancyGrid& map, const places::Places& places, double footprint) {
+  return [&map, &places, r = footprint + kCloseClearance](const Eigen::Vector2d& p) {
+    for (const auto& s : places.surfaces)
+      if (s.distance(p) < r) return false;
+    const double res = map.info.resolution;
+    const int n = static_cast<int>(std::ceil(r / res)) + 1;
+    const auto c = map.info.cell_of(p);
+    for (int dy = -n; dy <= n; ++dy)
+      for (int dx = -n; dx <= n; ++dx) {
+        const grid::Cell q{c.x + dx, c.y + dy};
+        if ((map.info.centre(q) - p).norm() - res / 2 >= r) continue;
+        if (!map.info.contains(q)) return false;
+        const int v = map[q];
+        if (v < 0 || v >= 65) return false;  // the mapping's own threshold (occupied_from)
+      }
+    return true;
+  };
+}
+
 /// A stand pose for `work` on `target`; logs the choice or why there is none.
 std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& target, bool place,
                                const StandConfig& config, bool quiet = false) {
@@ -427,7 +456,12 @@ std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& t
   }
   const auto walk = walk_distances(*cs, *robot, 100, 0.5);
   const auto scene = scene_of(m, target);
-  const auto choice = choose_stand(*cs, walk, target.head<2>(), config, arm_check(m, scene, target, place));
+  const auto map_msg = m.settled(m.map);
+  const auto map = map_msg ? std::optional(dds::from_msg(*map_msg)) : std::nullopt;
+  const auto choice =
+      choose_stand(*cs, walk, target.head<2>(), config, arm_check(m, scene, target, place),
+                   map ? footprint_check(*map, *m.places, m.ik->kinematics().description().base.footprint_radius)
+                       : FootprintCheck{});
   const std::string what = place ? "an IK solution for the place" : "an IK solution for the grasp";
   if (!choice.best) {
     if (!quiet)
@@ -436,11 +470,12 @@ std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& t
     return std::nullopt;
   }
   if (!quiet)
-    log::info("bt: {}: stand-point for the {} at ({:.2f}, {:.2f}): ({:.2f}, {:.2f}, {:.2f}), {:.1f} m away, arm "
+    log::info("bt: {}: stand-point for the {} at ({:.2f}, {:.2f}): ({:.2f}, {:.2f}, {:.2f}), {:.1f} m away{}, arm "
               "{:.1f}; {} of {} candidates free, {} checked",
               stamp(m), place ? "place" : "grasp", target.x(), target.y(), choice.best->pose.x(),
-              choice.best->pose.y(), choice.best->pose.z(), choice.best->walk, choice.best->arm, choice.free,
-              choice.candidates, choice.checked);
+              choice.best->pose.y(), choice.best->pose.z(), choice.best->walk,
+              choice.best->closer > 0 ? fmt::format(" (the last {:.2f} m straight in)", choice.best->closer) : "",
+              choice.best->arm, choice.free, choice.candidates, choice.checked);
   return choice.best;
 }
 
@@ -461,10 +496,14 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
         const auto s = stand_for(m, {t[0], t[1], t[2]}, work == "place", StandConfig{});
         if (!s) return Status::kFailure;
         n.set_output("pose", to_vec(s->pose));
+        n.set_output("approach", to_vec(s->approach));
+        n.set_output("closer", s->closer);
         return Status::kSuccess;
       },
       {input_port<Vec>("target", "x;y;z, world"), input_port<std::string>("work", std::string("grasp"), "grasp or place"),
-       output_port<Vec>("pose", "x;y;yaw, world")});
+       output_port<Vec>("pose", "x;y;yaw, world"),
+       output_port<Vec>("approach", "x;y;yaw, world: where to drive to, then `closer` m straight ahead to `pose`"),
+       output_port<double>("closer", "m, 0 when `approach` is `pose`")});
   f.register_simple_action(
       "PlaceSpot",
       [&m](Node& n) {
@@ -495,7 +534,9 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
         for (const auto& p : spots) {
           const Eigen::Vector3d spot(p.x(), p.y(), table.height);
           const auto s = stand_for(m, spot, true, c, true);
-          if (s && (!best || s->cost < best->cost)) {
+          // A spot whose stand-point is outside the cspace's margin beats
+          // any whose is in it, whatever their costs (stand_points.hpp).
+          if (s && (!best || std::pair(s->closer > 0, s->cost) < std::pair(best->closer > 0, best->cost))) {
             best = s;
             best_spot = spot;
           }
@@ -512,9 +553,13 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
                   best->walk);
         n.set_output("spot", to_vec(best_spot));
         n.set_output("pose", to_vec(best->pose));
+        n.set_output("approach", to_vec(best->approach));
+        n.set_output("closer", best->closer);
         return Status::kSuccess;
       },
-      {output_port<Vec>("spot", "x;y;z where the jar's base goes"), output_port<Vec>("pose", "x;y;yaw to stand at")});
+      {output_port<Vec>("spot", "x;y;z where the jar's base goes"), output_port<Vec>("pose", "x;y;yaw to stand at"),
+       output_port<Vec>("approach", "x;y;yaw, world: where to drive to, then `closer` m straight ahead to `pose`"),
+       output_port<double>("closer", "m, 0 when `approach` is `pose`")});
 }
 
 }  // namespace tiago::bt

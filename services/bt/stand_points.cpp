@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <numeric>
 
 namespace tiago::bt {
 
@@ -22,10 +21,25 @@ bool standable(const grid::OccupancyGrid& cs, const Eigen::Vector2d& p, int max_
   return v >= 0 && v <= max_cspace;
 }
 
+/// How far behind `p` along `heading` the robot can start driving straight
+/// to it: the first point, a cell at a time up to config.approach, that the
+/// configuration space allows, with the footprint clear all the way.
+std::optional<double> approach_from(const grid::OccupancyGrid& cs, const Eigen::Vector2d& p,
+                                    const Eigen::Vector2d& heading, const StandConfig& config,
+                                    const FootprintCheck& footprint) {
+  const double step = cs.info.resolution;
+  for (double s = 0; s <= config.approach + 1e-9; s += step) {
+    const Eigen::Vector2d q = p - s * heading;
+    if (!footprint(q)) return std::nullopt;
+    if (s > 0 && standable(cs, q, config.max_cspace)) return s;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>& walk, const Eigen::Vector2d& target,
-                         const StandConfig& config, const ReachCheck& reach) {
+                         const StandConfig& config, const ReachCheck& reach, const FootprintCheck& footprint) {
   StandChoice out;
   std::vector<Stand> candidates;
   std::vector<int> sector_of;  ///< per candidate
@@ -39,34 +53,38 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
       for (double offset : config.yaw_offsets) {
         ++out.candidates;
         const double yaw = std::remainder(facing + offset, 2 * M_PI);
-        const Eigen::Vector2d back = p - config.back_off * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-        if (!standable(cs, p, config.max_cspace) || !standable(cs, back, config.max_cspace)) continue;
+        const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
+        if (!standable(cs, p - config.back_off * heading, config.max_cspace)) continue;
+        double closer = 0;
+        if (!standable(cs, p, config.max_cspace)) {
+          const auto s = footprint ? approach_from(cs, p, heading, config, footprint) : std::nullopt;
+          if (!s) continue;
+          closer = *s;
+        }
         ++out.free;
-        const auto c = cs.info.cell_of(p);
-        const float w = walk.info == cs.info ? walk[c] : INFINITY;
+        const Eigen::Vector2d from = p - closer * heading;
+        const float w = walk.info == cs.info ? walk[cs.info.cell_of(from)] : INFINITY;
         if (!std::isfinite(w)) continue;
         ++out.reachable;
         Stand s;
         s.pose = {p.x(), p.y(), yaw};
-        s.walk = w;
-        s.cost = w + config.cspace_weight * cspace_at(cs, p) / 99.0 +
+        s.approach = {from.x(), from.y(), yaw};
+        s.closer = closer;
+        s.walk = w + closer;
+        s.cost = s.walk + config.cspace_weight * std::min(99, cspace_at(cs, p)) / 99.0 +
                  config.reach_weight * std::max(0.0, d - config.comfortable);
         candidates.push_back(s);
         sector_of.push_back(k * std::max(1, config.sectors) / config.directions);
       }
     }
   }
-  // Cheapest first (the candidate order breaks ties, so runs repeat); the
-  // candidates of a sector refused often wait for a second pass.
-  std::vector<std::size_t> order(candidates.size()), later;
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return candidates[a].cost < candidates[b].cost; });
-  const auto done = [&] { return out.checked >= config.max_checks || out.passed >= config.enough; };
+  int checked = 0;  // in this pass
+  const auto done = [&] { return checked >= config.max_checks || out.passed >= config.enough; };
   // Whether the reach check accepts candidate i.
   const auto check = [&](std::size_t i) {
     auto& s = candidates[i];
     ++out.checked;
+    ++checked;
     std::string why;
     const auto arm = reach(s.pose, why);
     if (!arm) {
@@ -83,17 +101,31 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
     if (!out.best || s.cost < out.best->cost) out.best = s;
     return true;
   };
-  std::vector<int> refused(static_cast<std::size_t>(std::max(1, config.sectors)), 0);
-  for (const auto i : order) {
-    if (done()) break;
-    auto& n = refused[static_cast<std::size_t>(sector_of[i])];
-    if (n >= config.sector_refusals) later.push_back(i);
-    else if (!check(i)) ++n;
-  }
-  for (const auto i : later) {
-    if (done()) break;
-    check(i);
-  }
+  // Cheapest first (the candidate order breaks ties, so runs repeat); the
+  // candidates of a sector refused often wait for a second pass.
+  const auto pass = [&](bool in_margin) {
+    std::vector<std::size_t> order, later;
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if ((candidates[i].closer > 0) == in_margin) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return candidates[a].cost < candidates[b].cost; });
+    checked = 0;
+    std::vector<int> refused(static_cast<std::size_t>(std::max(1, config.sectors)), 0);
+    for (const auto i : order) {
+      if (done()) break;
+      auto& n = refused[static_cast<std::size_t>(sector_of[i])];
+      if (n >= config.sector_refusals) later.push_back(i);
+      else if (!check(i)) ++n;
+    }
+    for (const auto i : later) {
+      if (done()) break;
+      check(i);
+    }
+  };
+  // A pose in the margin, approached straight, only when none outside it
+  // will do: it has a budget of checks of its own.
+  pass(false);
+  if (!out.best) pass(true);
   std::stable_sort(out.refusals.begin(), out.refusals.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   return out;

@@ -7,6 +7,14 @@
 /// robot, and when the caller's reach check (the arm's IK and motion check,
 /// or a view's range) accepts them. The cheapest wins: walk length plus the
 /// arm's cost. Knows nothing of DDS.
+///
+/// The configuration space keeps the centre a margin further from things
+/// than the footprint needs, so that the base can turn with the tucked
+/// elbow out. A pose in that margin may still be a stand pose when the
+/// caller's footprint check clears it: the robot drives to a pose on its
+/// line that the configuration space allows, then straight in, without
+/// turning (Stand::approach, Stand::closer). A jar at the back of a
+/// worktop, or in the corner where two meet, is reached so.
 
 #include "common/grid/grid.hpp"
 
@@ -27,7 +35,9 @@ struct StandConfig {
   std::vector<double> yaw_offsets{0.0, -0.25, 0.25};  ///< rad: the base's heading less the heading that faces the target
   int max_cspace{80};          ///< highest cspace value a stand pose may have (100: the footprint touches)
   double back_off{0.2};        ///< m behind the pose (along its heading) that must be free too
-  int max_checks{40};          ///< candidates given to the reach check, cheapest walk first
+  /// Candidates given to the reach check, cheapest walk first, in each
+  /// pass (the poses outside the margin, then the ones in it).
+  int max_checks{40};
   /// Directions from the target fall in this many sectors; once the reach
   /// check has refused `sector_refusals` candidates of a sector, its others
   /// wait until every other sector's have been checked: a neighbouring jar
@@ -42,11 +52,19 @@ struct StandConfig {
   /// m further costs reach_weight m of walk.
   double comfortable{0.65};
   double reach_weight{2.0};
+  /// m: how far a stand pose in the configuration space's margin may be
+  /// from the pose it is driven to straight from; less than back_off, so
+  /// that backing off leaves the margin.
+  double approach{0.15};
 };
 
 /// A base pose and what it costs.
 struct Stand {
   Eigen::Vector3d pose{0, 0, 0};  ///< x, y, yaw (world, m, rad)
+  /// Where to drive to, then `closer` m straight ahead to `pose` (the pose
+  /// itself and 0 when the configuration space allows it).
+  Eigen::Vector3d approach{0, 0, 0};
+  double closer{0};
   double walk{0};                 ///< m from the robot over free floor
   double arm{0};                  ///< the reach check's cost
   double cost{0};  ///< walk + arm_weight * arm + cspace_weight * cspace / 99 + reach_weight * (d - comfortable)+
@@ -68,10 +86,17 @@ std::string refusal_kind(const std::string& why);
 /// with the reason in `why`.
 using ReachCheck = std::function<std::optional<double>(const Eigen::Vector3d& pose, std::string& why)>;
 
+/// Whether the robot's footprint, with a clearance, touches nothing it
+/// knows with its centre at a world point (x, y).
+using FootprintCheck = std::function<bool(const Eigen::Vector2d& centre)>;
+
 /// Chooses a stand pose round `target` (world x, y). `walk` holds walk
-/// lengths from the robot (walk_distances in frontiers.hpp) on `cspace`'s grid.
+/// lengths from the robot (walk_distances in frontiers.hpp) on `cspace`'s
+/// grid. With `footprint`, poses in the configuration space's margin that
+/// it clears are candidates too, approached straight.
 StandChoice choose_stand(const grid::OccupancyGrid& cspace, const grid::Grid<float>& walk,
-                         const Eigen::Vector2d& target, const StandConfig& config, const ReachCheck& reach);
+                         const Eigen::Vector2d& target, const StandConfig& config, const ReachCheck& reach,
+                         const FootprintCheck& footprint = {});
 
 /// "no stand-point within 0.95 m ...": why a choice found nothing, for the log
 /// and the tree's failure, with the two commonest refusals and the last.

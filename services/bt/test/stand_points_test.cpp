@@ -19,9 +19,9 @@ grid::OccupancyGrid room_with_counter() {
   return g;
 }
 
-ReachCheck within(double reach) {
-  return [reach](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
-    const double d = (Eigen::Vector2d(3.2, 2.0) - pose.head<2>()).norm();
+ReachCheck within(double reach, Eigen::Vector2d target = {3.2, 2.0}) {
+  return [reach, target](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
+    const double d = (target - pose.head<2>()).norm();
     if (d > reach) {
       why = fmt::format("too far: {:.2f} m", d);
       return std::nullopt;
@@ -78,6 +78,32 @@ TEST(StandPoints, ASideBlockedByANeighbourDoesNotSpendEveryCheck) {
   ASSERT_TRUE(c.best) << explain(c, StandConfig{}, "x");
   EXPECT_GE(c.best->pose.y(), 2.3);
   EXPECT_LE(c.checked, StandConfig{}.max_checks);
+}
+
+TEST(StandPoints, APoseInTheMarginIsApproachedStraightFromOneOutsideIt) {
+  const auto g = room_with_counter();
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  // A jar 0.4 m deep on the counter (x = 3), the arm reaching 0.65 m: from
+  // where the cspace lets the centre be (x <= 2.7), 0.7 m is the nearest.
+  const Eigen::Vector2d jar(3.4, 2.0);
+  const auto without = choose_stand(g, walk, jar, StandConfig{}, within(0.65, jar));
+  EXPECT_FALSE(without.best);
+  // The footprint itself clears the counter with its centre up to x = 2.85.
+  const auto footprint = [](const Eigen::Vector2d& p) { return p.x() <= 2.85; };
+  const auto c = choose_stand(g, walk, jar, StandConfig{}, within(0.65, jar), footprint);
+  ASSERT_TRUE(c.best) << explain(c, StandConfig{}, "x");
+  const auto& s = *c.best;
+  EXPECT_GT(s.pose.x(), 2.7);
+  EXPECT_LE(s.pose.x(), 2.85);
+  EXPECT_GT(s.closer, 0);
+  EXPECT_LE(s.closer, StandConfig{}.approach + 1e-9);
+  EXPECT_LE(s.approach.x(), 2.7) << "driven to: the cspace allows it";
+  EXPECT_EQ(s.approach.z(), s.pose.z()) << "the same heading: no turn on the way in";
+  const Eigen::Vector2d ahead(std::cos(s.pose.z()), std::sin(s.pose.z()));
+  EXPECT_LT((s.approach.head<2>() + s.closer * ahead - s.pose.head<2>()).norm(), 1e-9) << "straight ahead";
+  // A footprint that touches something on the way in is no approach.
+  const auto blocked = [](const Eigen::Vector2d& p) { return p.x() <= 2.85 && std::abs(p.y() - 2.0) > 0.4; };
+  EXPECT_FALSE(choose_stand(g, walk, jar, StandConfig{}, within(0.65, jar), blocked).best);
 }
 
 TEST(StandPoints, FloorThatCannotBeDrivenToIsNotChosen) {

@@ -54,8 +54,12 @@
   <BehaviorTree ID="CarryJar">
     <Sequence name="carry a jar">
       <SearchJar label="{label}" jar="{jar}"/>
-      <StandPoint name="where to stand for the grasp" target="{jar}" work="grasp" pose="{stand}"/>
-      <Navigate name="to the jar" goal="{stand}"/>
+      <!-- A stand pose in the margin the planner keeps from things is
+           reached straight from one outside it, without turning. -->
+      <StandPoint name="where to stand for the grasp" target="{jar}" work="grasp" approach="{approach}"
+                  closer="{closer}"/>
+      <Navigate name="to the jar" goal="{approach}"/>
+      <DriveStraight name="in to the jar" distance="{closer}"/>
       <ArmPose name="look" pose="look_at_counter"/>
       <RetryUntilSuccessful num_attempts="2">
         <Sequence name="pick up">
@@ -71,8 +75,9 @@
            robot stopped fails) is not offered again. -->
       <RetryUntilSuccessful num_attempts="3">
         <Sequence name="put it down">
-          <PlaceSpot spot="{spot}" pose="{stand}"/>
-          <Navigate name="to the table" goal="{stand}"/>
+          <PlaceSpot spot="{spot}" approach="{approach}" closer="{closer}"/>
+          <Navigate name="to the table" goal="{approach}"/>
+          <DriveStraight name="in to the table" distance="{closer}"/>
           <Place target="{spot}"/>
         </Sequence>
       </RetryUntilSuccessful>
