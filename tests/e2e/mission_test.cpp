@@ -85,23 +85,20 @@ void save_perfect_map(const fs::path& world, const fs::path& file) {
                     file);
 }
 
-// The judge that sees every contact finds the stock tree's elbow clipping
-// the counter's front edge and a chair's back (issues 14 and 15 make the
-// arm's motions avoid them): until then this asserts the jars, that nothing
-// moved that should not, and that every contact is told.
 // The stock kitchen, explored from the start (no coordinates in the
-// tree). The judge's verdict agrees with itself and with the simulator's
-// log, the tree explored and then carried at least one jar upright to the
-// table; the purple jar stands 0.49 m deep on the worktop, where no
-// stand-point has a grasp whose forearm clears the worktop's edge, and the
-// tree gives it up saying so.
-TEST(Mission, TheStockKitchenIsExploredAndTheJarsTheArmCanReachAreCarried) {
+// tree): the three jars upright on the table, no contact, nothing moved
+// that should not, and the judge's verdict agrees with itself and with the
+// simulator's log. The purple jar stands 0.49 m deep on the worktop
+// behind a cereal box: the box is one track however much of it the camera
+// sees, and a stand-point is found for it.
+TEST(Mission, TheStockKitchenIsExploredAndEveryJarIsCarriedWithoutContact) {
   const auto run = fs::temp_directory_path() / ("mission_" + std::to_string(::getpid()));
   fs::remove_all(run);
   const auto mission = run_mission(62, run, {});
   ASSERT_FALSE(mission.result.is_null()) << "no result.json\n" << mission.log;
-  EXPECT_EQ(mission.exit_code, std::optional<int>(mission.result["success"].get<bool>() ? 0 : 1)) << mission.log;
   const auto& result = mission.result;
+  EXPECT_TRUE(result["success"].get<bool>()) << result.dump(2);
+  EXPECT_EQ(mission.exit_code, std::optional<int>(0)) << mission.log;
   std::cout << "FIGURE mission_sim_time_s " << result["sim_time_s"] << " s\nFIGURE mission_wall_time_s "
             << result["wall_time_s"] << " s\nFIGURE mission_distance_m " << result["distance_driven_m"]
             << " m\nFIGURE mission_jars_placed " << result["jars_placed"] << "\nFIGURE mission_contacts "
@@ -110,15 +107,16 @@ TEST(Mission, TheStockKitchenIsExploredAndTheJarsTheArmCanReachAreCarried) {
             << ")\n";
   EXPECT_GT(result["lower_bound_s"]["joints"].get<double>(), 1.0) << "the arm moved";
   EXPECT_LT(result["lower_bound_s"]["total"].get<double>(), result["sim_time_s"].get<double>());
-  EXPECT_GE(result["jars_placed"].get<int>(), 1) << result.dump(2);
+  EXPECT_EQ(result["jars_placed"].get<int>(), 3) << result.dump(2);
+  EXPECT_TRUE(result["contacts"].empty()) << result["contacts"].dump(2);
   expect_contacts_reported(result, run);
   int upright_on_table = 0;
   for (const auto& jar : result["jars"]) upright_on_table += jar["placed"].get<bool>() && jar["tilt_deg"].get<double>() < 10;
   EXPECT_EQ(upright_on_table, result["jars_placed"].get<int>()) << result.dump(2);
   const auto tree = test::read_file((run / "driver.log").string());
   EXPECT_NE(tree.find("explored in"), std::string::npos) << tree;
-  EXPECT_NE(tree.find("out of reach: no stand-point within"), std::string::npos) << tree;
-  EXPECT_NE(tree.find("gave up on jam_purple"), std::string::npos) << tree;
+  EXPECT_EQ(tree.find("gave up on"), std::string::npos) << tree;
+  EXPECT_NE(tree.find("tiago_bt: carried 3 of 3 targets"), std::string::npos) << tree;
   for (const char* picture : {"top_down_end.png", "head_camera_end.png", "map.yaml"})
     EXPECT_TRUE(fs::exists(run / picture)) << picture;
   // A camera snapshot of each jar's first detection.
