@@ -145,7 +145,9 @@ TEST(Simulation, ThePoseFilterOnTheNoisySensorsStaysNearerTheTruthThanTheGps) {
   for (int i = 0; i < 1200; ++i) {
     const int phase = i / 200;
     const double l[] = {0, -3, 5, 5, 3, 0}, r[] = {0, 3, 6, 4, -3, 0};
-    if (i % 200 == 0) ASSERT_FALSE(sim.command_wheels(l[phase], r[phase]));
+    if (i % 200 == 0) {
+      ASSERT_FALSE(sim.command_wheels(l[phase], r[phase]));
+    }
     sim.step(kDt);
     const Pose2 gps = sim.measured_pose();
     const Pose2& odom = sim.odometry();
