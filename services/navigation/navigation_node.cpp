@@ -291,7 +291,7 @@ void NavigationNode::on_tick(Nanos t) {
         if (r->error_code() == Code::OK) {
           a.follower.emplace(follower(), dds::from_path(r->path()),
                              a.goal.use_final_heading() ? std::optional<double>(a.goal.goal().theta()) : std::nullopt,
-                             a.tolerance, wheels_now_locked());
+                             a.tolerance, last_sent_);
         } else if (!a.follower) {
           return finish_locked(r->error_code(), "planning failed: " + r->message());
         } else {
