@@ -40,6 +40,9 @@ NavigationConfig load_navigation_config(const std::string& path) { return config
 namespace {
 
 double seconds(Nanos t) { return std::chrono::duration<double>(t).count(); }
+
+/// m: a straight drive ends once its roll-out lands this close short of the distance.
+constexpr double kStraightLanding = 0.003;
 Nanos nanos(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s)); }
 
 }  // namespace
@@ -69,6 +72,7 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
   wheel_radius_ = robot.base.wheel_radius;
   wheel_separation_ = robot.base.wheel_separation;
   footprint_radius_ = robot.base.footprint_radius;
+  wheel_brake_ = robot.base.max_wheel_acceleration;
   const robot::Kinematics k(robot);
   lidar_in_base_ = k.pose(robot.lidar.frame, k.neutral()).translation().head<2>();
 
@@ -332,7 +336,14 @@ void NavigationNode::on_tick(Nanos t) {
       const double d = a.goal.distance();
       const double along = (p.x - a.start.x) * std::cos(a.start.yaw) + (p.y - a.start.y) * std::sin(a.start.yaw);
       remaining = std::abs(d) - std::copysign(1.0, d) * along;
-      if (remaining <= a.tolerance) return finish_locked(Code::OK, "drove straight");
+      // The wheels stop within their acceleration limit once told to: the
+      // command ends where the roll-out lands on the distance, not short of
+      // it by the tolerance (2 cm short, a stand-point in the margin leaves
+      // the arm reaching 2 cm further than its IK was chosen for).
+      const double speed = wheels_now_ ? std::abs(wheels_now_->first) : 0.0;
+      const double roll_out = speed * speed / (2 * wheel_brake_ * wheel_radius_);
+      if (remaining - roll_out <= std::min(a.tolerance, kStraightLanding))
+        return finish_locked(Code::OK, "drove straight");
       // The seed's distance law, and its heading law holding the start's heading.
       const double v = std::clamp(config_.p2 * remaining, 1.0, config_.max_wheel_speed / 2);
       const double turn = config_.p1 * wrap_angle(a.start.yaw - p.yaw);

@@ -71,6 +71,7 @@ class NavigationNode {
 
   NavigationConfig config_;
   double wheel_radius_{0.0985}, wheel_separation_{0.4044}, footprint_radius_{0.265};
+  double wheel_brake_{5.08};  ///< rad/s^2: the robot's wheels stop at this (robot file)
   Eigen::Vector2d lidar_in_base_{0.202, 0};
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;

@@ -400,5 +400,32 @@ TEST(NavigationInSimulator, AGoalAfterACancelStartsFromRest) {
   if (!HasFailure()) fs::remove_all(run);
 }
 
+// A straight drive (the last few centimetres in to a jar or the table)
+// ends where it was asked to, not short of it by the position tolerance:
+// the arm's IK was chosen for that stand.
+TEST(NavigationInSimulator, ADriveStraightEndsWithin5mmOfItsDistance) {
+  const auto run = run_folder("nav_straight");
+  Stack stack(test::test_domain(58), run, kKitchen);
+  tiago_msgs::msg::NavigateGoal g;
+  g.mode(Mode::DRIVE_STRAIGHT);
+  g.distance(0.45);
+  OneGoal one(g);
+  std::optional<TruthSample> at_send;
+  Driver driver(test::test_domain(58), [&](Driver& d, Nanos t) {
+    const bool done = one(d, t);
+    if (one.seq && !at_send && !d.truth().empty()) at_send = d.truth().back();
+    return done;
+  });
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(one.result.has_value());
+  EXPECT_EQ(one.result->error_code(), Code::OK) << one.result->message();
+  ASSERT_TRUE(at_send.has_value());
+  const auto end = driver.truth().back();  // 0.5 s after the result: standing still
+  const double along = (end.x - at_send->x) * std::cos(at_send->yaw) + (end.y - at_send->y) * std::sin(at_send->yaw);
+  EXPECT_NEAR(along, 0.45, 0.005) << stack.log("navigation");
+  EXPECT_EQ(end.collisions, 0u);
+  if (!HasFailure()) fs::remove_all(run);
+}
+
 }  // namespace
 }  // namespace tiago
