@@ -25,6 +25,7 @@ margin: 0.03               # m round map obstacles and detected objects
 surface_margin: 0.01       # m round the places file's surfaces (a horizontal grasp holds the forearm 1.6 cm above a worktop)
 unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees only z = 0.095 m)
 close_gaps: 0.2            # m: gaps up to twice this between map obstacles are filled (a chair's legs become a block)
+fill_groups_up_to: 0.8     # m: a group of obstacles so linked (under a surface too) no wider than this is filled to its convex hull off the surfaces (a chair turned any way)
 occupied_threshold: 65     # map values from this up are obstacles
 plan_time_limit: 0.5       # s of wall time for RRT-Connect per move
 ik_candidates: 32          # IK solutions tried per grasp or place for one whose poses touch nothing

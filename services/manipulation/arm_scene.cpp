@@ -36,6 +36,75 @@ std::vector<std::uint8_t> square_filter(const std::vector<std::uint8_t>& in, int
   return out;
 }
 
+/// Sets in `occ` the convex hull of each group of `obstacles` that lie
+/// within 2 k cells of one another (a chair's legs), each group no wider
+/// than `max_cells` in x and in y: a square closing only fills what an
+/// axis-aligned square spans, and leaves the edges of a chair turned by
+/// 10 degrees open between its legs, where a finger then meets the seat.
+void fill_small_groups(const std::vector<std::uint8_t>& obstacles, std::vector<std::uint8_t>& occ, int w, int h, int k,
+                       int max_cells) {
+  const auto linked = square_filter(obstacles, w, h, k, true);
+  std::vector<int> group(occ.size(), -1);
+  std::vector<int> stack;
+  std::vector<Eigen::Vector2d> corners;
+  int next = 0;
+  for (int start = 0; start < w * h; ++start) {
+    if (!linked[static_cast<std::size_t>(start)] || group[static_cast<std::size_t>(start)] >= 0) continue;
+    // The group: a flood fill of the dilated cells, the obstacle cells in it.
+    corners.clear();
+    int x_lo = w, x_hi = -1, y_lo = h, y_hi = -1;
+    stack.assign(1, start);
+    group[static_cast<std::size_t>(start)] = next;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      const int x = i % w, y = i / w;
+      if (obstacles[static_cast<std::size_t>(i)]) {
+        x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+        for (int c = 0; c < 4; ++c) corners.emplace_back(x + (c & 1), y + (c >> 1));
+      }
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+          const auto j = static_cast<std::size_t>(yy * w + xx);
+          if (linked[j] && group[j] < 0) {
+            group[j] = next;
+            stack.push_back(static_cast<int>(j));
+          }
+        }
+    }
+    ++next;
+    if (x_hi < 0 || x_hi - x_lo >= max_cells || y_hi - y_lo >= max_cells) continue;
+    // Andrew's monotone chain over the cells' corners, counter-clockwise.
+    std::sort(corners.begin(), corners.end(),
+              [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    };
+    std::vector<Eigen::Vector2d> hull(2 * corners.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      while (n >= 2 && cross(hull[n - 2], hull[n - 1], corners[i]) <= 0) --n;
+      hull[n++] = corners[i];
+    }
+    for (std::size_t i = corners.size() - 1, lower = n + 1; i-- > 0;) {
+      while (n >= lower && cross(hull[n - 2], hull[n - 1], corners[i]) <= 0) --n;
+      hull[n++] = corners[i];
+    }
+    hull.resize(n - 1);  // the last point is the first
+    for (int y = y_lo; y <= y_hi; ++y)
+      for (int x = x_lo; x <= x_hi; ++x) {
+        const Eigen::Vector2d centre(x + 0.5, y + 0.5);
+        bool inside = true;
+        for (std::size_t i = 0; i < hull.size() && inside; ++i)
+          inside = cross(hull[i], hull[(i + 1) % hull.size()], centre) >= 0;
+        if (inside) occ[static_cast<std::size_t>(y * w + x)] = 1;
+      }
+  }
+}
+
 /// m: a lidar hit this near a surface's edge is what holds the surface up
 /// (a worktop's plinth set back 1 cm, a table's leg), seen through the
 /// lidar's noise and the map's cells, not an obstacle of unknown height
@@ -54,8 +123,8 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
                    const SceneConfig& config)
     : config_(config) {
   if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.surface_margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
-      !(config.padding >= 0))
-    throw std::invalid_argument("scene: resolution and unknown_height must be positive, margins, close_gaps and padding not negative");
+      !(config.fill_groups_up_to >= 0) || !(config.padding >= 0))
+    throw std::invalid_argument("scene: resolution and unknown_height must be positive, margins, close_gaps, fill_groups_up_to and padding not negative");
   const bool with_map = map_info.size() > 0;
   if (with_map && map_cells.size() != map_info.size())
     throw std::invalid_argument(fmt::format("scene: the map has {} cells, its info says {}", map_cells.size(),
@@ -93,12 +162,19 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
     // The lidar's obstacles off every surface (under a surface the surface
     // already stands for them), with the gaps between them closed.
     const int w = map_info.width, h = map_info.height;
-    std::vector<std::uint8_t> occ(map_info.size(), 0);
-    for (std::size_t i = 0; i < occ.size(); ++i)
-      occ[i] = map_cells[i] >= config.occupied_threshold &&
-               !on_a_surface(places, map_info.centre(map_info.cell(static_cast<int>(i))));
+    std::vector<std::uint8_t> occ(map_info.size(), 0), anywhere(map_info.size(), 0);
+    for (std::size_t i = 0; i < occ.size(); ++i) {
+      anywhere[i] = map_cells[i] >= config.occupied_threshold;
+      occ[i] = anywhere[i] && !on_a_surface(places, map_info.centre(map_info.cell(static_cast<int>(i))));
+    }
     const int k = static_cast<int>(std::lround(config.close_gaps / map_info.resolution));
-    if (k > 0) occ = square_filter(square_filter(occ, w, h, k, true), w, h, k, false);
+    if (k > 0) {
+      occ = square_filter(square_filter(occ, w, h, k, true), w, h, k, false);
+      // The groups with what stands under a surface: a chair pushed in
+      // under the table's edge has two legs there, and its seat sticks out.
+      fill_small_groups(anywhere, occ, w, h, k,
+                        static_cast<int>(std::lround(config.fill_groups_up_to / map_info.resolution)));
+    }
     const double eps = 1e-6;
     for (std::size_t i = 0; i < occ.size(); ++i) {
       if (!occ[i]) continue;

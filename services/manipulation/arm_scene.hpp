@@ -40,6 +40,11 @@ struct SceneConfig {
   /// (a morphological closing with a square of this half-width): a chair's
   /// legs become one block, for its seat and back are above the scan plane, m.
   double close_gaps{0.2};
+  /// Each group of obstacles so linked (within twice close_gaps of one
+  /// another, under a surface or not) that spans at most this in x and in
+  /// y is filled to its convex hull off the surfaces, whichever way it is
+  /// turned: a chair, also one pushed in under the table by a table leg, m.
+  double fill_groups_up_to{0.8};
   /// The lidar's obstacles and the detected objects are grown by this in
   /// every direction when the arm is checked against them, m: they are
   /// known to a few centimetres (the map's cells, perception's sigma).

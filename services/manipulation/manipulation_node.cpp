@@ -39,6 +39,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("surface_margin", scene.surface_margin, config::Range{0, 0.1});
   v("unknown_height", scene.unknown_height, config::Range{0.1, 3.0});
   v("close_gaps", scene.close_gaps, config::Range{0, 1.0});
+  v("fill_groups_up_to", scene.fill_groups_up_to, config::Range{0, 2.0});
   v("occupied_threshold", scene.occupied_threshold, config::Range{1, 100});
   v("plan_time_limit", planner.time_limit_s, config::Range{0.01, 10});
   v("ik_candidates", ik_candidates, config::Range{1, 100});

@@ -2,6 +2,7 @@
 // unknown height with their gaps closed, detected objects.
 #include "services/manipulation/arm_scene.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 namespace tiago::manipulation {
@@ -59,6 +60,63 @@ TEST(ArmScene, MapObstaclesOffTheSurfacesHaveTheUnknownHeightAndGapsAreClosed) {
   config.close_gaps = 0;
   const ArmScene open(two_surfaces(), info, cells, {}, config);
   EXPECT_EQ(open.top(open.info().cell_of({0.01, -0.80})), ArmScene::kNothing);
+}
+
+// A chair turned by 10 degrees (seed 1 of level 1): the square closing
+// leaves its edges open between the legs, where a finger met the seat.
+TEST(ArmScene, AChairTurnedAnyWayIsFilledBetweenItsLegs) {
+  const auto info = map_info();
+  std::vector<std::int8_t> cells(info.size(), 0);
+  const Eigen::Vector2d centre(0.0, -0.8);
+  const double a = 0.1745;  // rad
+  const Eigen::Matrix2d turn = Eigen::Rotation2Dd(a).toRotationMatrix();
+  for (const Eigen::Vector2d& leg : {Eigen::Vector2d(0.19, 0.19), Eigen::Vector2d(-0.19, 0.19),
+                                    Eigen::Vector2d(-0.19, -0.19), Eigen::Vector2d(0.19, -0.19)})
+    occupy(cells, info, centre + turn * leg);
+  // The corner of two walls, far from it, is too big to fill.
+  for (double d = 0; d <= 1.2; d += 0.025) {
+    occupy(cells, info, {-0.5 - d, 0.31});
+    occupy(cells, info, {-0.49, 0.3 + d});
+  }
+  // Points just inside the chair's four edges, from leg to leg.
+  std::vector<Eigen::Vector2d> edges;
+  for (double u = -0.15; u <= 0.151; u += 0.025)
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.17, u), Eigen::Vector2d(-0.17, u), Eigen::Vector2d(u, 0.17),
+                                    Eigen::Vector2d(u, -0.17)})
+      edges.push_back(centre + turn * p);
+  const ArmScene scene(two_surfaces(), info, cells, {});
+  const auto& i = scene.info();
+  for (const auto& p : edges)
+    EXPECT_EQ(scene.kind(i.cell_of(p)), SourceKind::kMapObstacle) << "inside the chair's edge at " << p.transpose();
+  EXPECT_EQ(scene.kind(i.cell_of(centre + turn * Eigen::Vector2d(0.3, 0))), SourceKind::kNone) << "beside the chair";
+  EXPECT_EQ(scene.kind(i.cell_of({-0.9, 0.7})), SourceKind::kNone) << "the walls' hull is not filled";
+
+  SceneConfig square_only;
+  square_only.fill_groups_up_to = 0;
+  const ArmScene open(two_surfaces(), info, cells, {}, square_only);
+  int open_edges = 0;
+  for (const auto& p : edges) open_edges += open.kind(open.info().cell_of(p)) == SourceKind::kNone;
+  EXPECT_GT(open_edges, 0) << "the square closing alone fills the turned chair: the test shows nothing";
+}
+
+// A chair pushed in under the table's edge (seed 1 of level 1 again): two
+// legs under the table, the lidar sees all four, and the seat between the
+// edge and the outer legs is the chair's.
+TEST(ArmScene, AChairPushedUnderTheTableIsFilledOutToItsOuterLegs) {
+  const auto info = map_info();
+  std::vector<std::int8_t> cells(info.size(), 0);
+  for (const Eigen::Vector2d& leg : {Eigen::Vector2d(-1.14, -0.69), Eigen::Vector2d(-1.14, -0.31),
+                                     Eigen::Vector2d(-0.76, -0.69), Eigen::Vector2d(-0.76, -0.31)})
+    occupy(cells, info, leg);
+  const ArmScene scene(two_surfaces(), info, cells, {});
+  EXPECT_EQ(scene.kind(scene.info().cell_of({-0.9, -0.5})), SourceKind::kMapObstacle) << "the seat off the table";
+  EXPECT_EQ(scene.kind(scene.info().cell_of({-1.1, -0.5})), SourceKind::kSurface) << "under the table: the table";
+  EXPECT_EQ(scene.kind(scene.info().cell_of({-0.6, -0.5})), SourceKind::kNone) << "beyond the chair";
+
+  SceneConfig square_only;
+  square_only.fill_groups_up_to = 0;
+  const ArmScene open(two_surfaces(), info, cells, {}, square_only);
+  EXPECT_EQ(open.kind(open.info().cell_of({-0.9, -0.5})), SourceKind::kNone) << "the test shows nothing";
 }
 
 TEST(ArmScene, ObjectsAreColumnsUpToTheirTop) {
