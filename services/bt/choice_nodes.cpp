@@ -9,7 +9,8 @@
 // - SearchJar [label, min_sightings=3, max_views=6, settle=1.5 s; out jar]:
 //   succeeds when the camera has seen the jar often enough, else drives to
 //   viewpoints facing parts of the worktops not looked at yet, up to
-//   max_views of them ("no honey found after 6 views").
+//   max_views of them ("no honey found after 6 views"); a part that
+//   something detected hides from a viewpoint is not looked at from there.
 // - StandPoint [target x;y;z, work=grasp|place; out pose x;y;yaw]: where to
 //   stand so that the arm's plan for the work exists (stand_points.hpp).
 // - PlaceSpot [out spot x;y;z, out pose]: a free spot on the placement
@@ -19,6 +20,7 @@
 #include "services/bt/frontiers.hpp"
 #include "services/bt/mission_nodes.hpp"
 #include "services/bt/place_spots.hpp"
+#include "services/bt/sight.hpp"
 #include "services/bt/stand_points.hpp"
 #include "services/manipulation/arm_scene.hpp"
 #include "services/manipulation/motion_check.hpp"
@@ -193,6 +195,20 @@ class Explore final : public StatefulAction {
   double started_{0}, last_check_{0};
 };
 
+/// The detections standing on a surface, which the camera cannot see
+/// through: a cereal box by its half thickness (its yaw is not detected),
+/// a jar by its radius.
+std::vector<SightBlocker> sight_blockers(const MissionContext& m) {
+  std::vector<SightBlocker> out;
+  const auto d = m.settled(m.detections);
+  if (!d) return out;
+  for (const auto& det : d->detections()) {
+    const Eigen::Vector2d p(det.position().x(), det.position().y());
+    if (m.places->under(p)) out.push_back({p, det.object_class() == "cereal_box" ? kBoxRadius : kJarRadius});
+  }
+  return out;
+}
+
 /// The detection of `label` seen at least `min_sightings` times, as x;y;z.
 std::optional<Vec> sighting(const MissionContext& m, const std::string& label, int min_sightings) {
   const auto d = m.settled(m.detections);
@@ -275,9 +291,14 @@ class SearchJar final : public StatefulAction {
     view.yaw_offsets = {0.0};
     view.back_off = 0.0;
     view.enough = 1;
+    const auto blockers = sight_blockers(m_);
     for (std::size_t i : order) {
       const auto choice = choose_stand(*cs, walk, samples_[i].first, view,
-                                       [](const Eigen::Vector3d&, std::string&) { return std::optional<double>(0.0); });
+                                       [&](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
+                                         if (!hidden(pose.head<2>(), samples_[i].first, blockers, kJarRadius)) return 0.0;
+                                         why = "something detected stands in the way";
+                                         return std::nullopt;
+                                       });
       if (!choice.best) {
         samples_[i].second = true;  // no floor to see it from
         continue;
@@ -295,12 +316,14 @@ class SearchJar final : public StatefulAction {
     return Status::kFailure;
   }
 
-  /// Marks the samples in the camera's view from pose `v` as looked at.
+  /// Marks the samples in the camera's view from pose `v` as looked at,
+  /// but those that something detected hides from there.
   void mark_seen(const Eigen::Vector3d& v) {
+    const auto blockers = sight_blockers(m_);
     for (auto& [p, seen] : samples_) {
       const Eigen::Vector2d d = p - v.head<2>();
       const double off = std::abs(std::remainder(std::atan2(d.y(), d.x()) - v.z(), 2 * M_PI));
-      if (d.norm() <= kViewRange && off <= kHalfFov) seen = true;
+      if (d.norm() <= kViewRange && off <= kHalfFov && !hidden(v.head<2>(), p, blockers, kJarRadius)) seen = true;
     }
   }
 

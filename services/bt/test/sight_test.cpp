@@ -1,0 +1,30 @@
+// What the camera cannot see on a worktop: a jar behind a box.
+#include "services/bt/sight.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tiago::bt {
+namespace {
+
+// A cereal box (its half thickness) 0.15 m in front of a spot at the back
+// of a worktop (level 2, seed 5: jam_purple behind cereal_box_3, "not
+// found after 6 views").
+const std::vector<SightBlocker> kBox{{{1.86, -0.61}, 0.04}};
+const Eigen::Vector2d kSpot{2.0, -0.66};
+
+TEST(Sight, ASpotBehindABoxIsHiddenFromInFrontButNotFromTheSide) {
+  EXPECT_TRUE(hidden({0.8, -0.5}, kSpot, kBox, 0.045)) << "from the front, over the box";
+  EXPECT_FALSE(hidden({1.3, 0.6}, kSpot, kBox, 0.045)) << "from along the worktop, north";
+  EXPECT_FALSE(hidden({1.2, -1.6}, kSpot, kBox, 0.045)) << "from along the worktop, south";
+}
+
+TEST(Sight, WhatStandsAtTheSpotOrBehindItHidesNothing) {
+  EXPECT_FALSE(hidden({0.8, -0.66}, kSpot, {{{1.95, -0.66}, 0.10}}, 0.045)) << "at the spot";
+  EXPECT_FALSE(hidden({0.8, -0.66}, kSpot, {{{2.3, -0.66}, 0.10}}, 0.045)) << "beyond it";
+  EXPECT_FALSE(hidden({0.8, -0.66}, kSpot, {{{0.5, -0.66}, 0.10}}, 0.045)) << "behind the eye";
+  EXPECT_FALSE(hidden(kSpot, kSpot, kBox, 0.045)) << "no line at all";
+  EXPECT_FALSE(hidden({0.8, -0.5}, kSpot, {}, 0.045));
+}
+
+}  // namespace
+}  // namespace tiago::bt
