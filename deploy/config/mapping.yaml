@@ -4,7 +4,7 @@ min: [-2.5, -4.2]          # m, the rectangle mapped at first (the kitchen's bou
 max: [2.5, 1.95]
 grow: true                 # extend the grid when a beam ends outside it
 publish_period: 0.25       # s of simulation time between publications on map and cspace
-margin: 0.08               # m added to the footprint radius (robot file) in the cspace: the tucked elbow reaches 0.35 m from the base centre, past the 0.265 m footprint
+margin: 0.08               # m added to the footprint radius (robot file) in the cspace; the tucked elbow (arm_4_link) reaches 0.405 m from the base centre, so a turn in place closer than that to a wall can touch it
 cost_radius: 0.6           # m from an obstacle where the cspace's cost gradient ends
 cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin))
 unknown_is_obstacle: false # unseen cells stay unknown (-1) in the cspace: the planner tells an unseen goal from an occupied one, and blocks unseen floor unless a request explores

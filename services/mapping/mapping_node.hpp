@@ -28,7 +28,7 @@ struct MappingConfig {
   std::vector<double> max{2.5, 1.95};      ///< m
   bool grow{true};                         ///< extend the grid when a beam ends outside it
   double publish_period{0.25};             ///< s of simulation time between map publications
-  double margin{0.08};                     ///< m beyond the footprint radius: the tucked elbow reaches 0.35 m from the centre
+  double margin{0.08};                     ///< m beyond the footprint radius (the tucked elbow reaches 0.405 m from the centre)
   double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
   double cost_scaling{6.0};                ///< 1/m
   bool unknown_is_obstacle{false};  ///< see deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart
