@@ -26,6 +26,39 @@ double corner_speed(double turn, const FollowerConfig& c) {
   return std::max(c.min_drive_speed, c.controller.max_wheel_speed * std::cos(turn));
 }
 
+/// The path's heading change over `window` m of it centred on its vertex
+/// `i`, rad in [0, pi]: a turn that a planned path makes in several small
+/// corners, none sharp alone, counts whole.
+double turn_near(const std::vector<Eigen::Vector2d>& path, const std::vector<double>& along, std::size_t i,
+                 double window) {
+  auto direction_at = [&](double s) -> Eigen::Vector2d {
+    std::size_t k = 0;
+    while (k + 2 < path.size() && along[k + 1] <= s) ++k;
+    // The nearest segment of some length, forwards from k, then backwards.
+    for (std::size_t j = k; j + 1 < path.size(); ++j)
+      if ((path[j + 1] - path[j]).norm() > 1e-9) return (path[j + 1] - path[j]).normalized();
+    for (std::size_t j = k; j-- > 0;)
+      if ((path[j + 1] - path[j]).norm() > 1e-9) return (path[j + 1] - path[j]).normalized();
+    return Eigen::Vector2d::UnitX();
+  };
+  const Eigen::Vector2d in = direction_at(std::max(0.0, along[i] - window / 2 - 1e-9));
+  const Eigen::Vector2d out = direction_at(std::min(along.back(), along[i] + window / 2));
+  return std::acos(std::clamp(in.dot(out), -1.0, 1.0));
+}
+
+/// Wheel speed at which the robot can follow an arc that turns by `turn`
+/// rad over `length` m (radius R): the outer wheel, faster by the turn,
+/// stays within the limit, and the wheels' speed difference that the turn
+/// needs (w sep / R at wheel speed w) builds up, at 80 % of the
+/// acceleration limit on each wheel, within corner_reached of travel.
+double arc_speed(double turn, double length, const FollowerConfig& c) {
+  const double radius = length / std::max(turn, 1e-6);
+  const double outer = c.controller.max_wheel_speed / (1 + c.wheel_separation / (2 * radius));
+  const double decel = 0.8 * c.max_wheel_acceleration;
+  const double build = std::sqrt(2 * decel * radius * c.corner_reached / (c.wheel_radius * c.wheel_separation));
+  return std::max(c.min_drive_speed, std::min(outer, build));
+}
+
 }  // namespace
 
 WheelSpeeds seed_control(const Pose2& pose, const Eigen::Vector2d& target, const ControllerConfig& c,
@@ -126,7 +159,8 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
   for (std::size_t i = segment_ + 1; i + 1 < path_.size() && along_[i] < s_target; ++i) {
     const Eigen::Vector2d in = path_[i] - path_[i - 1], out = path_[i + 1] - path_[i];
     if (in.norm() < 1e-9 || out.norm() < 1e-9) continue;
-    const double turn = std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
+    const double turn = std::max(std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0)),
+                                 turn_near(path_, along_, i, config_.lookahead));
     if (turn > config_.sharp_corner && (path_[i] - p).norm() > config_.corner_reached) {
       s_target = along_[i];
       break;
@@ -157,13 +191,18 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
   // to a corner's speed before each corner ahead (slower the sharper).
   const double decel = 0.8 * config_.max_wheel_acceleration;  // wheel rad/s^2
   double brake = std::sqrt(2 * decel * remaining_ / config_.wheel_radius);
-  for (std::size_t i = segment_ + 1; i + 1 < path_.size(); ++i) {
+  // From the corners just passed (the robot is in their turn) to 3 m ahead.
+  std::size_t first = segment_ + 1;
+  while (first > 1 && along_[first - 1] > s_best - config_.lookahead / 2) --first;
+  for (std::size_t i = first; i + 1 < path_.size(); ++i) {
     const double ahead = along_[i] - s_best;
     if (ahead > 3.0) break;
     const Eigen::Vector2d in = path_[i] - path_[i - 1], out = path_[i + 1] - path_[i];
     if (in.norm() < 1e-9 || out.norm() < 1e-9) continue;
     const double turn = std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
-    const double corner = corner_speed(turn, config_);
+    const double window = config_.lookahead;
+    const double corner = std::min(ahead >= 0 ? corner_speed(turn, config_) : INFINITY,
+                                   arc_speed(turn_near(path_, along_, i, window), window, config_));
     // Down to that speed where the steering point moves on (corner_reached before it).
     const double room_to_brake = std::max(0.0, ahead - config_.corner_reached);
     brake = std::min(brake, std::sqrt(corner * corner + 2 * decel * room_to_brake / config_.wheel_radius));

@@ -97,6 +97,24 @@ TEST(PathFollower, FollowsAnLShapedPathCloselyAndEndsAtTheRequestedHeading) {
   EXPECT_LT(run.time, 10);
 }
 
+// A planned path turns round an obstacle in several small corners, none
+// sharp alone: the robot must slow for the turn they make together (level
+// 1, seed 16: a right angle in 15-degree steps taken at 0.9 m/s, 0.28 m
+// off the path and into a chair's leg).
+TEST(PathFollower, SlowsForATurnMadeOfManySmallCorners) {
+  std::vector<Eigen::Vector2d> path{{0, 0}, {2.5, 0}};
+  const double radius = 0.25;
+  for (int k = 1; k <= 6; ++k) {
+    const double a = k * M_PI / 12;  // 15 degrees a step, to the right
+    path.emplace_back(2.5 + radius * std::sin(a), -radius * (1 - std::cos(a)));
+  }
+  path.emplace_back(2.75, -0.6);
+  const auto run = follow({0, 0, 0}, path, -M_PI / 2);
+  ASSERT_EQ(run.state, FollowState::kDone);
+  EXPECT_LT(std::hypot(run.end.x - 2.75, run.end.y + 0.6), 0.03);
+  EXPECT_LT(run.max_cross_track, 0.06) << "the turn is taken slowly enough to follow it";
+}
+
 TEST(PathFollower, RespectsTheWheelSpeedAndAccelerationLimits) {
   const auto run = follow({0, 0, 2.5}, {{0, 0}, {3, 0}, {3, -2}, {0, -2}}, 0.0);
   ASSERT_EQ(run.state, FollowState::kDone);
