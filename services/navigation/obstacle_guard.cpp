@@ -17,7 +17,10 @@ double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardCo
     }
     return best <= horizon ? best : INFINITY;
   }
-  // On an arc: march the disc along it. Only points it can reach count.
+  // On an arc: march the disc along it. Only points it can reach count,
+  // and only while it moves towards them: a point behind the centre that
+  // the footprint already overlaps (the base backed against a plinth) is
+  // left behind, as on a straight line, not a block for good.
   std::vector<Eigen::Vector2d> near;
   for (const auto& p : points)
     if (p.norm() < horizon + r) near.push_back(p);
@@ -25,8 +28,9 @@ double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardCo
   const double turn_limit = 2 * M_PI / std::abs(curvature);  // a full circle at most
   for (double s = 0; s <= std::min(horizon, turn_limit); s += kStep) {
     const Eigen::Vector2d at(std::sin(curvature * s) / curvature, (1 - std::cos(curvature * s)) / curvature);
+    const Eigen::Vector2d heading(std::cos(curvature * s), std::sin(curvature * s));
     for (const auto& p : near)
-      if ((p - at).squaredNorm() < r * r) return std::max(0.0, s - kStep);
+      if ((p - at).squaredNorm() < r * r && (p - at).dot(heading) >= 0) return std::max(0.0, s - kStep);
   }
   return INFINITY;
 }

@@ -48,6 +48,19 @@ TEST(ObstacleGuard, IgnoresWhatIsBesideThePath) {
   EXPECT_TRUE(std::isinf(clearance_ahead(scan_points(s, {}, {0, 0}), centred())));
 }
 
+// Level 2, seed 14: the base backed against a plinth stayed "blocked:
+// something 0.01 m ahead" for every goal after, on every arc it tried.
+TEST(ObstacleGuard, WhatTheFootprintOverlapsBehindItsCentreDoesNotBlockDrivingAway) {
+  const auto c = centred();
+  const std::vector<Eigen::Vector2d> behind{{-0.2, 0.1}, {-0.25, 0.0}, {-0.2, -0.1}};
+  for (const double curvature : {0.0, 0.5, -0.5}) {
+    EXPECT_TRUE(std::isinf(clearance_ahead(behind, c, curvature))) << "curvature " << curvature;
+  }
+  const std::vector<Eigen::Vector2d> in_front{{0.2, 0.1}};
+  for (const double curvature : {0.0, 0.5, -0.5})
+    EXPECT_EQ(clearance_ahead(in_front, c, curvature), 0.0) << "curvature " << curvature;
+}
+
 TEST(ObstacleGuard, PutsTheSweepInTheWorldFrame) {
   mapping::Scan s;
   s.angle_min = 0;  // straight ahead of the lidar, 1 m away
