@@ -52,8 +52,13 @@ struct IkConfig {
   /// The null-space posture preference: a named pose of the description, or
   /// empty for the middle of each joint's range.
   std::string preferred_pose{};
-  double position_tolerance_m{1e-4};       ///< m
-  double orientation_tolerance_rad{1e-3};  ///< rad
+  /// What a solution may miss the target by. Finer than the arm can hold
+  /// (TaskConfig::fine_tolerance, 2 mrad at the shoulder, is 2 mm at the
+  /// fingers), not finer: at 0.1 mm and 1 mrad, grasps a metre out at the
+  /// corner of the worktops failed with "iteration budget spent ...
+  /// closest 0.0004 m, 0.0002 rad from the target" (level 2, seed 8).
+  double position_tolerance_m{5e-4};       ///< m
+  double orientation_tolerance_rad{2e-3};  ///< rad
   /// How much 1 rad of orientation error weighs against 1 m of position
   /// error in the least squares (m/rad): about the wrist's lever arm.
   double orientation_weight_m{0.3};
