@@ -25,6 +25,10 @@ struct ColourClass {
   double max_aspect{4.0};    ///< of the bounding box, long side / short side
   double radius{0.045};      ///< m from the visible surface to the object's vertical axis
   bool cylinder{true};       ///< fit the visible surface as a cylinder of `radius`
+  /// m: half the object's longest side on the floor. What the camera sees
+  /// of part of it (a box half hidden behind a jar) lies up to this far
+  /// from its centre, and is still that object (Tracker's gate). 0: radius.
+  double half_length{0};
 
   template <class V> void visit(V& v) {
     v("object_class", object_class);
@@ -36,6 +40,7 @@ struct ColourClass {
     v("max_aspect", max_aspect, config::AtLeast{1});
     v("radius", radius, config::Range{0, 1});
     v("cylinder", cylinder);
+    v("half_length", half_length, config::Range{0, 1});
   }
 };
 

@@ -14,11 +14,23 @@ namespace tiago::perception {
 
 using dds::Qos;
 
+namespace {
+
+/// Each class's tracking gate: what is seen of part of one of its objects
+/// lies up to its half length from its centre.
+std::vector<double> class_gates(const std::vector<ColourClass>& classes) {
+  std::vector<double> gates;
+  for (const auto& c : classes) gates.push_back(c.half_length);
+  return gates;
+}
+
+}  // namespace
+
 PerceptionNode::PerceptionNode(dds::Node& node, const PerceptionConfig& config)
     : config_(config),
       kinematics_(robot::load_robot(config.robot.empty() ? robot::default_robot_file()
                                                          : std::filesystem::path(config.robot))),
-      tracker_(config.track_gate, config.forget_after),
+      tracker_(config.track_gate, config.forget_after, class_gates(config.classes)),
       height_map_(config.height_map) {
   detections_pub_ = node.publisher<tiago_msgs::msg::Detections>("detections", Qos::latched());
   height_map_pub_ = node.publisher<nav_msgs::msg::OccupancyGrid>("height_map", Qos::latched());

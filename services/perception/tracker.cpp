@@ -18,12 +18,13 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
   std::vector<bool> taken(tracks_.size(), false);  // one sighting per track per image
   for (const auto& o : seen) {
     std::size_t best = tracks_.size();
-    double best_d = gate_;
+    const double gate = gate_for(o.class_index);
+    double best_d = gate;
     bool piece = false;  // of a track another sighting of this image joined
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       if (tracks_[i].class_index != o.class_index) continue;
       const double d = apart(tracks_[i].position, o.position);
-      if (d >= gate_) continue;
+      if (d >= gate) continue;
       if (taken[i]) {
         piece = true;
       } else if (d < best_d) {
@@ -39,7 +40,7 @@ std::vector<Track> Tracker::update(const std::vector<Observation>& seen, double 
     // seen of it: it may start a track, never move one.
     // Biased by up to its radius: within twice the gate it is of a track.
     const bool near_a_track = std::ranges::any_of(tracks_, [&](const Track& tr) {
-      return tr.class_index == o.class_index && apart(tr.position, o.position) < 2 * gate_;
+      return tr.class_index == o.class_index && apart(tr.position, o.position) < 2 * gate;
     });
     if (o.partial && near_a_track) continue;
     if (best == tracks_.size()) {

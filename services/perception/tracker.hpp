@@ -14,6 +14,7 @@
 #include "services/perception/object_locator.hpp"
 
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -35,9 +36,12 @@ using SeenEmpty = std::function<bool(const Eigen::Vector3d&)>;
 
 class Tracker {
  public:
-  /// `gate`: m within which a sighting is of the same object; a track is
+  /// `gate`: m within which a sighting is of the same object, or the
+  /// class's own in `class_gates` (by class index) where it is larger (a
+  /// box, seen in part, moves by up to half its length); a track is
   /// forgotten after `forget_after` images running saw through its place.
-  explicit Tracker(double gate = 0.08, int forget_after = 3) : gate_(gate), forget_after_(forget_after) {}
+  explicit Tracker(double gate = 0.08, int forget_after = 3, std::vector<double> class_gates = {})
+      : gate_(gate), forget_after_(forget_after), class_gates_(std::move(class_gates)) {}
   /// Folds in one image's sightings, taken at time `t` (s). A track no
   /// sighting joined counts a miss where `seen_empty` says the image saw
   /// through its position, and keeps its count where the image says
@@ -49,8 +53,12 @@ class Tracker {
   void clear() { tracks_.clear(); }
 
  private:
+  double gate_for(std::size_t class_index) const {
+    return class_index < class_gates_.size() ? std::max(gate_, class_gates_[class_index]) : gate_;
+  }
   double gate_;
   int forget_after_;
+  std::vector<double> class_gates_;
   std::uint32_t next_id_{1};
   std::vector<Track> tracks_;
 };

@@ -154,6 +154,29 @@ TEST(Tracker, TheGateIsOnTheFloorForWhatIsSeenOfAnObjectSetsItsHeight) {
   EXPECT_EQ(t.tracks().size(), 1u) << "one box seen in two pieces";
 }
 
+// The stock kitchen: cereal_yellow, seen whole at (2.024, 0.340), then its
+// north part beside the honey jar at (2.025, 0.420), 8 cm away: with the
+// jars' gate a second box, whose column blocked every grasp of jam_purple.
+TEST(Tracker, ABoxSeenInPartIsTheSameBoxWithinItsHalfLength) {
+  Tracker t(0.08, 3, {0.0, 0.10});  // class 1: a box, 0.20 m long
+  Observation whole;
+  whole.class_index = 1;
+  whole.position = {2.024, 0.340, 1.040};
+  whole.sigma = 0.004;
+  t.update({whole}, 0.0);
+  Observation part = whole;
+  part.position = {2.025, 0.420, 0.902};
+  part.sigma = 0.003;
+  t.update({part}, 0.2);
+  EXPECT_EQ(t.tracks().size(), 1u) << "one box";
+  Observation jar = whole, jar_part = whole;
+  jar.class_index = jar_part.class_index = 0;
+  jar_part.position.y() += 0.08;
+  t.update({jar}, 0.4);
+  t.update({jar_part}, 0.6);
+  EXPECT_EQ(t.tracks().size(), 3u) << "a jar keeps the common gate: 8 cm off is another jar";
+}
+
 /// The tracks of `tracker` by label, with how many there are of each.
 std::multiset<std::string> track_labels(const Tracker& t, const std::vector<ColourClass>& classes) {
   std::multiset<std::string> out;
