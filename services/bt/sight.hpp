@@ -18,9 +18,10 @@ struct SightBlocker {
 
 /// Whether a jar of `jar_radius` at `spot` is hidden from `eye` (world
 /// x, y, m): some blocker's disc comes within jar_radius of the straight
-/// line between them. A blocker within `near` of the spot is where a jar
-/// at the spot would stand, not in front of it.
+/// line between them. A blocker whose disc overlaps the jar's at the spot
+/// is where a jar at the spot would stand, not in front of it; one just
+/// clear of it hides the spot like any other.
 bool hidden(const Eigen::Vector2d& eye, const Eigen::Vector2d& spot, const std::vector<SightBlocker>& blockers,
-            double jar_radius, double near = 0.12);
+            double jar_radius);
 
 }  // namespace tiago::bt
