@@ -43,41 +43,56 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
   StandChoice out;
   std::vector<Stand> candidates;
   std::vector<int> sector_of;  ///< per candidate
+  // The pose at distance d from the target in direction a (rad), facing
+  // it less `offset`: a candidate if the robot can walk there; false when
+  // it cannot stand there at all.
+  const auto consider = [&](double d, double a, double offset, int sector) -> bool {
+    const Eigen::Vector2d p = target + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+    const double facing = std::atan2(target.y() - p.y(), target.x() - p.x());
+    const double yaw = std::remainder(facing + offset, 2 * M_PI);
+    const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
+    if (!standable(cs, p - config.back_off * heading, config.max_cspace)) return false;
+    double closer = 0;
+    if (!standable(cs, p, config.max_cspace)) {
+      const auto s = footprint ? approach_from(cs, p, heading, config, footprint) : std::nullopt;
+      if (!s) return false;
+      closer = *s;
+    }
+    ++out.free;
+    const Eigen::Vector2d from = p - closer * heading;
+    const float w = walk.info == cs.info ? walk[cs.info.cell_of(from)] : INFINITY;
+    if (!std::isfinite(w)) return true;
+    ++out.reachable;
+    Stand s;
+    s.pose = {p.x(), p.y(), yaw};
+    s.approach = {from.x(), from.y(), yaw};
+    s.closer = closer;
+    s.walk = w + closer;
+    s.cost = s.walk + config.cspace_weight * std::min(99, cspace_at(cs, p)) / 99.0 +
+             config.reach_weight * std::max(0.0, d - config.comfortable);
+    candidates.push_back(s);
+    sector_of.push_back(sector);
+    return true;
+  };
   const int rings = static_cast<int>(std::floor((config.max_distance - config.min_distance) / config.distance_step + 1e-9)) + 1;
-  for (int r = 0; r < rings; ++r) {
-    const double d = config.min_distance + r * config.distance_step;
-    for (int k = 0; k < config.directions; ++k) {
-      const double a = 2 * M_PI * k / config.directions;
-      const Eigen::Vector2d p = target + d * Eigen::Vector2d(std::cos(a), std::sin(a));
-      const double facing = std::atan2(target.y() - p.y(), target.x() - p.x());
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < config.directions; ++k)
       for (double offset : config.yaw_offsets) {
         ++out.candidates;
-        const double yaw = std::remainder(facing + offset, 2 * M_PI);
-        const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
-        if (!standable(cs, p - config.back_off * heading, config.max_cspace)) continue;
-        double closer = 0;
-        if (!standable(cs, p, config.max_cspace)) {
-          const auto s = footprint ? approach_from(cs, p, heading, config, footprint) : std::nullopt;
-          if (!s) continue;
-          closer = *s;
-        }
-        ++out.free;
-        const Eigen::Vector2d from = p - closer * heading;
-        const float w = walk.info == cs.info ? walk[cs.info.cell_of(from)] : INFINITY;
-        if (!std::isfinite(w)) continue;
-        ++out.reachable;
-        Stand s;
-        s.pose = {p.x(), p.y(), yaw};
-        s.approach = {from.x(), from.y(), yaw};
-        s.closer = closer;
-        s.walk = w + closer;
-        s.cost = s.walk + config.cspace_weight * std::min(99, cspace_at(cs, p)) / 99.0 +
-                 config.reach_weight * std::max(0.0, d - config.comfortable);
-        candidates.push_back(s);
-        sector_of.push_back(k * std::max(1, config.sectors) / config.directions);
+        consider(config.min_distance + r * config.distance_step, 2 * M_PI * k / config.directions, offset,
+                 k * std::max(1, config.sectors) / config.directions);
       }
-    }
-  }
+  // The nearest pose the robot fits in, in each of finer directions: a
+  // target at the arm's reach in a corner between two counters has free
+  // floor within reach only in a sliver that the rings cross at most once.
+  for (int k = 0; k < config.nearest_directions; ++k)
+    for (double offset : config.yaw_offsets)
+      for (double d = config.min_distance; d <= config.max_distance + 1e-9; d += config.nearest_step)
+        if (consider(d, 2 * M_PI * k / config.nearest_directions, offset,
+                     k * std::max(1, config.sectors) / config.nearest_directions)) {
+          ++out.candidates;
+          break;
+        }
   int checked = 0;  // in this pass
   const auto done = [&] { return checked >= config.max_checks || out.passed >= config.enough; };
   // Whether the reach check accepts candidate i.

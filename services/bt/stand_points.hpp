@@ -31,7 +31,11 @@ struct StandConfig {
   double min_distance{0.45};   ///< m from the target to the base centre
   double max_distance{1.05};   ///< m
   double distance_step{0.05};  ///< m between rings
-  int directions{48};          ///< candidate directions round the target
+  int directions{48};          ///< candidate directions round the target, on each ring
+  /// Finer directions, in each of which the nearest pose the robot fits in
+  /// (nearest_step at a time from min_distance) is a candidate too; 0: none.
+  int nearest_directions{144};
+  double nearest_step{0.01};   ///< m
   std::vector<double> yaw_offsets{0.0, -0.25, 0.25};  ///< rad: the base's heading less the heading that faces the target
   int max_cspace{80};          ///< highest cspace value a stand pose may have (100: the footprint touches)
   double back_off{0.2};        ///< m behind the pose (along its heading) that must be free too

@@ -44,6 +44,24 @@ TEST(StandPoints, TheNearestFreePoseTheArmAcceptsWins) {
   EXPECT_LT(std::abs(std::remainder(c.best->pose.z() - facing, 2 * M_PI)), 0.26);
 }
 
+// Level 1, seeds 3 and 20: a jar deep in the corner of two counters, at
+// the arm's reach from the corner of free floor in front of them.
+TEST(StandPoints, AJarInACornerIsReachedFromTheCornerOfTheFreeFloor) {
+  grid::OccupancyGrid g(grid::covering({0, 0}, {4, 4}, 0.05), grid::kFree);
+  for (int y = 0; y < g.info.height; ++y)
+    for (int x = 0; x < g.info.width; ++x)
+      if (g.info.centre({x, y}).x() > 2.7 || g.info.centre({x, y}).y() > 2.7) g[{x, y}] = grid::kOccupied;
+  const Eigen::Vector2d jar{3.5, 3.1};  // 0.89 m from the corner (2.7, 2.7)
+  const auto walk = walk_distances(g, {0.5, 0.5}, 100, 0.5);
+  StandConfig rings_only;
+  rings_only.nearest_directions = 0;
+  EXPECT_FALSE(choose_stand(g, walk, jar, rings_only, within(0.92, jar)).best)
+      << "no ring crosses the sliver of floor within 0.92 m";
+  const auto c = choose_stand(g, walk, jar, StandConfig{}, within(0.92, jar));
+  ASSERT_TRUE(c.best) << explain(c, StandConfig{}, "x");
+  EXPECT_LE((c.best->pose.head<2>() - jar).norm(), 0.92);
+}
+
 TEST(StandPoints, AnArmThatCannotReachGivesTheReason) {
   const auto g = room_with_counter();
   const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
