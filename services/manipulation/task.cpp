@@ -162,9 +162,12 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Solves `target` from `seed` into `q`; false with the plan's error set.
+/// A `slow` move's target is solved with the arm alone where it can be:
+/// the torso would make a 10 cm lift take 4.8 s at slow_scale.
 bool solve(const IkSolver& ik, const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal,
-           const std::string& what, Eigen::VectorXd& q, Plan& plan) {
-  const auto r = ik.solve(target, seed, goal);
+           const std::string& what, Eigen::VectorXd& q, Plan& plan, bool slow = false) {
+  auto r = ik.solve(target, seed, goal, slow ? IkJoints::kRevolute : IkJoints::kAll);
+  if (!r.success && slow) r = ik.solve(target, seed, goal);
   if (r.success) {
     q = r.q;
     return true;
@@ -209,7 +212,7 @@ bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Iso
   for (int i = 1; i <= pieces; ++i) {
     Eigen::Isometry3d t = b;
     t.translation() = a.translation() + (b.translation() - a.translation()) * (static_cast<double>(i) / pieces);
-    if (!solve(ik, t, q, IkGoal::kPose, what, q, p)) return false;
+    if (!solve(ik, t, q, IkGoal::kPose, what, q, p, true)) return false;
     out.push_back(q);
   }
   return true;
@@ -358,7 +361,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     std::vector<Eigen::VectorXd> line;  // pre-grasp to grasp, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
         !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
-        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p)) {
+        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p, true)) {
       if (i == 0) return p;  // out of reach from the start: not a matter of collisions
       continue;
     }
@@ -424,7 +427,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     // the approach onto a jar does: one joint-space move bowed sideways
     // and the fingers met the jar let go (3 of 20 level-1 runs).
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
-        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
+        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p, true) ||
         !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
       if (i == 0) return p;
       continue;
