@@ -40,6 +40,11 @@ const Surface* Places::under(const Eigen::Vector2d& p) const {
   return nullptr;
 }
 
+const Surface* Places::standing_on(const Eigen::Vector3d& centre, double half_height, double tolerance) const {
+  const auto* s = under(centre.head<2>());
+  return s && std::abs(centre.z() - half_height - s->height) <= tolerance ? s : nullptr;
+}
+
 std::filesystem::path default_places_file() {
   return std::filesystem::path(TIAGO_SOURCE_DIR) / "deploy" / "places" / "kitchen.yaml";
 }

@@ -44,6 +44,11 @@ struct Places {
   const Surface& placement() const;
   /// The surface whose top holds the floor-plan point, or nullptr.
   const Surface* under(const Eigen::Vector2d& p) const;
+  /// The surface an object stands on: the one under its centre whose top
+  /// is within `tolerance` m of its base (centre z less `half_height`), or
+  /// nullptr: a track the camera made of a jar while it was carried stays
+  /// where it was seen, in mid-air.
+  const Surface* standing_on(const Eigen::Vector3d& centre, double half_height, double tolerance = 0.07) const;
 
   template <class V> void visit(V& v) { v("surfaces", surfaces); }
 };

@@ -159,6 +159,10 @@ void ManipulationNode::finish_locked(std::uint16_t code, const std::string& mess
     const auto action = active_->goal.action();
     if (action == Action::GRASP) held_label_ = active_->target_label;
     if (action == Action::PLACE || action == Action::RELEASE) held_label_.clear();
+    if (action == Action::PLACE) {
+      const auto& t = active_->goal.target();
+      placed_.emplace_back(t.x(), t.y(), t.z());
+    }
     log::info("manipulation: {} done: {}", active_->id, message);
   } else {
     log::warn("manipulation: {} ends: {}", active_->id, message);
@@ -190,16 +194,24 @@ ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, 
           target_label = d.label();
     for (const auto& d : detections->detections()) {
       const Eigen::Vector3d p(d.position().x(), d.position().y(), d.position().z());
+      const bool box = d.object_class() == "cereal_box";
+      const double half = (box ? config_.box_height : config_.jar_height) / 2;
       // Only what stands on a surface, as tiago_bt's choices see it: a track
       // made while a jar was carried stays where it was seen, in mid-air.
-      if (!places_.under(p.head<2>())) continue;
+      if (!places_.standing_on(p, half)) continue;
       if (!target_label.empty() && d.label() == target_label) continue;
       if (holding && ((!held_label_.empty() && d.label() == held_label_) || (p - grasp_point).norm() < 0.15)) continue;
       if (action == Action::PLACE && (p.head<2>() - target.head<2>()).norm() < config_.target_match) continue;
-      const bool box = d.object_class() == "cereal_box";
-      const double half = (box ? config_.box_height : config_.jar_height) / 2;
       objects.push_back({d.label(), p.head<2>(), box ? config_.box_radius : config_.jar_radius, p.z() + half});
     }
+  }
+  // The jars let go here, which the camera may not have seen since (level
+  // 1, seed 12: the tuck after a place swept a finger into the jar).
+  for (const auto& p : placed_) {
+    const bool target_there = (action == Action::GRASP || action == Action::PLACE) &&
+                              (p.head<2>() - target.head<2>()).norm() < config_.target_match;
+    if (!target_there)
+      objects.push_back({"a jar placed before", p.head<2>(), config_.jar_radius, p.z() + config_.jar_height});
   }
   ArmScene scene(places_, info, cells, objects, config_.scene);
   if (config_.use_height_map && height_map) {

@@ -69,6 +69,9 @@ class ManipulationNode {
   places::Places places_;
   ArmModel arm_model_;
   std::string held_label_;  ///< the label of the jar the last grasp took, until a place or a release
+  /// Where each place this node made let a jar go (world, the surface
+  /// point): an obstacle whether or not the camera has seen it there yet.
+  std::vector<Eigen::Vector3d> placed_;
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::optional<sensor_msgs::msg::JointState> joints_;

@@ -18,6 +18,17 @@ TEST(Places, TheKitchenFileNamesTwoWorktopsAndTheTableTheJarsGoTo) {
   EXPECT_EQ(p.under({0.0, 0.0}), nullptr);
 }
 
+// Level 1, seed 12: tracks of jam_red made while it was lowered onto the
+// table (at z 1.09 and 0.95) were obstacles after it was let go.
+TEST(Places, AJarStandsOnTheTopUnderItAndNotInMidAir) {
+  const auto p = load_places();
+  const double half = 0.115 / 2;
+  EXPECT_EQ(p.standing_on({-0.96, -0.61, 0.74 + half + 0.005}, half), &p.placement());
+  EXPECT_EQ(p.standing_on({-0.96, -0.61, 1.09}, half), nullptr);
+  EXPECT_EQ(p.standing_on({-0.96, -0.61, 0.946}, half), nullptr);
+  EXPECT_EQ(p.standing_on({0.0, 0.0, 0.74 + half}, half), nullptr) << "on no surface";
+}
+
 TEST(Places, DistanceIsZeroOnTheTopAndGrowsOutside) {
   const auto p = parse_places("surfaces: [{name: t, role: placement, min: [0, 0], max: [1, 2], height: 0.7}]");
   const auto& t = p.placement();
