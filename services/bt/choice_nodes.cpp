@@ -44,6 +44,11 @@ constexpr double kJarRadius = 0.045;  ///< m, the world's jars
 constexpr double kBoxRadius = 0.04;
 constexpr double kBoxHeight = 0.30;   ///< m
 constexpr double kArrivalSlack = 0.015;  ///< m added to the scene's margins when choosing a stand pose
+/// m: a grasp or a place must stay within the arm's reach with the base
+/// this much further from the target than the stand pose: a stand chosen
+/// at the edge of the reach failed where the robot stopped (level 2, seed
+/// 8: "iteration budget spent ... closest 0.0017 m from the target").
+constexpr double kReachSlack = 0.02;
 /// m between the footprint and what the lidar saw, or a surface's edge, at
 /// a stand pose in the configuration space's margin and on the straight
 /// line to it: twice the lidar guard's stop margin, which must not stop
@@ -203,8 +208,10 @@ std::vector<SightBlocker> sight_blockers(const MissionContext& m) {
   const auto d = m.settled(m.detections);
   if (!d) return out;
   for (const auto& det : d->detections()) {
-    const Eigen::Vector2d p(det.position().x(), det.position().y());
-    if (m.places->under(p)) out.push_back({p, det.object_class() == "cereal_box" ? kBoxRadius : kJarRadius});
+    const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
+    const bool box = det.object_class() == "cereal_box";
+    if (m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
+      out.push_back({p.head<2>(), box ? kBoxRadius : kJarRadius});
   }
   return out;
 }
@@ -288,6 +295,7 @@ class SearchJar final : public StatefulAction {
     view.max_distance = 1.8;
     view.distance_step = 0.2;
     view.directions = 24;
+    view.nearest_directions = 0;
     view.yaw_offsets = {0.0};
     view.back_off = 0.0;
     view.enough = 1;
@@ -384,9 +392,11 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
         target_label = det.label();
     for (const auto& det : d->detections()) {
       const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
-      if ((p.head<2>() - target.head<2>()).norm() < kSameObject || !m.places->under(p.head<2>())) continue;
-      if (!target_label.empty() && det.label() == target_label) continue;
       const bool box = det.object_class() == "cereal_box";
+      if ((p.head<2>() - target.head<2>()).norm() < kSameObject ||
+          !m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
+        continue;
+      if (!target_label.empty() && det.label() == target_label) continue;
       objects.push_back({det.label(), p.head<2>(), box ? kBoxRadius : kJarRadius,
                          p.z() + (box ? kBoxHeight : m.jar_height) / 2});
     }
@@ -429,6 +439,16 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
               : std::nullopt);
     if (const auto hit = arrival.check(start)) {
       why = "arriving tucked: " + manipulation::describe(*hit);
+      return std::nullopt;
+    }
+    // The pose the arm must reach, from the base kReachSlack further back.
+    const Eigen::Vector2d away = (pose.head<2>() - target.head<2>()).normalized();
+    const Eigen::Vector3d held = place ? target + Eigen::Vector3d(0, 0, m.jar_height / 2 + m.task.place_above) : target;
+    const auto back = k.base_link_in_world(pose.x() + kReachSlack * away.x(), pose.y() + kReachSlack * away.y(), pose.z());
+    manipulation::JarGraspConfig g;
+    g.pitch_rad = m.task.grasp_pitch;
+    if (const auto r = m.ik->solve(manipulation::jar_grasp(back.inverse() * held, g).grasp, start); !r.success) {
+      why = fmt::format("out of reach {:.0f} cm further back: {}", 100 * kReachSlack, r.message);
       return std::nullopt;
     }
     const auto plan =
