@@ -208,15 +208,20 @@ void ArmScene::add_seen_heights(const grid::GridInfo& seen, const std::vector<st
     throw std::invalid_argument(fmt::format("scene: the height map has {} cells, its info says {}", cm.size(),
                                             seen.size()));
   if (empty() || seen.size() == 0) return;
-  // The highest top within seen_edge of each cell (a max filter, rows then
-  // columns): a surface's edge seen from a pose known to a centimetre or
-  // two (gps, compass) is the surface, whichever cell near it it falls in.
+  // The highest surface top within seen_edge of each cell (a max filter,
+  // rows then columns): a surface's edge seen from a pose known to a
+  // centimetre or two (gps, compass) is the surface, whichever cell near it
+  // it falls in. Surfaces only: a detected box's column is narrower than
+  // the box (its yaw is not detected), and its faces the camera saw next to
+  // the column are the box (level 2, seed 1: a finger touched the corner of
+  // a box 1 cm from the jar it grasped).
   const int k = static_cast<int>(std::ceil(config_.seen_edge / info_.resolution - 1e-9));
+  const auto surface_top = [&](grid::Cell c) { return kind(c) == SourceKind::kSurface ? top(c) : kNothing; };
   std::vector<float> rows(tops_.size(), kNothing), near(tops_.size(), kNothing);
   for (int y = 0; y < info_.height; ++y)
     for (int x = 0; x < info_.width; ++x) {
       float m = kNothing;
-      for (int d = std::max(0, x - k); d <= std::min(info_.width - 1, x + k); ++d) m = std::max(m, top({d, y}));
+      for (int d = std::max(0, x - k); d <= std::min(info_.width - 1, x + k); ++d) m = std::max(m, surface_top({d, y}));
       rows[static_cast<std::size_t>(info_.index({x, y}))] = m;
     }
   for (int y = 0; y < info_.height; ++y)
@@ -242,7 +247,7 @@ void ArmScene::add_seen_heights(const grid::GridInfo& seen, const std::vector<st
     for (int y = a.y; y <= b.y; ++y)
       for (int x = a.x; x <= b.x; ++x) {
         if (!info_.contains({x, y})) continue;
-        const float known = near[static_cast<std::size_t>(info_.index({x, y}))];
+        const float known = std::max(near[static_cast<std::size_t>(info_.index({x, y}))], top({x, y}));
         if (h > known + config_.seen_tolerance) raise({x, y}, static_cast<float>(h), SourceKind::kSeen, 0);
       }
   }

@@ -172,6 +172,23 @@ TEST(ArmScene, ASurfacesEdgeSeenAFewCentimetresOutIsTheSurface) {
   EXPECT_FLOAT_EQ(top_at({0.80, 0.51}), 0.89f);
 }
 
+// Level 2, seed 1: cereal_box_2 (0.08 x 0.20 m, yaw 0) stands with its
+// corner 1 cm from the honey jar. Its detection is a column of the box's
+// half thickness; the faces the camera saw beyond that are the box too.
+TEST(ArmScene, ABoxsFacesSeenBesideItsDetectedColumnAreTheBox) {
+  ArmScene scene(two_surfaces(), {}, {}, {{"cereal_yellow", {1.3, 0.3}, 0.04, 1.19}});
+  const auto info = map_info();
+  std::vector<std::int8_t> cm(info.size(), -1);
+  const Eigen::Vector2d corner{1.26, 0.21};  // 0.1 m from the box's middle
+  cm[static_cast<std::size_t>(info.index(info.cell_of(corner)))] = 119;
+  scene.add_seen_heights(info, cm);
+  float top = ArmScene::kNothing;
+  for (double dx : {-0.012, 0.0, 0.012})
+    for (double dy : {-0.012, 0.0, 0.012})
+      top = std::max(top, scene.top(scene.info().cell_of(corner + Eigen::Vector2d(dx, dy))));
+  EXPECT_FLOAT_EQ(top, 1.19f);
+}
+
 TEST(ArmScene, AMapOfTheWrongSizeIsRefused) {
   EXPECT_THROW(ArmScene(two_surfaces(), map_info(), std::vector<std::int8_t>(10, 0), {}), std::invalid_argument);
   SceneConfig bad;
