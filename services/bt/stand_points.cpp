@@ -22,8 +22,9 @@ bool standable(const grid::OccupancyGrid& cs, const Eigen::Vector2d& p, int max_
 }
 
 /// How far behind `p` along `heading` the robot can start driving straight
-/// to it: the first point, a cell at a time up to config.approach, that the
-/// configuration space allows, with the footprint clear all the way.
+/// to it: the first point, a cell at a time up to config.approach, where
+/// the configuration space lets the robot turn (approach_cspace), with the
+/// footprint clear all the way.
 std::optional<double> approach_from(const grid::OccupancyGrid& cs, const Eigen::Vector2d& p,
                                     const Eigen::Vector2d& heading, const StandConfig& config,
                                     const FootprintCheck& footprint) {
@@ -31,7 +32,7 @@ std::optional<double> approach_from(const grid::OccupancyGrid& cs, const Eigen::
   for (double s = 0; s <= config.approach + 1e-9; s += step) {
     const Eigen::Vector2d q = p - s * heading;
     if (!footprint(q)) return std::nullopt;
-    if (s > 0 && standable(cs, q, config.max_cspace)) return s;
+    if (s > 0 && standable(cs, q, config.approach_cspace)) return s;
   }
   return std::nullopt;
 }

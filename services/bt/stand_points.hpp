@@ -60,6 +60,11 @@ struct StandConfig {
   /// from the pose it is driven to straight from; less than back_off, so
   /// that backing off leaves the margin.
   double approach{0.15};
+  /// Highest cspace value of the pose such an approach starts from: the
+  /// planner's paths run and turn anywhere below 100, and a jar in the
+  /// corner of two worktops is within reach only from the corner of the
+  /// floor the footprint clears.
+  int approach_cspace{99};
 };
 
 /// A base pose and what it costs.
