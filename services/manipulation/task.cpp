@@ -162,8 +162,11 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Solves `target` from `seed` into `q`; false with the plan's error set.
-/// With `hold_torso`, with the arm alone where it can be (the slow moves
-/// near a jar: the torso would make a 10 cm lift take 4.8 s at slow_scale).
+/// With `hold_torso`, with the arm alone where it can be: a lift or a
+/// lowering the torso makes (its column is the cheapest least-squares
+/// step) takes 4.8 s for 10 cm at slow_scale. Not the lines onto a jar and
+/// back: there the torso-held solutions lowered the elbow onto the
+/// worktop's edge (level 2, seed 20: arm_4_link touched it).
 bool solve(const IkSolver& ik, const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal,
            const std::string& what, Eigen::VectorXd& q, Plan& plan, bool hold_torso = false) {
   auto r = ik.solve(target, seed, goal, hold_torso ? IkJoints::kRevolute : IkJoints::kAll);
@@ -204,8 +207,7 @@ Eigen::VectorXd with_fingers(const robot::Kinematics& k, Eigen::VectorXd q, doub
 /// turn, they keep the fingers on the line, where one joint-space move
 /// would bow sideways onto the jar they straddle with no room to spare.
 bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double spacing,
-                const Eigen::VectorXd& from, const std::string& what, std::vector<Eigen::VectorXd>& out, Plan& p,
-                bool hold_torso) {
+                const Eigen::VectorXd& from, const std::string& what, std::vector<Eigen::VectorXd>& out, Plan& p) {
   const double length = (b.translation() - a.translation()).norm();
   const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
   out.clear();
@@ -213,7 +215,7 @@ bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Iso
   for (int i = 1; i <= pieces; ++i) {
     Eigen::Isometry3d t = b;
     t.translation() = a.translation() + (b.translation() - a.translation()) * (static_cast<double>(i) / pieces);
-    if (!solve(ik, t, q, IkGoal::kPose, what, q, p, hold_torso)) return false;
+    if (!solve(ik, t, q, IkGoal::kPose, what, q, p)) return false;
     out.push_back(q);
   }
   return true;
@@ -356,8 +358,8 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   }
   const auto seeds = ik_seeds(ik, start, checks);
   std::optional<std::string> first_collision;
-  // Each seed with the torso held on the slow moves, then (if what that
-  // gives touches something) with the whole chain.
+  // Each seed with the torso held for the lift, then (if what that gives
+  // touches something) with the whole chain.
   for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {
     const std::size_t i = a / 2;
     const bool hold = a % 2 == 0;
@@ -365,7 +367,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     Eigen::VectorXd pre, at, up;
     std::vector<Eigen::VectorXd> line;  // pre-grasp to grasp, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p, hold) ||
+        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
         !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p, hold)) {
       if (i == 0) return p;  // out of reach from the start: not a matter of collisions
       continue;
@@ -435,7 +437,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     // and the fingers met the jar let go (3 of 20 level-1 runs).
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
         !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p, hold) ||
-        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p, hold)) {
+        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
       if (i == 0) return p;
       continue;
     }

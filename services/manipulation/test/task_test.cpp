@@ -133,16 +133,17 @@ TEST(ManipulationTask, TheApproachOntoTheJarKeepsToAStraightLine) {
 }
 
 // The torso lifts at 0.07 m/s: a 10 cm lift or lowering made with it
-// took 4.8 s at slow_scale, six times a mission. The arm alone makes them.
+// took 4.8 s at slow_scale, six times a mission. The arm alone makes them
+// (the straight lines onto the jar and back keep the whole chain).
 TEST(ManipulationTask, TheLiftAndTheLoweringAreTheArmsNotTheTorsos) {
   Bench b;
   const auto& k = b.sim.kinematics();
   const auto torso = k.joint_index("torso_lift_joint");
   const double h = b.sim.world().jars[0].height;
   const Eigen::Vector3d base = b.jar(0).translation();
-  const auto torso_of = [&](const Plan& plan, const std::string& step) {
-    for (const auto& s : plan.steps)
-      if (s.name == step) return s.target[torso];
+  const auto torso_of = [&](const Plan& plan, const std::string& step) {  // at the last such step
+    for (auto s = plan.steps.rbegin(); s != plan.steps.rend(); ++s)
+      if (s->name == step) return s->target[torso];
     ADD_FAILURE() << "no step " << step;
     return 0.0;
   };
