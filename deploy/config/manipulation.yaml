@@ -23,6 +23,7 @@ check_motions: true        # false: straight, unchecked joint moves
 use_height_map: true       # add what the camera saw (rt/height_map: a chair's back, a box on the table)
 margin: 0.03               # m round map obstacles and detected objects
 surface_margin: 0.01       # m round the places file's surfaces (a horizontal grasp holds the forearm 1.6 cm above a worktop)
+seen_margin: 0.01          # m round what the camera saw (the height map): a box's faces beside its detected column stand 4 cm from the stock purple jar
 unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees only z = 0.095 m)
 close_gaps: 0.2            # m: gaps up to twice this between map obstacles are filled (a chair's legs become a block)
 fill_groups_up_to: 0.8     # m: a group of obstacles so linked (under a surface too) no wider than this is filled to its convex hull off the surfaces (a chair turned any way)

@@ -122,7 +122,7 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
                    const std::vector<std::int8_t>& map_cells, const std::vector<SceneObject>& objects,
                    const SceneConfig& config)
     : config_(config) {
-  if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.surface_margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
+  if (!(config.resolution > 0) || !(config.margin >= 0) || !(config.surface_margin >= 0) || !(config.seen_margin >= 0) || !(config.unknown_height > 0) || !(config.close_gaps >= 0) ||
       !(config.fill_groups_up_to >= 0) || !(config.padding >= 0))
     throw std::invalid_argument("scene: resolution and unknown_height must be positive, margins, close_gaps, fill_groups_up_to and padding not negative");
   const bool with_map = map_info.size() > 0;

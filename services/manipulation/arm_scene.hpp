@@ -53,6 +53,10 @@ struct SceneConfig {
   /// and a horizontal grasp of a jar on a worktop holds the forearm 1.6 cm
   /// above it (the gripper's body 2.7 cm).
   double surface_margin{0.01};
+  /// The same for what the camera saw (add_seen_heights), m: measured where
+  /// it stands, to a cell; a box's faces seen beside its detected column
+  /// stand 4 cm from the stock kitchen's purple jar, which the fingers clear.
+  double seen_margin{0.01};
   double padding{0.5};             ///< m of grid round everything the scene holds
   /// The camera's height map (add_seen_heights): a cell seen lower than
   /// this is the floor, m.
@@ -109,9 +113,13 @@ class ArmScene {
   std::string what(grid::Cell c) const;
   SourceKind kind(grid::Cell c) const;
   /// The margin of a cell of this kind, m.
-  double margin(SourceKind kind) const { return kind == SourceKind::kSurface ? config_.surface_margin : config_.margin; }
+  double margin(SourceKind kind) const {
+    return kind == SourceKind::kSurface ? config_.surface_margin
+           : kind == SourceKind::kSeen  ? config_.seen_margin
+                                        : config_.margin;
+  }
   /// The largest margin, m.
-  double max_margin() const { return std::max(config_.margin, config_.surface_margin); }
+  double max_margin() const { return std::max({config_.margin, config_.surface_margin, config_.seen_margin}); }
   const SceneConfig& config() const { return config_; }
   bool empty() const { return tops_.empty(); }
 

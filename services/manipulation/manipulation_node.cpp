@@ -37,6 +37,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("use_height_map", use_height_map);
   v("margin", scene.margin, config::Range{0, 0.2});
   v("surface_margin", scene.surface_margin, config::Range{0, 0.1});
+  v("seen_margin", scene.seen_margin, config::Range{0, 0.1});
   v("unknown_height", scene.unknown_height, config::Range{0.1, 3.0});
   v("close_gaps", scene.close_gaps, config::Range{0, 1.0});
   v("fill_groups_up_to", scene.fill_groups_up_to, config::Range{0, 2.0});

@@ -187,6 +187,7 @@ TEST(ArmScene, ABoxsFacesSeenBesideItsDetectedColumnAreTheBox) {
     for (double dy : {-0.012, 0.0, 0.012})
       top = std::max(top, scene.top(scene.info().cell_of(corner + Eigen::Vector2d(dx, dy))));
   EXPECT_FLOAT_EQ(top, 1.19f);
+  EXPECT_DOUBLE_EQ(scene.margin(SourceKind::kSeen), SceneConfig{}.seen_margin);
 }
 
 TEST(ArmScene, AMapOfTheWrongSizeIsRefused) {
