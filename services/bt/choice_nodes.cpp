@@ -255,7 +255,7 @@ class SearchJar final : public StatefulAction {
     return true;
   }
 
-  /// Points over every worktop, every 0.3 m, that a view has to cover.
+  /// Points over every worktop, every kSampleStep, that a view has to cover.
   std::vector<std::pair<Eigen::Vector2d, bool>> worktop_samples() const {
     std::vector<std::pair<Eigen::Vector2d, bool>> out;
     for (const auto* s : m_.places->with_role("worktop")) {
@@ -303,7 +303,7 @@ class SearchJar final : public StatefulAction {
     for (std::size_t i : order) {
       const auto choice = choose_stand(*cs, walk, samples_[i].first, view,
                                        [&](const Eigen::Vector3d& pose, std::string& why) -> std::optional<double> {
-                                         if (!hidden(pose.head<2>(), samples_[i].first, blockers, kJarRadius)) return 0.0;
+                                         if (!hidden(pose.head<2>(), samples_[i].first, blockers, kSampleReach)) return 0.0;
                                          why = "something detected stands in the way";
                                          return std::nullopt;
                                        });
@@ -331,7 +331,7 @@ class SearchJar final : public StatefulAction {
     for (auto& [p, seen] : samples_) {
       const Eigen::Vector2d d = p - v.head<2>();
       const double off = std::abs(std::remainder(std::atan2(d.y(), d.x()) - v.z(), 2 * M_PI));
-      if (d.norm() <= kViewRange && off <= kHalfFov && !hidden(v.head<2>(), p, blockers, kJarRadius)) seen = true;
+      if (d.norm() <= kViewRange && off <= kHalfFov && !hidden(v.head<2>(), p, blockers, kSampleReach)) seen = true;
     }
   }
 
@@ -358,7 +358,14 @@ class SearchJar final : public StatefulAction {
   }
   void on_halted() override { nav_.cancel(); }
 
-  static constexpr double kSampleStep = 0.3;  ///< m between worktop samples
+  /// m between worktop samples: less than a cereal box is wide, or the
+  /// sample next to a jar behind a box is hidden from every floor there is
+  /// and counts as looked at (level 2, seeds 4, 5 and 15: 0.3 m).
+  static constexpr double kSampleStep = 0.15;
+  /// m: a sample stands for a jar anywhere within half a step of it, so it
+  /// is seen only where a jar that far out would be (level 2, seed 15: a
+  /// sample 10 cm from jam_purple was in sight past a box that hid the jar).
+  static constexpr double kSampleReach = kJarRadius + kSampleStep / 2;
   static constexpr double kViewRange = 2.2;   ///< m within which the camera makes out a jar
   static constexpr double kHalfFov = 0.45;    ///< rad, a little inside the camera's half field of view
   MissionContext& m_;
@@ -412,6 +419,7 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
   // worktop, and the base's error does not change heights.
   manipulation::SceneConfig config;
   config.margin += kArrivalSlack;
+  config.seen_margin += kArrivalSlack;
   manipulation::ArmScene scene(*m.places, info, cells, objects, config);
   if (const auto seen = m.settled(m.height_map)) {
     const auto g = dds::from_msg(*seen);
