@@ -44,11 +44,6 @@ constexpr double kJarRadius = 0.045;  ///< m, the world's jars
 constexpr double kBoxRadius = 0.04;
 constexpr double kBoxHeight = 0.30;   ///< m
 constexpr double kArrivalSlack = 0.015;  ///< m added to the scene's margins when choosing a stand pose
-/// m: a grasp or a place must stay within the arm's reach with the base
-/// this much further from the target than the stand pose: a stand chosen
-/// at the edge of the reach failed where the robot stopped (level 2, seed
-/// 8: "iteration budget spent ... closest 0.0017 m from the target").
-constexpr double kReachSlack = 0.02;
 /// m between the footprint and what the lidar saw, or a surface's edge, at
 /// a stand pose in the configuration space's margin and on the straight
 /// line to it: twice the lidar guard's stop margin, which must not stop
@@ -447,16 +442,6 @@ ReachCheck arm_check(const MissionContext& m, const manipulation::ArmScene& scen
               : std::nullopt);
     if (const auto hit = arrival.check(start)) {
       why = "arriving tucked: " + manipulation::describe(*hit);
-      return std::nullopt;
-    }
-    // The pose the arm must reach, from the base kReachSlack further back.
-    const Eigen::Vector2d away = (pose.head<2>() - target.head<2>()).normalized();
-    const Eigen::Vector3d held = place ? target + Eigen::Vector3d(0, 0, m.jar_height / 2 + m.task.place_above) : target;
-    const auto back = k.base_link_in_world(pose.x() + kReachSlack * away.x(), pose.y() + kReachSlack * away.y(), pose.z());
-    manipulation::JarGraspConfig g;
-    g.pitch_rad = m.task.grasp_pitch;
-    if (const auto r = m.ik->solve(manipulation::jar_grasp(back.inverse() * held, g).grasp, start); !r.success) {
-      why = fmt::format("out of reach {:.0f} cm further back: {}", 100 * kReachSlack, r.message);
       return std::nullopt;
     }
     const auto plan =
