@@ -162,15 +162,9 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Solves `target` from `seed` into `q`; false with the plan's error set.
-/// With `hold_torso`, with the arm alone where it can be: a lift or a
-/// lowering the torso makes (its column is the cheapest least-squares
-/// step) takes 4.8 s for 10 cm at slow_scale. Not the lines onto a jar and
-/// back: there the torso-held solutions lowered the elbow onto the
-/// worktop's edge (level 2, seed 20: arm_4_link touched it).
 bool solve(const IkSolver& ik, const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal,
-           const std::string& what, Eigen::VectorXd& q, Plan& plan, bool hold_torso = false) {
-  auto r = ik.solve(target, seed, goal, hold_torso ? IkJoints::kRevolute : IkJoints::kAll);
-  if (!r.success && hold_torso) r = ik.solve(target, seed, goal);
+           const std::string& what, Eigen::VectorXd& q, Plan& plan) {
+  const auto r = ik.solve(target, seed, goal);
   if (r.success) {
     q = r.q;
     return true;
@@ -358,17 +352,13 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   }
   const auto seeds = ik_seeds(ik, start, checks);
   std::optional<std::string> first_collision;
-  // Each seed with the torso held for the lift, then (if what that gives
-  // touches something) with the whole chain.
-  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {
-    const std::size_t i = a / 2;
-    const bool hold = a % 2 == 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd pre, at, up;
     std::vector<Eigen::VectorXd> line;  // pre-grasp to grasp, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
         !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
-        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p, hold)) {
+        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p)) {
       if (i == 0) return p;  // out of reach from the start: not a matter of collisions
       continue;
     }
@@ -426,9 +416,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
   const auto seeds = ik_seeds(ik, start, checks);
   std::optional<std::string> first_collision;
-  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // as plan_grasp's
-    const std::size_t i = a / 2;
-    const bool hold = a % 2 == 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
     Plan p;
     Eigen::VectorXd over, down, back;
     std::vector<Eigen::VectorXd> away;  // the place back to the pre-grasp distance, straight
@@ -436,7 +424,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     // the approach onto a jar does: one joint-space move bowed sideways
     // and the fingers met the jar let go (3 of 20 level-1 runs).
     if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
-        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p, hold) ||
+        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
         !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
       if (i == 0) return p;
       continue;

@@ -132,29 +132,6 @@ TEST(ManipulationTask, TheApproachOntoTheJarKeepsToAStraightLine) {
             << 1000 * off_line((path.front() + path.back()) / 2) << ")\n";
 }
 
-// The torso lifts at 0.07 m/s: a 10 cm lift or lowering made with it
-// took 4.8 s at slow_scale, six times a mission. The arm alone makes them
-// (the straight lines onto the jar and back keep the whole chain).
-TEST(ManipulationTask, TheLiftAndTheLoweringAreTheArmsNotTheTorsos) {
-  Bench b;
-  const auto& k = b.sim.kinematics();
-  const auto torso = k.joint_index("torso_lift_joint");
-  const double h = b.sim.world().jars[0].height;
-  const Eigen::Vector3d base = b.jar(0).translation();
-  const auto torso_of = [&](const Plan& plan, const std::string& step) {  // at the last such step
-    for (auto s = plan.steps.rbegin(); s != plan.steps.rend(); ++s)
-      if (s->name == step) return s->target[torso];
-    ADD_FAILURE() << "no step " << step;
-    return 0.0;
-  };
-  const auto grasp = plan_grasp(b.ik, b.in_base(base + Eigen::Vector3d(0, 0, h / 2)), b.state().q, b.config);
-  ASSERT_EQ(grasp.error, TaskError::kOk) << grasp.message;
-  EXPECT_EQ(torso_of(grasp, "lift"), torso_of(grasp, "approach"));
-  const auto place = plan_place(b.ik, b.in_base(base), h / 2, b.state().q, b.config);
-  ASSERT_EQ(place.error, TaskError::kOk) << place.message;
-  EXPECT_EQ(torso_of(place, "lower"), torso_of(place, "above the place"));
-}
-
 TEST(ManipulationTask, AGraspOnEmptyAirFailsWithTheForces) {
   Bench b;
   // 20 cm to the jar's left: nothing there.
