@@ -125,8 +125,7 @@ Eigen::VectorXd IkSolver::random_configuration(std::mt19937& rng, Eigen::VectorX
   return base;
 }
 
-IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal,
-                         IkJoints joints) const {
+IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal) const {
   const auto t0 = Clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   IkResult result;
@@ -148,10 +147,6 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd&
   const double w = config_.orientation_weight_m;
   Eigen::VectorXd q = seed;
   for (const auto& c : chain_) q[c.q_index] = std::clamp(q[c.q_index], c.lower, c.upper);
-  std::vector<char> held(static_cast<std::size_t>(n), 0);
-  for (int k = 0; k < n; ++k)
-    held[static_cast<std::size_t>(k)] = joints == IkJoints::kRevolute && chain_[static_cast<std::size_t>(k)].prismatic;
-  const Eigen::VectorXd clamped_seed = q;
 
   {
     const auto poses = kinematics_.link_poses(q);
@@ -176,14 +171,7 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd&
   bool timed_out = false;
 
   for (int attempt = 0; attempt < config_.max_attempts && !timed_out; ++attempt) {
-    if (attempt > 0) {
-      q = random_configuration(rng, q);
-      for (int k = 0; k < n; ++k)
-        if (held[static_cast<std::size_t>(k)]) {
-          const auto i = chain_[static_cast<std::size_t>(k)].q_index;
-          q[i] = clamped_seed[i];
-        }
-    }
+    if (attempt > 0) q = random_configuration(rng, q);
     ++result.attempts;
     history.clear();
     for (int it = 0;; ++it) {
@@ -246,7 +234,7 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd&
         posture[k] = config_.posture_gain * (preferred_[c.q_index] - q[c.q_index]);
       }
       Eigen::VectorXd residual = e;
-      std::vector<char> stopped = held;
+      std::vector<char> stopped(static_cast<std::size_t>(n), 0);
       Eigen::VectorXd fixed_step = Eigen::VectorXd::Zero(n);
       for (int pass = 0; pass <= n; ++pass) {
         Jf = J;

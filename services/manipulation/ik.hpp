@@ -33,15 +33,6 @@ enum class IkGoal {
   kPosition,  ///< position only; the orientation is left to the posture preference
 };
 
-/// Which of the chain's joints a solve may move.
-enum class IkJoints {
-  kAll,
-  /// The prismatic ones keep their seed value: the torso lift moves at
-  /// 0.07 m/s, the arm's joints at about 2 rad/s, so a lift or a lowering
-  /// the torso makes takes seconds where the arm's takes a fraction of one.
-  kRevolute,
-};
-
 enum class IkError {
   kOk,
   kOutOfReach,     ///< the target is further than the chain can stretch
@@ -110,8 +101,7 @@ class IkSolver {
   /// clamped into them first). Never leaves the joint limits. Out of reach,
   /// no convergence, timeout and a bad seed or target are outcomes, not
   /// exceptions.
-  IkResult solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal = IkGoal::kPose,
-                 IkJoints joints = IkJoints::kAll) const;
+  IkResult solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal = IkGoal::kPose) const;
 
   /// The frame's pose in base_link at q (every moving joint).
   /// @throws std::invalid_argument if q has the wrong size.

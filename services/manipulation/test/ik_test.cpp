@@ -88,18 +88,6 @@ TEST_F(TiagoIk, OtherFramesAndJointSubsetsSolve) {
   EXPECT_EQ(r.q[k.joint_index("torso_lift_joint")], drive[k.joint_index("torso_lift_joint")]);
 }
 
-TEST_F(TiagoIk, HeldPrismaticJointsKeepTheirSeedValue) {
-  // 10 cm above a pose of the arm: the torso alone would do it.
-  std::mt19937 rng(11);
-  const Eigen::VectorXd q0 = solver.random_configuration(rng, drive);
-  Eigen::Isometry3d target = solver.frame_pose(q0);
-  target.translation().z() += 0.10;
-  const IkResult r = solver.solve(target, q0, IkGoal::kPose, IkJoints::kRevolute);
-  ASSERT_TRUE(r.success) << r.message;
-  EXPECT_EQ(r.q[k.joint_index("torso_lift_joint")], q0[k.joint_index("torso_lift_joint")]);
-  EXPECT_LT((solver.frame_pose(r.q).translation() - target.translation()).norm(), kRoundTripPosition);
-}
-
 TEST_F(TiagoIk, JointsOutsideTheChainKeepTheirSeedValues) {
   Eigen::VectorXd seed = drive;
   seed[k.joint_index("head_1_joint")] = 0.4;

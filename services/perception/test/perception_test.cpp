@@ -112,12 +112,17 @@ TEST(Perception, AViewWithNoJarHasNoDetection) {
   EXPECT_TRUE(observe(look(0, 0, M_PI / 2, 0.9), config.classes).empty());
 }
 
+Observation sighting(int class_index, const Eigen::Vector3d& position, double sigma) {
+  Observation o;
+  o.class_index = class_index;
+  o.position = position;
+  o.sigma = sigma;
+  return o;
+}
+
 TEST(Tracker, ASightingNearATrackOfItsLabelJoinsItAndNarrowsIt) {
   Tracker t(0.08);
-  Observation a;
-  a.class_index = 0;
-  a.position = {1.0, 0.0, 0.9};
-  a.sigma = 0.01;
+  const Observation a = sighting(0, {1.0, 0.0, 0.9}, 0.01);
   t.update({a}, 0.0);
   Observation b = a;
   b.position = {1.02, 0.0, 0.9};
@@ -136,10 +141,7 @@ TEST(Tracker, ASightingNearATrackOfItsLabelJoinsItAndNarrowsIt) {
 
 TEST(Tracker, TheGateIsOnTheFloorForWhatIsSeenOfAnObjectSetsItsHeight) {
   Tracker t(0.08);
-  Observation top;  // a box's upper part, seen over the counter's edge
-  top.class_index = 0;
-  top.position = {2.025, 0.413, 0.904};
-  top.sigma = 0.01;
+  const Observation top = sighting(0, {2.025, 0.413, 0.904}, 0.01);  // a box's upper part, over the counter's edge
   t.update({top}, 0.0);
   Observation whole = top;  // the whole box, from nearer: 14 cm higher
   whole.position = {2.024, 0.340, 1.040};
@@ -159,10 +161,7 @@ TEST(Tracker, TheGateIsOnTheFloorForWhatIsSeenOfAnObjectSetsItsHeight) {
 // jars' gate a second box, whose column blocked every grasp of jam_purple.
 TEST(Tracker, ABoxSeenInPartIsTheSameBoxWithinItsHalfLength) {
   Tracker t(0.08, 3, {0.0, 0.10});  // class 1: a box, 0.20 m long
-  Observation whole;
-  whole.class_index = 1;
-  whole.position = {2.024, 0.340, 1.040};
-  whole.sigma = 0.004;
+  const Observation whole = sighting(1, {2.024, 0.340, 1.040}, 0.004);
   t.update({whole}, 0.0);
   Observation part = whole;
   part.position = {2.025, 0.420, 0.902};
