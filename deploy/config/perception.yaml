@@ -9,9 +9,9 @@ track_gate: 0.08           # m: a sighting this close to a track of its label is
 forget_after: 3            # images running that see through a track's place (a jar carried away) before it is forgotten
 empty_beyond: 0.06         # m past a track's place a depth must be to see through it (a jar's radius and the noise)
 classes:
-  - {object_class: jar, label: honey, hsv_min: [16, 190, 40], hsv_max: [22, 255, 255], radius: 0.045}
-  - {object_class: jar, label: jam_red, hsv_min: [174, 190, 30], hsv_max: [4, 255, 255], radius: 0.045}
-  - {object_class: jar, label: jam_purple, hsv_min: [145, 150, 40], hsv_max: [155, 255, 255], radius: 0.045}
+  - {object_class: jar, label: honey, hsv_min: [16, 190, 40], hsv_max: [22, 255, 255], radius: 0.045, height: 0.115}
+  - {object_class: jar, label: jam_red, hsv_min: [174, 190, 30], hsv_max: [4, 255, 255], radius: 0.045, height: 0.115}
+  - {object_class: jar, label: jam_purple, hsv_min: [145, 150, 40], hsv_max: [155, 255, 255], radius: 0.045, height: 0.115}
   - {object_class: cereal_box, label: cereal_yellow, hsv_min: [23, 190, 40], hsv_max: [28, 255, 255], radius: 0.04, cylinder: false, half_length: 0.10}
   - {object_class: cereal_box, label: cereal_blue, hsv_min: [102, 150, 40], hsv_max: [112, 255, 255], radius: 0.04, cylinder: false, half_length: 0.10}
   - {object_class: cereal_box, label: cereal_orange, hsv_min: [5, 190, 40], hsv_max: [10, 255, 255], radius: 0.04, cylinder: false, half_length: 0.10}

@@ -29,6 +29,11 @@ struct ColourClass {
   /// of part of it (a box half hidden behind a jar) lies up to this far
   /// from its centre, and is still that object (Tracker's gate). 0: radius.
   double half_length{0};
+  /// m, the object's height, when known: its centre is then placed this
+  /// much below the top the camera sees, half of it. 0: at the middle
+  /// height of what is visible, which from above (the top seen whole, the
+  /// foot hidden behind a worktop's edge) was 2.4 cm over a jar's centre.
+  double height{0};
 
   template <class V> void visit(V& v) {
     v("object_class", object_class);
@@ -41,6 +46,7 @@ struct ColourClass {
     v("radius", radius, config::Range{0, 1});
     v("cylinder", cylinder);
     v("half_length", half_length, config::Range{0, 1});
+    v("height", height, config::Range{0, 2});
   }
 };
 

@@ -50,6 +50,16 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
+/// The height of an object's top: the median of the points within 1 cm of
+/// the highest one (a lid seen from above is flat; depth noise spreads it).
+double top(const std::vector<double>& zs) {
+  const double highest = *std::max_element(zs.begin(), zs.end());
+  std::vector<double> band;
+  for (double z : zs)
+    if (z >= highest - 0.01) band.push_back(z);
+  return median(band);
+}
+
 /// The centre of the circle of radius r that best fits the points (least
 /// squares on the distance to it), from `start`: Gauss-Newton.
 Eigen::Vector2d fit_circle(const std::vector<Eigen::Vector2d>& pts, double r, Eigen::Vector2d c) {
@@ -131,7 +141,7 @@ std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, cons
   const double rms = std::sqrt(ss / static_cast<double>(flat.size()));
   Observation o;
   o.class_index = blob.class_index;
-  o.position = {axis.x(), axis.y(), median(zs)};
+  o.position = {axis.x(), axis.y(), cls.height > 0 ? top(zs) - cls.height / 2 : median(zs)};
   // The fit's spread over its samples, and depth's own ~0.2 % of range.
   const double range = (surface - cam).norm();
   o.sigma = std::hypot(rms / std::sqrt(static_cast<double>(flat.size())) + 0.002, 0.002 * range);

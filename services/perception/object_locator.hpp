@@ -41,7 +41,7 @@ CameraModel pinhole(int width, int height, double hfov);
 /// One sighting of an object.
 struct Observation {
   std::size_t class_index{0};
-  Eigen::Vector3d position{0, 0, 0};  ///< world, m: on the axis, at the middle height of what is visible
+  Eigen::Vector3d position{0, 0, 0};  ///< world, m: on the axis, at its centre (ColourClass::height) or the middle height of what is visible
   double sigma{0};                    ///< m, 1-sigma
   PixelBox box;
   int pixels{0};                      ///< with a valid depth

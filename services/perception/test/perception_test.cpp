@@ -63,7 +63,7 @@ std::map<std::string, JarTruth> jar_truth() {
   return t;
 }
 
-TEST(Perception, EachJarSeenFrom1mIsFoundWithin15mm) {
+TEST(Perception, EachJarSeenFrom1mIsFoundWithin15mmAndAtItsCentreHeight) {
   const auto config = load_perception_config();
   for (const auto& [label, truth] : jar_truth()) {
     SCOPED_TRACE(label);
@@ -76,11 +76,13 @@ TEST(Perception, EachJarSeenFrom1mIsFoundWithin15mm) {
       if (config.classes[o.class_index].label == label) best = o;
     ASSERT_TRUE(best.has_value()) << "not found";
     const double error = (best->position.head<2>() - truth.axis).norm();
-    std::cout << label << ": horizontal error " << 1e3 * error << " mm, sigma " << 1e3 * best->sigma << " mm, "
-              << best->pixels << " px\n";
+    const double vertical = best->position.z() - (truth.bottom + truth.top) / 2;
+    std::cout << label << ": horizontal error " << 1e3 * error << " mm, vertical " << 1e3 * vertical << " mm, sigma "
+              << 1e3 * best->sigma << " mm, " << best->pixels << " px\n";
     EXPECT_LT(error, 0.015);
-    EXPECT_GT(best->position.z(), truth.bottom);
-    EXPECT_LT(best->position.z(), truth.top);
+    // At the jar's centre, where a grasp holds it and from where a place
+    // puts its foot down: 2.4 cm higher, a jar put back hit the counter.
+    EXPECT_LT(std::abs(vertical), 0.005);
     EXPECT_GT(best->sigma, 0);
   }
 }
