@@ -335,7 +335,7 @@ void ManipulationNode::on_tick(Nanos t) {
     f.phase(task.phase());
     f.progress(task.progress());
     server_->publish_feedback(f);
-    log::debug("manipulation: {} {}", active_->id, task.phase());
+    log::debug("manipulation: {} t = {:.2f} s: {}", active_->id, to_seconds(t), task.phase());
   }
   if (task.done())
     finish_locked(code_of(task.error()), task.error() == TaskError::kOk ? "done" : task.message());

@@ -215,6 +215,17 @@ bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Iso
   return true;
 }
 
+/// The solver for the lift and the lowering onto a surface: the arm alone,
+/// the torso held at its seed. The whole chain makes those vertical moves
+/// with the torso (its column is the cheapest least-squares step), which
+/// moves at 0.07 m/s: 4.8 s for 10 cm at slow_scale, six times a mission.
+IkSolver arm_alone(const IkSolver& ik) {
+  auto c = ik.config();
+  const auto& d = ik.kinematics().description();
+  std::erase_if(c.joints, [&](const std::string& j) { return d.joint(j).type == robot::Joint::Type::kPrismatic; });
+  return IkSolver(ik.kinematics(), c);
+}
+
 /// Appends the move from `from` to `to`, straight if it touches nothing,
 /// else along a planned path (one move per waypoint, all named `name`).
 bool add_move(Plan& p, const robot::Kinematics& k, const std::string& name, const Eigen::VectorXd& from,
@@ -351,32 +362,42 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
                                         : *empty_hand);
   }
   const auto seeds = ik_seeds(ik, start, checks);
+  const IkSolver arm = arm_alone(ik);
   std::optional<std::string> first_collision;
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
+  // Each seed lifts with the arm alone, then (if that fails or touches
+  // something) with the whole chain. The lift is a line of IK solutions,
+  // as the approach is: one joint-space move of the arm alone swings the
+  // jar along an arc that dragged it on the worktop.
+  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {
+    const std::size_t i = a / 2;
+    const IkSolver& lifter = a % 2 == 0 ? arm : ik;
     Plan p;
     Eigen::VectorXd pre, at, up;
-    std::vector<Eigen::VectorXd> line;  // pre-grasp to grasp, straight
+    std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
         !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
-        !solve(ik, lifted, line.back(), IkGoal::kPose, "the lift", up, p)) {
-      if (i == 0) return p;  // out of reach from the start: not a matter of collisions
+        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, line.back(), "the lift", rise, p)) {
+      if (a == 1) return p;  // out of reach from the start: not a matter of collisions
       continue;
     }
     at = line.back();
+    up = rise.back();
     Eigen::VectorXd from = start;
     if (checks) {
       // The fingers open before the arm moves and stay so round the jar.
       from = with_fingers(k, from, c.open_position);
       pre = with_fingers(k, pre, c.open_position);
       for (auto& q : line) q = with_fingers(k, q, c.open_position);
+      for (auto& q : rise) q = with_fingers(k, q, c.open_position);
       at = line.back();
-      up = with_fingers(k, up, c.open_position);
+      up = rise.back();
       const double step = checks->planner.max_step;
       auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
       if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
       for (std::size_t j = 0; j < line.size() && !why; ++j)
         why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
-      if (!why) why = straight_collision(*empty_hand, "the lift", at, up, step);
+      for (std::size_t j = 0; j < rise.size() && !why; ++j)
+        why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
       if (why) {
         if (!first_collision) first_collision = why;
         continue;
@@ -390,7 +411,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
     p.steps.push_back(gripper("close", 0.0, c.close_time));
     p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
-    p.steps.push_back(slow("lift", up, c));
+    for (const auto& q : rise) p.steps.push_back(slow("lift", q, c));
     p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
     p.cost += travel(k, pre, at) + travel(k, at, up);
     p.planning_seconds = since(t0);
@@ -415,20 +436,31 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   std::optional<ArmChecker> let_go;
   if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
   const auto seeds = ik_seeds(ik, start, checks);
+  const IkSolver arm = arm_alone(ik);
   std::optional<std::string> first_collision;
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
+  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // the arm alone lowers first, as plan_grasp lifts
+    const std::size_t i = a / 2;
+    const IkSolver& lowerer = a % 2 == 0 ? arm : ik;
     Plan p;
     Eigen::VectorXd over, down, back;
-    std::vector<Eigen::VectorXd> away;  // the place back to the pre-grasp distance, straight
-    // The retreat keeps the open fingers on the line they came in on, as
-    // the approach onto a jar does: one joint-space move bowed sideways
-    // and the fingers met the jar let go (3 of 20 level-1 runs).
-    if (!solve(ik, above, seeds[i], IkGoal::kPose, "above the place", over, p) ||
-        !solve(ik, targets.grasp, over, IkGoal::kPose, "the place", down, p) ||
+    std::vector<Eigen::VectorXd> fall, away;  // above to the place, the place back to the pre-grasp distance
+    // The place is solved first and the line up from it after, so that the
+    // arm alone lowers onto it from where it reaches: a place 1 m out that
+    // the whole chain reaches with the torso down is out of the arm's reach
+    // from the torso's height above it. The retreat keeps the open fingers
+    // on the line they came in on, as the approach onto a jar does: one
+    // joint-space move bowed sideways and the fingers met the jar let go
+    // (3 of 20 level-1 runs).
+    if (!solve(ik, targets.grasp, seeds[i], IkGoal::kPose, "the place", down, p) ||
+        !solve_line(lowerer, targets.grasp, above, c.line_spacing, down, "above the place", fall, p) ||
         !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
-      if (i == 0) return p;
+      if (a == 1) return p;
       continue;
     }
+    over = fall.back();  // the line up from the place, turned round to go down it
+    std::reverse(fall.begin(), fall.end());
+    fall.erase(fall.begin());
+    fall.push_back(down);
     for (auto& q : away) q = with_fingers(k, q, c.open_position);
     back = away.back();
     if (checks) {
@@ -436,7 +468,8 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
       const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
       auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
       if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
-      if (!why) why = straight_collision(checks->checker, "lowering onto the place", over, down, step);
+      for (std::size_t j = 0; j < fall.size() && !why; ++j)
+        why = straight_collision(checks->checker, "lowering onto the place", j == 0 ? over : fall[j - 1], fall[j], step);
       for (std::size_t j = 0; j < away.size() && !why; ++j)
         why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
       if (why) {
@@ -448,7 +481,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
       if (!first_collision) first_collision = p.message;
       continue;
     }
-    p.steps.push_back(slow("lower", down, c));
+    for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
     p.steps.push_back(gripper("open", c.open_position, 0.5));
     for (const auto& q : away) p.steps.push_back(slow("retreat", q, c));
     p.cost += travel(k, over, down) + travel(k, down, back);

@@ -132,6 +132,47 @@ TEST(ManipulationTask, TheApproachOntoTheJarKeepsToAStraightLine) {
             << 1000 * off_line((path.front() + path.back()) / 2) << ")\n";
 }
 
+// The torso lifts at 0.07 m/s: a 10 cm lift or lowering made with it took
+// 4.8 s at slow_scale, six times a mission. The arm alone makes them, along
+// a line of IK solutions: one joint-space move of the arm swings the jar on
+// an arc that dragged it on the worktop.
+TEST(ManipulationTask, TheLiftAndTheLoweringAreTheArmsAlongAStraightLine) {
+  Bench b;
+  const auto& k = b.sim.kinematics();
+  const auto torso = k.joint_index("torso_lift_joint");
+  const double h = b.sim.world().jars[0].height;
+  const Eigen::Vector3d base = b.jar(0).translation();
+  // The targets of the steps named `name`, after the step named `before`.
+  const auto path_of = [&](const Plan& plan, const std::string& before, const std::string& name) {
+    std::vector<Eigen::VectorXd> path;
+    for (const auto& s : plan.steps) {
+      if (s.name == before) path = {s.target};
+      if (s.name == name && !path.empty()) path.push_back(s.target);
+    }
+    return path;
+  };
+  const auto expect_vertical = [&](const std::vector<Eigen::VectorXd>& path, const char* what) {
+    ASSERT_GE(path.size(), 4u) << what << ": at least three steps of 3 cm";
+    const Eigen::Vector3d a = b.ik.frame_pose(path.front()).translation();
+    double off = 0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      EXPECT_EQ(path[i][torso], path.front()[torso]) << what << ", step " << i;
+      if (i == 0) continue;
+      const Eigen::Vector3d p = b.ik.frame_pose((path[i - 1] + path[i]) / 2).translation();
+      off = std::max(off, (p - a).head<2>().norm());
+    }
+    EXPECT_NEAR(std::abs(b.ik.frame_pose(path.back()).translation().z() - a.z()), b.config.lift, 1e-3) << what;
+    EXPECT_LT(off, 0.003) << what << ": the fingers stay over where they started";
+    std::cout << "FIGURE " << what << "_off_vertical_mm " << 1000 * off << "\n";
+  };
+  const auto grasp = plan_grasp(b.ik, b.in_base(base + Eigen::Vector3d(0, 0, h / 2)), b.state().q, b.config);
+  ASSERT_EQ(grasp.error, TaskError::kOk) << grasp.message;
+  expect_vertical(path_of(grasp, "approach", "lift"), "lift");
+  const auto place = plan_place(b.ik, b.in_base(base), h / 2, b.state().q, b.config);
+  ASSERT_EQ(place.error, TaskError::kOk) << place.message;
+  expect_vertical(path_of(place, "above the place", "lower"), "lowering");
+}
+
 TEST(ManipulationTask, AGraspOnEmptyAirFailsWithTheForces) {
   Bench b;
   // 20 cm to the jar's left: nothing there.
