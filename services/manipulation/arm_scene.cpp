@@ -10,30 +10,31 @@ namespace tiago::manipulation {
 
 namespace {
 
-/// Max (dilate) or min (erode) over a square of half-width k, separably.
+/// The dilation (a cell is set if any cell of the square round it is) or
+/// the erosion (if every one is) of a binary grid, over a square of
+/// half-width k, separably, with a running count of the set cells in the
+/// window: O(w h) whatever k. Built for every scene, the scan of each
+/// window was 14 % of the behaviour tree's CPU while it chose place spots.
+/// Beyond the grid counts as unset for a dilation, set for an erosion.
 std::vector<std::uint8_t> square_filter(const std::vector<std::uint8_t>& in, int w, int h, int k, bool dilate) {
-  std::vector<std::uint8_t> rows(in.size()), out(in.size());
-  const std::uint8_t outside = dilate ? 0 : 1;  // beyond the grid: free for a dilation, kept for an erosion
-  auto pick = [&](std::uint8_t a, std::uint8_t b) { return dilate ? std::max(a, b) : std::min(a, b); };
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t v = dilate ? 0 : 1;
-      for (int d = -k; d <= k; ++d) {
-        const int xx = x + d;
-        v = pick(v, xx < 0 || xx >= w ? outside : in[static_cast<std::size_t>(y * w + xx)]);
+  const int outside = dilate ? 0 : 1;
+  const int window = 2 * k + 1;
+  // One pass along `lines` lines of `n` cells, `along` apart, `across` between lines.
+  auto pass = [&](const std::vector<std::uint8_t>& src, int n, int lines, int along, int across) {
+    std::vector<std::uint8_t> out(src.size());
+    for (int l = 0; l < lines; ++l) {
+      const std::size_t first = static_cast<std::size_t>(l) * static_cast<std::size_t>(across);
+      auto set = [&](int i) { return i < 0 || i >= n ? outside : (src[first + static_cast<std::size_t>(i * along)] != 0); };
+      int count = 0;
+      for (int d = -k; d <= k; ++d) count += set(d);
+      for (int i = 0; i < n; ++i) {
+        out[first + static_cast<std::size_t>(i * along)] = dilate ? count > 0 : count == window;
+        count += set(i + k + 1) - set(i - k);
       }
-      rows[static_cast<std::size_t>(y * w + x)] = v;
     }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t v = dilate ? 0 : 1;
-      for (int d = -k; d <= k; ++d) {
-        const int yy = y + d;
-        v = pick(v, yy < 0 || yy >= h ? outside : rows[static_cast<std::size_t>(yy * w + x)]);
-      }
-      out[static_cast<std::size_t>(y * w + x)] = v;
-    }
-  return out;
+    return out;
+  };
+  return pass(pass(in, w, h, 1, w), h, w, w, 1);
 }
 
 /// Sets in `occ` the convex hull of each group of `obstacles` that lie

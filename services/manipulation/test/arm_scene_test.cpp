@@ -60,6 +60,15 @@ TEST(ArmScene, MapObstaclesOffTheSurfacesHaveTheUnknownHeightAndGapsAreClosed) {
   config.close_gaps = 0;
   const ArmScene open(two_surfaces(), info, cells, {}, config);
   EXPECT_EQ(open.top(open.info().cell_of({0.01, -0.80})), ArmScene::kNothing);
+
+  // Up to twice close_gaps (0.2 m, 8 cells) apart, posts are linked: 16
+  // cells between them are filled, 17 are not.
+  config.close_gaps = 0.2;
+  std::vector<std::int8_t> posts(info.size(), 0);
+  for (double x : {-0.99, -0.565, 0.01, 0.46}) occupy(posts, info, {x, -0.01});
+  const ArmScene linked(two_surfaces(), info, posts, {}, config);
+  EXPECT_FLOAT_EQ(linked.top(linked.info().cell_of({-0.76, -0.01})), 1.8f) << "16 cells between: filled";
+  EXPECT_EQ(linked.top(linked.info().cell_of({0.24, -0.01})), ArmScene::kNothing) << "17 cells between: open";
 }
 
 // A chair turned by 10 degrees (seed 1 of level 1): the square closing
