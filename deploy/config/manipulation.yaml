@@ -28,7 +28,8 @@ unknown_height: 2.0        # m: a map obstacle off every surface (the lidar sees
 close_gaps: 0.2            # m: gaps up to twice this between map obstacles are filled (a chair's legs become a block)
 fill_groups_up_to: 0.8     # m: a group of obstacles so linked (under a surface too) no wider than this is filled to its convex hull off the surfaces (a chair turned any way)
 occupied_threshold: 65     # map values from this up are obstacles
-plan_time_limit: 0.5       # s of wall time for RRT-Connect per move
+plan_iterations: 5000      # RRT-Connect iterations per move: what decides whether there is a path, on any machine
+plan_time_limit: 5.0       # s of wall time per move: a guard against a hang, never what decides
 ik_candidates: 32          # IK solutions tried per grasp or place for one whose poses touch nothing
 jar_radius: 0.045          # m: a detected or held jar
 box_radius: 0.04           # m: a detected cereal box as a column: half its thickness (its half diagonal, 0.11, covered a jar 1 cm from its face); the height map holds the faces seen

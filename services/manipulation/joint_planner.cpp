@@ -34,7 +34,7 @@ namespace {
 // a local seed (the sampler's and the planner's), and the neighbour search
 // is linear (GNAT draws from an RNG of its own), so the path does not
 // depend on OMPL's global seed nor on what else the process planned
-// before. RRT-Connect stops at its first solution: the time limit only
+// before. RRT-Connect stops at its first solution: the iteration budget only
 // decides whether there is one.
 
 class SeededSampler : public ob::RealVectorStateSampler {
@@ -204,10 +204,16 @@ JointPath plan_joint_path(const ArmChecker& checker, const Eigen::VectorXd& star
     planner->setRange(config.range);
     ss.setPlanner(planner);
     ss.setup();
-    const auto status = ss.solve(config.time_limit_s);
+    // RRT-Connect asks the condition once an iteration.
+    int iterations = 0;
+    const auto guard = ob::timedPlannerTerminationCondition(config.time_limit_s);
+    const auto status =
+        ss.solve(ob::PlannerTerminationCondition([&] { return ++iterations > config.max_iterations || guard(); }));
     if (status != ob::PlannerStatus::EXACT_SOLUTION)
       return fail(JointPlanError::kNoPath,
-                  fmt::format("RRT-Connect found no path in {:.2f} s ({})", config.time_limit_s, status.asString()));
+                  iterations > config.max_iterations
+                      ? fmt::format("RRT-Connect found no path in {} iterations", config.max_iterations)
+                      : fmt::format("RRT-Connect found no path before the guard's {:.1f} s", config.time_limit_s));
     path.clear();
     for (const auto* st : ss.getSolutionPath().getStates()) path.push_back(e.full(st));
     path = shortcut(checker, std::move(path), config);

@@ -22,7 +22,13 @@ struct JointPlannerConfig {
   /// The joints planned; every other joint takes the goal's value.
   std::vector<std::string> joints{"torso_lift_joint", "arm_1_joint", "arm_2_joint", "arm_3_joint",
                                   "arm_4_joint",      "arm_5_joint", "arm_6_joint", "arm_7_joint"};
-  double time_limit_s{0.5};     ///< wall time for RRT-Connect
+  /// RRT-Connect's iterations: the budget that decides whether there is a
+  /// path, the same on every machine however loaded (a wall-time budget
+  /// made the same request plan or fail with the load: 1,558 to 10,170
+  /// iterations in 0.5 s in one stock mission). The stock mission's paths
+  /// took 1 to 3,705; a candidate stand pose with none spent the budget.
+  int max_iterations{5000};
+  double time_limit_s{5.0};     ///< wall time, s: a guard against a hang only, never what decides
   double max_step{0.02};        ///< rad (m for the torso) between checked configurations
   double range{0.5};            ///< RRT-Connect's longest edge, in the joint space's metric (rad)
   int shortcut_attempts{60};    ///< random partial shortcuts after the greedy pass
@@ -33,7 +39,7 @@ enum class JointPlanError {
   kOk,
   kStartInCollision,
   kGoalInCollision,
-  kNoPath,    ///< none found within the time limit
+  kNoPath,    ///< none found within the iteration budget (or the guard's time)
   kInvalid,   ///< configurations of the wrong size, unknown joint
 };
 const char* to_string(JointPlanError e);

@@ -42,7 +42,8 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("close_gaps", scene.close_gaps, config::Range{0, 1.0});
   v("fill_groups_up_to", scene.fill_groups_up_to, config::Range{0, 2.0});
   v("occupied_threshold", scene.occupied_threshold, config::Range{1, 100});
-  v("plan_time_limit", planner.time_limit_s, config::Range{0.01, 10});
+  v("plan_iterations", planner.max_iterations, config::Range{1, 1000000});
+  v("plan_time_limit", planner.time_limit_s, config::Range{0.01, 60});
   v("ik_candidates", ik_candidates, config::Range{1, 100});
   v("jar_radius", jar_radius, config::GreaterThan{0});
   v("box_radius", box_radius, config::GreaterThan{0});

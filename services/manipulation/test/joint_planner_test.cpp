@@ -62,6 +62,23 @@ TEST(JointPlanner, TheSameRequestGivesTheSamePath) {
   EXPECT_EQ(plan_joint_path(checker, pb.a, pb.b, other).error, JointPlanError::kOk);
 }
 
+// Whether there is a path is decided by RRT-Connect's iterations, not by
+// the wall time, so that a loaded machine plans what an idle one plans: a
+// budget too small for the way round the post fails, and says so, however
+// slowly or fast it is spent.
+TEST(JointPlanner, TheIterationBudgetDecidesWhetherThereIsAPath) {
+  Problem pb;
+  const ArmChecker checker(pb.model, pb.scene, {});
+  JointPlannerConfig tight;
+  tight.max_iterations = 1;
+  const auto none = plan_joint_path(checker, pb.a, pb.b, tight);
+  EXPECT_EQ(none.error, JointPlanError::kNoPath);
+  EXPECT_EQ(none.message, "RRT-Connect found no path in 1 iterations");
+  tight.time_limit_s = 60;
+  EXPECT_EQ(plan_joint_path(checker, pb.a, pb.b, tight).error, JointPlanError::kNoPath) << "more time is no more budget";
+  EXPECT_EQ(plan_joint_path(checker, pb.a, pb.b).error, JointPlanError::kOk);
+}
+
 TEST(JointPlanner, AFreeStraightMoveIsOneWaypointAndAGoalInCollisionIsSaidSo) {
   Problem pb;
   const ArmScene nothing;
