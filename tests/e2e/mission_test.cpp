@@ -107,6 +107,9 @@ TEST(Mission, TheStockKitchenIsExploredAndEveryJarIsCarriedWithoutContact) {
             << ")\n";
   EXPECT_GT(result["lower_bound_s"]["joints"].get<double>(), 1.0) << "the arm moved";
   EXPECT_LT(result["lower_bound_s"]["total"].get<double>(), result["sim_time_s"].get<double>());
+  // Issue 14: no slower than the mission with the demo's coordinates
+  // (simulated time, the same in every run).
+  EXPECT_LE(result["sim_time_s"].get<double>(), 115.8);
   EXPECT_EQ(result["jars_placed"].get<int>(), 3) << result.dump(2);
   EXPECT_TRUE(result["contacts"].empty()) << result["contacts"].dump(2);
   expect_contacts_reported(result, run);
