@@ -13,6 +13,7 @@ grasp_pitch: 0.25          # rad the gripper points down, grasping and placing (
 lift: 0.10                 # m to lift a grasped jar
 place_above: 0.012         # m: a held jar is let go this far above the surface (from 3 cm it fell, and the judge saw it move 2.6 cm)
 line_spacing: 0.03         # m between IK solutions along the straight approach onto a jar
+line_tolerance: 0.003      # m the fingers may stray from that line between two solutions (closer ones are solved where they would)
 jar_height: 0.115          # m (the world's jars): a held jar's centre is half this above its base
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 lockstep: true             # take part in the simulator's lockstep

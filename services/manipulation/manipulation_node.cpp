@@ -29,6 +29,7 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("lift", task.lift, config::Range{0, 0.5});
   v("place_above", task.place_above, config::Range{0, 0.1});
   v("line_spacing", task.line_spacing, config::Range{0.005, 0.2});
+  v("line_tolerance", task.line_tolerance, config::Range{1e-4, 0.05});
   v("jar_height", jar_height, config::GreaterThan{0});
   v("robot", robot);
   v("lockstep", lockstep);

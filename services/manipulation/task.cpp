@@ -195,22 +195,65 @@ Eigen::VectorXd with_fingers(const robot::Kinematics& k, Eigen::VectorXd q, doub
   return q;
 }
 
+/// How far the frame strays from the segment pa -> pb while the joints move
+/// straight from qa to qb (both IK solutions on it, with its orientation):
+/// the largest distance, at three points between, with each radian of
+/// rotation counted as kFingerLever m (the fingertips' distance from the
+/// grasp frame, about). Two nearby solutions of one branch stay within a
+/// millimetre; a solve that restarted to another branch sweeps the hand
+/// through whatever it straddles.
+constexpr double kFingerLever = 0.1;  // m
+double off_line(const IkSolver& ik, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const Eigen::Isometry3d& pa,
+                const Eigen::Isometry3d& pb) {
+  const Eigen::Vector3d a = pa.translation(), d = pb.translation() - a;
+  double worst = 0;
+  for (double s : {0.25, 0.5, 0.75}) {
+    const auto f = ik.frame_pose(qa + (qb - qa) * s);
+    const double t = d.squaredNorm() > 0 ? std::clamp((f.translation() - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double angle = Eigen::AngleAxisd(f.linear().transpose() * pa.linear()).angle();
+    worst = std::max(worst, (f.translation() - (a + d * t)).norm() + kFingerLever * angle);
+  }
+  return worst;
+}
+
 /// The IK solutions along the straight line from the frame at `a` to `b`
 /// (the same orientation), one every `spacing` m or less, each seeded from
 /// the one before, `from` (the solution at `a`) left out: moved through in
 /// turn, they keep the fingers on the line, where one joint-space move
 /// would bow sideways onto the jar they straddle with no room to spare.
+/// A piece whose joint move strays from the line by more than `tolerance`
+/// (off_line) is halved, down to spacing / 16; then the line fails, and
+/// `jumped` is set (another seed may follow the line where this one fails).
 bool solve_line(const IkSolver& ik, const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double spacing,
-                const Eigen::VectorXd& from, const std::string& what, std::vector<Eigen::VectorXd>& out, Plan& p) {
+                double tolerance, const Eigen::VectorXd& from, const std::string& what,
+                std::vector<Eigen::VectorXd>& out, Plan& p, bool& jumped) {
   const double length = (b.translation() - a.translation()).norm();
-  const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
-  out.clear();
-  Eigen::VectorXd q = from;
-  for (int i = 1; i <= pieces; ++i) {
+  const double piece = 1.0 / std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
+  const auto at = [&](double s) {
     Eigen::Isometry3d t = b;
-    t.translation() = a.translation() + (b.translation() - a.translation()) * (static_cast<double>(i) / pieces);
-    if (!solve(ik, t, q, IkGoal::kPose, what, q, p)) return false;
-    out.push_back(q);
+    t.translation() = a.translation() + (b.translation() - a.translation()) * s;
+    return t;
+  };
+  out.clear();
+  Eigen::VectorXd q = from, next;
+  double s = 0, ds = piece;
+  while (s < 1 - 1e-12) {
+    const double s1 = std::min(1.0, s + ds);
+    if (!solve(ik, at(s1), q, IkGoal::kPose, what, next, p)) return false;
+    if (const double off = off_line(ik, q, next, at(s), at(s1)); off > tolerance) {
+      if (ds > piece / 16) {
+        ds /= 2;
+        continue;
+      }
+      jumped = true;
+      return unreachable(p, fmt::format("{}: the arm leaves the straight line by {:.0f} mm between {:.3f} m and "
+                                        "{:.3f} m along it (its IK solutions jump from one branch to another)",
+                                        what, off * 1000, s * length, s1 * length));
+    }
+    out.push_back(next);
+    q = next;
+    s = s1;
+    ds = piece;
   }
   return true;
 }
@@ -363,7 +406,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   }
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
-  std::optional<std::string> first_collision;
+  std::optional<std::string> first_failure;
   // Each seed lifts with the arm alone, then (if that fails or touches
   // something) with the whole chain. The lift is a line of IK solutions,
   // as the approach is: one joint-space move of the arm alone swings the
@@ -372,12 +415,17 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     const std::size_t i = a / 2;
     const IkSolver& lifter = a % 2 == 0 ? arm : ik;
     Plan p;
+    bool jumped = false;
     Eigen::VectorXd pre, at, up;
     std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, pre, "the grasp pose", line, p) ||
-        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, line.back(), "the lift", rise, p)) {
-      if (a == 1) return p;  // out of reach from the start: not a matter of collisions
+        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose", line, p, jumped) ||
+        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise, p, jumped)) {
+      if (jumped) {
+        if (!first_failure) first_failure = p.message;
+      } else if (a == 1) {
+        return p;  // out of reach from the start: not a matter of collisions
+      }
       continue;
     }
     at = line.back();
@@ -399,13 +447,13 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       for (std::size_t j = 0; j < rise.size() && !why; ++j)
         why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
       if (why) {
-        if (!first_collision) first_collision = why;
+        if (!first_failure) first_failure = why;
         continue;
       }
     }
     p.steps = {gripper("open", c.open_position, 0.5)};
     if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
-      if (!first_collision) first_collision = p.message;
+      if (!first_failure) first_failure = p.message;
       continue;
     }
     for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
@@ -417,7 +465,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     p.planning_seconds = since(t0);
     return p;
   }
-  auto p = none_free(first_collision, seeds.size());
+  auto p = none_free(first_failure, seeds.size());
   p.planning_seconds = since(t0);
   return p;
 }
@@ -437,11 +485,12 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
-  std::optional<std::string> first_collision;
+  std::optional<std::string> first_failure;
   for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // the arm alone lowers first, as plan_grasp lifts
     const std::size_t i = a / 2;
     const IkSolver& lowerer = a % 2 == 0 ? arm : ik;
     Plan p;
+    bool jumped = false;
     Eigen::VectorXd over, down, back;
     std::vector<Eigen::VectorXd> fall, away;  // above to the place, the place back to the pre-grasp distance
     // The place is solved first and the line up from it after, so that the
@@ -452,9 +501,13 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     // joint-space move bowed sideways and the fingers met the jar let go
     // (3 of 20 level-1 runs).
     if (!solve(ik, targets.grasp, seeds[i], IkGoal::kPose, "the place", down, p) ||
-        !solve_line(lowerer, targets.grasp, above, c.line_spacing, down, "above the place", fall, p) ||
-        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, down, "the retreat", away, p)) {
-      if (a == 1) return p;
+        !solve_line(lowerer, targets.grasp, above, c.line_spacing, c.line_tolerance, down, "above the place", fall, p, jumped) ||
+        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat", away, p, jumped)) {
+      if (jumped) {
+        if (!first_failure) first_failure = p.message;
+      } else if (a == 1) {
+        return p;
+      }
       continue;
     }
     over = fall.back();  // the line up from the place, turned round to go down it
@@ -473,12 +526,12 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
       for (std::size_t j = 0; j < away.size() && !why; ++j)
         why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
       if (why) {
-        if (!first_collision) first_collision = why;
+        if (!first_failure) first_failure = why;
         continue;
       }
     }
     if (!add_move(p, k, "above the place", start, over, c.speed_scale, checks, checks ? &checks->checker : nullptr)) {
-      if (!first_collision) first_collision = p.message;
+      if (!first_failure) first_failure = p.message;
       continue;
     }
     for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
@@ -488,7 +541,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     p.planning_seconds = since(t0);
     return p;
   }
-  auto p = none_free(first_collision, seeds.size());
+  auto p = none_free(first_failure, seeds.size());
   p.planning_seconds = since(t0);
   return p;
 }

@@ -61,6 +61,9 @@ struct TaskConfig {
   double lift{0.10};                 ///< m to lift a grasped jar
   double place_above{0.012};         ///< m: a held jar's base is released this far above the surface
   double line_spacing{0.03};         ///< m between the IK solutions of the straight approach onto a jar
+  /// m the fingers may stray from such a line between two of its solutions
+  /// (less than the 5 mm they clear a jar by).
+  double line_tolerance{0.003};
 };
 
 /// One step of a task.

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <random>
 
 namespace tiago::manipulation {
 namespace {
@@ -171,6 +172,50 @@ TEST(ManipulationTask, TheLiftAndTheLoweringAreTheArmsAlongAStraightLine) {
   const auto place = plan_place(b.ik, b.in_base(base), h / 2, b.state().q, b.config);
   ASSERT_EQ(place.error, TaskError::kOk) << place.message;
   expect_vertical(path_of(place, "above the place", "lower"), "lowering");
+}
+
+// A solve that restarts lands on another branch of the arm's IK: a line
+// through such a pair of solutions swept the open fingers through the jar
+// just let go (level 1, seed 18: a place 1 m out). Over seeded grasps and
+// places round the robot, near and at the edge of its reach, no slow move
+// of a plan strays from its line by more than line_tolerance, anywhere
+// between its ends.
+TEST(ManipulationTask, NoSlowMoveOfAGraspOrAPlaceStraysFromItsLine) {
+  Bench b;
+  const double h = b.sim.world().jars[0].height;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> out(0.45, 1.0), side(-1.2, 1.2), up(0.6, 1.0);
+  int plans = 0, pieces = 0;
+  double worst = 0;
+  const auto check = [&](const Plan& plan) {
+    ++plans;
+    const Eigen::VectorXd* last = nullptr;
+    for (const auto& s : plan.steps) {
+      if (s.kind != Step::Kind::kMove) continue;
+      if (s.fine && last) {
+        const auto a = b.ik.frame_pose(*last).translation(), z = b.ik.frame_pose(s.target).translation();
+        for (double f = 0.1; f < 0.95; f += 0.1) {
+          const auto p = b.ik.frame_pose(*last + (s.target - *last) * f).translation();
+          const double t = std::clamp((p - a).dot(z - a) / std::max(1e-12, (z - a).squaredNorm()), 0.0, 1.0);
+          worst = std::max(worst, (p - (a + (z - a) * t)).norm());
+        }
+        ++pieces;
+      }
+      last = &s.target;
+    }
+  };
+  for (int i = 0; i < 40; ++i) {
+    const double r = out(rng), phi = side(rng);
+    const Eigen::Vector3d centre(r * std::cos(phi), r * std::sin(phi), up(rng));  // base_link
+    const auto grasp = plan_grasp(b.ik, centre, b.state().q, b.config);
+    if (grasp.error == TaskError::kOk) check(grasp);
+    const auto place = plan_place(b.ik, centre - Eigen::Vector3d(0, 0, h / 2), h / 2, b.state().q, b.config);
+    if (place.error == TaskError::kOk) check(place);
+  }
+  std::cout << "FIGURE slow_moves_off_line_mm " << 1000 * worst << " over " << pieces << " moves of " << plans
+            << " plans\n";
+  EXPECT_GE(plans, 40) << "most targets are within reach";
+  EXPECT_LT(worst, b.config.line_tolerance + 1e-3);
 }
 
 TEST(ManipulationTask, AGraspOnEmptyAirFailsWithTheForces) {
