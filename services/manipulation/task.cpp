@@ -419,8 +419,10 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     Eigen::VectorXd pre, at, up;
     std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
     if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose", line, p, jumped) ||
-        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise, p, jumped)) {
+        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose",
+                    line, p, jumped) ||
+        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise,
+                    p, jumped)) {
       if (jumped) {
         if (!first_failure) first_failure = p.message;
       } else if (a == 1) {
@@ -428,17 +430,16 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       }
       continue;
     }
-    at = line.back();
-    up = rise.back();
     Eigen::VectorXd from = start;
-    if (checks) {
-      // The fingers open before the arm moves and stay so round the jar.
+    if (checks) {  // the fingers open before the arm moves and stay so round the jar
       from = with_fingers(k, from, c.open_position);
       pre = with_fingers(k, pre, c.open_position);
       for (auto& q : line) q = with_fingers(k, q, c.open_position);
       for (auto& q : rise) q = with_fingers(k, q, c.open_position);
-      at = line.back();
-      up = rise.back();
+    }
+    at = line.back();
+    up = rise.back();
+    if (checks) {
       const double step = checks->planner.max_step;
       auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
       if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
@@ -501,8 +502,10 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     // joint-space move bowed sideways and the fingers met the jar let go
     // (3 of 20 level-1 runs).
     if (!solve(ik, targets.grasp, seeds[i], IkGoal::kPose, "the place", down, p) ||
-        !solve_line(lowerer, targets.grasp, above, c.line_spacing, c.line_tolerance, down, "above the place", fall, p, jumped) ||
-        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat", away, p, jumped)) {
+        !solve_line(lowerer, targets.grasp, above, c.line_spacing, c.line_tolerance, down, "above the place", fall,
+                    p, jumped) ||
+        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat", away,
+                    p, jumped)) {
       if (jumped) {
         if (!first_failure) first_failure = p.message;
       } else if (a == 1) {

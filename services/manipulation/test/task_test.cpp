@@ -193,9 +193,9 @@ TEST(ManipulationTask, NoSlowMoveOfAGraspOrAPlaceStraysFromItsLine) {
     for (const auto& s : plan.steps) {
       if (s.kind != Step::Kind::kMove) continue;
       if (s.fine && last) {
-        const auto a = b.ik.frame_pose(*last).translation(), z = b.ik.frame_pose(s.target).translation();
+        const Eigen::Vector3d a = b.ik.frame_pose(*last).translation(), z = b.ik.frame_pose(s.target).translation();
         for (double f = 0.1; f < 0.95; f += 0.1) {
-          const auto p = b.ik.frame_pose(*last + (s.target - *last) * f).translation();
+          const Eigen::Vector3d p = b.ik.frame_pose(*last + (s.target - *last) * f).translation();
           const double t = std::clamp((p - a).dot(z - a) / std::max(1e-12, (z - a).squaredNorm()), 0.0, 1.0);
           worst = std::max(worst, (p - (a + (z - a) * t)).norm());
         }
