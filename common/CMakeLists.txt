@@ -1,11 +1,12 @@
-# tiago::common — config, logging, clock, shutdown, request book-keeping.
+# tiago::common — config, logging, clock, shutdown, request book-keeping, text.
 # Knows nothing of DDS.
 add_library(tiago_common STATIC
   config.cpp
   logging.cpp
   main.cpp
   request_tracker.cpp
-  shutdown.cpp)
+  shutdown.cpp
+  text.cpp)
 add_library(tiago::common ALIAS tiago_common)
 target_include_directories(tiago_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(tiago_common PUBLIC yaml-cpp spdlog::spdlog fmt::fmt CLI11::CLI11 Threads::Threads)
@@ -48,7 +49,7 @@ add_subdirectory(topic)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(common_unit_tests
-    SOURCES test/config_test.cpp test/request_tracker_test.cpp test/clock_test.cpp
+    SOURCES test/config_test.cpp test/request_tracker_test.cpp test/clock_test.cpp test/text_test.cpp
     LIBS tiago::common
     LABELS "unit;common" TIMEOUT 30)
   tiago_add_gtest(robot_unit_tests

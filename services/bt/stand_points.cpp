@@ -1,9 +1,10 @@
 #include "services/bt/stand_points.hpp"
 
+#include "common/text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 
 namespace tiago::bt {
@@ -147,20 +148,7 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
   return out;
 }
 
-std::string refusal_kind(const std::string& why) {
-  std::string out;
-  for (std::size_t i = 0; i < why.size();) {
-    const bool sign = why[i] == '-' && i + 1 < why.size() && std::isdigit(static_cast<unsigned char>(why[i + 1]));
-    if (!sign && !std::isdigit(static_cast<unsigned char>(why[i]))) {
-      out += why[i++];
-      continue;
-    }
-    i += sign ? 1 : 0;
-    while (i < why.size() && (std::isdigit(static_cast<unsigned char>(why[i])) || why[i] == '.')) ++i;
-    out += '#';
-  }
-  return out;
-}
+std::string refusal_kind(const std::string& why) { return text::numbers_as_hash(why); }
 
 std::string explain(const StandChoice& c, const StandConfig& config, const std::string& what) {
   if (c.best) return "";

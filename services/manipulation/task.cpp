@@ -1,5 +1,7 @@
 #include "services/manipulation/task.hpp"
 
+#include "common/text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -339,12 +341,39 @@ std::vector<Eigen::VectorXd> ik_seeds(const IkSolver& ik, const Eigen::VectorXd&
   return seeds;
 }
 
-Plan none_free(std::optional<std::string> first, std::size_t tried) {
-  Plan p;
-  p.error = TaskError::kUnreachable;
-  p.message = fmt::format("{} ({} IK solutions tried)", first.value_or("no IK solution"), tried);
-  return p;
-}
+/// Why the IK seeds of a grasp or a place failed, counted by kind (the
+/// text with its numbers left out), each kind with its first text: one
+/// reason a seed, that of its last attempt (the whole chain's).
+class SeedFailures {
+ public:
+  void add(const std::string& why) {
+    auto kind = text::numbers_as_hash(why);
+    const auto it = std::find_if(kinds_.begin(), kinds_.end(), [&](const Kind& k) { return k.kind == kind; });
+    if (it != kinds_.end()) ++it->count;
+    else kinds_.push_back({std::move(kind), why, 1});
+  }
+  /// MANIP_UNREACHABLE with the commonest kind (the first met, of equals):
+  /// "the grasp pose: gripper_link would touch ... (19 of 32 IK solutions
+  /// tried)". The first seed's reason named a worktop where a box was what
+  /// every other seed met (level 2, seed 1).
+  Plan plan(std::size_t tried) const {
+    Plan p;
+    p.error = TaskError::kUnreachable;
+    const auto best = std::max_element(kinds_.begin(), kinds_.end(),
+                                       [](const Kind& a, const Kind& b) { return a.count < b.count; });
+    p.message = best == kinds_.end()
+                    ? fmt::format("no IK solution ({} IK solutions tried)", tried)
+                    : fmt::format("{} ({} of {} IK solutions tried)", best->first, best->count, tried);
+    return p;
+  }
+
+ private:
+  struct Kind {
+    std::string kind, first;
+    int count{0};
+  };
+  std::vector<Kind> kinds_;
+};
 
 }  // namespace
 
@@ -406,7 +435,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   }
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
-  std::optional<std::string> first_failure;
+  SeedFailures failures;
   // Each seed lifts with the arm alone, then (if that fails or touches
   // something) with the whole chain. The lift is a line of IK solutions,
   // as the approach is: one joint-space move of the arm alone swings the
@@ -424,7 +453,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
         !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise,
                     p, jumped)) {
       if (jumped) {
-        if (!first_failure) first_failure = p.message;
+        if (a % 2 == 1) failures.add(p.message);
       } else if (a == 1) {
         return p;  // out of reach from the start: not a matter of collisions
       }
@@ -448,13 +477,13 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       for (std::size_t j = 0; j < rise.size() && !why; ++j)
         why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
       if (why) {
-        if (!first_failure) first_failure = why;
+        if (a % 2 == 1) failures.add(*why);
         continue;
       }
     }
     p.steps = {gripper("open", c.open_position, 0.5)};
     if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
-      if (!first_failure) first_failure = p.message;
+      if (a % 2 == 1) failures.add(p.message);
       continue;
     }
     for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
@@ -466,7 +495,7 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
     p.planning_seconds = since(t0);
     return p;
   }
-  auto p = none_free(first_failure, seeds.size());
+  auto p = failures.plan(seeds.size());
   p.planning_seconds = since(t0);
   return p;
 }
@@ -486,7 +515,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
   if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
-  std::optional<std::string> first_failure;
+  SeedFailures failures;
   for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // the arm alone lowers first, as plan_grasp lifts
     const std::size_t i = a / 2;
     const IkSolver& lowerer = a % 2 == 0 ? arm : ik;
@@ -507,7 +536,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
         !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat", away,
                     p, jumped)) {
       if (jumped) {
-        if (!first_failure) first_failure = p.message;
+        if (a % 2 == 1) failures.add(p.message);
       } else if (a == 1) {
         return p;
       }
@@ -529,12 +558,12 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
       for (std::size_t j = 0; j < away.size() && !why; ++j)
         why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
       if (why) {
-        if (!first_failure) first_failure = why;
+        if (a % 2 == 1) failures.add(*why);
         continue;
       }
     }
     if (!add_move(p, k, "above the place", start, over, c.speed_scale, checks, checks ? &checks->checker : nullptr)) {
-      if (!first_failure) first_failure = p.message;
+      if (a % 2 == 1) failures.add(p.message);
       continue;
     }
     for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
@@ -544,7 +573,7 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
     p.planning_seconds = since(t0);
     return p;
   }
-  auto p = none_free(first_failure, seeds.size());
+  auto p = failures.plan(seeds.size());
   p.planning_seconds = since(t0);
   return p;
 }

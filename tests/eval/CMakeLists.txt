@@ -28,7 +28,7 @@ add_library(tiago_batch_summary_lib STATIC batch_summary.cpp)
 add_library(tiago::batch_summary ALIAS tiago_batch_summary_lib)
 target_include_directories(tiago_batch_summary_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(tiago_batch_summary_lib PUBLIC cxx_std_20)
-target_link_libraries(tiago_batch_summary_lib PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(tiago_batch_summary_lib PUBLIC nlohmann_json::nlohmann_json PRIVATE tiago::common fmt::fmt)
 tiago_warnings(tiago_batch_summary_lib)
 
 add_executable(tiago_batch_summary batch_summary_main.cpp)

@@ -1,9 +1,10 @@
 #include "tests/eval/batch_summary.hpp"
 
+#include "common/text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -189,20 +190,7 @@ std::string last_tree_failure(const std::string& driver_log) {
     if (message.rfind("tiago_bt:", 0) == 0) continue;  // its own summary, not a cause
     last = message;
   }
-  std::string out;
-  for (std::size_t i = 0; i < last.size(); ++i) {
-    const bool digit = std::isdigit(static_cast<unsigned char>(last[i]));
-    if (!digit) {
-      out += last[i];
-      continue;
-    }
-    // A number (with its sign, point and digits) becomes one '#'.
-    if (!out.empty() && out.back() == '-') out.pop_back();
-    while (i + 1 < last.size() && (std::isdigit(static_cast<unsigned char>(last[i + 1])) || last[i + 1] == '.' ||
-                                   last[i + 1] == 'e'))
-      ++i;
-    out += '#';
-  }
+  const std::string out = text::numbers_as_hash(last);
   return out.size() > 120 ? out.substr(0, 117) + "..." : out;
 }
 

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <random>
+#include <regex>
 
 namespace tiago::manipulation {
 namespace {
@@ -394,6 +395,10 @@ TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndS
   const auto plan = plan_grasp(b.ik, b.in_base(low), b.state().q, b.config, &checks);
   EXPECT_EQ(plan.error, TaskError::kUnreachable);
   EXPECT_NE(plan.message.find("east_counter"), std::string::npos) << plan.message;
+  // The seeds' commonest reason, and how many of them met it.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(plan.message, m, std::regex(R"(\((\d+) of 32 IK solutions tried\))"))) << plan.message;
+  EXPECT_GT(std::stoi(m[1]), 16) << plan.message;
   // Unchecked, the same request has a plan.
   EXPECT_EQ(plan_grasp(b.ik, b.in_base(low), b.state().q, b.config).error, TaskError::kOk);
 }
