@@ -342,8 +342,9 @@ std::vector<Eigen::VectorXd> ik_seeds(const IkSolver& ik, const Eigen::VectorXd&
 }
 
 /// Why the IK seeds of a grasp or a place failed, counted by kind (the
-/// text with its numbers left out), each kind with its first text: one
-/// reason a seed, that of its last attempt (the whole chain's).
+/// text with its numbers left out), each kind with its first text: at most
+/// one reason a seed, that of its last attempt (the whole chain's); a seed
+/// whose IK finds no solution gives none.
 class SeedFailures {
  public:
   void add(const std::string& why) {
