@@ -102,14 +102,20 @@ PathFollower::PathFollower(FollowerConfig config, std::vector<Eigen::Vector2d> p
   remaining_ = along_.back();
 }
 
-WheelSpeeds WheelRamp::apply(WheelSpeeds w, double dt) {
+WheelSpeeds WheelRamp::apply(WheelSpeeds w, double dt, Claim first) {
   // In forward (f) and turning (d) parts a wheel changes by df -/+ dd, so
   // |df| + |dd| <= step keeps both wheels within the limit.
   const double step = max_acceleration_ * dt;
   const double df = (w.left + w.right - last_.left - last_.right) / 2;
   const double dd = (w.right - w.left - last_.right + last_.left) / 2;
-  const double d = std::clamp(dd, -step, step);
-  const double f = std::clamp(df, -(step - std::abs(d)), step - std::abs(d));
+  double f, d;
+  if (first == Claim::kBraking && (last_.left + last_.right) * df < 0) {
+    f = std::clamp(df, -step, step);
+    d = std::clamp(dd, -(step - std::abs(f)), step - std::abs(f));
+  } else {
+    d = std::clamp(dd, -step, step);
+    f = std::clamp(df, -(step - std::abs(d)), step - std::abs(d));
+  }
   // Clamping towards a value within the limit only shrinks the change.
   last_ = {std::clamp(last_.left + f - d, -max_speed_, max_speed_),
            std::clamp(last_.right + f + d, -max_speed_, max_speed_)};
@@ -171,6 +177,13 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
   const double seg_len = along_[k + 1] - along_[k];
   const double u = seg_len > 0 ? (s_target - along_[k]) / seg_len : 1.0;
   const Eigen::Vector2d target = path_[k] + std::clamp(u, 0.0, 1.0) * (path_[k + 1] - path_[k]);
+  // Steering at the end of the path, braking has the first claim on the
+  // wheels: there is no path beyond it to roll on along. A few centimetres
+  // off the path, the heading error to the goal grows large just as the
+  // robot must slow down; with steering first, the robot rolled 18 cm past
+  // the end, into a cabinet. At a corner, steering keeps it (the robot
+  // turns onto the next segment as it slows).
+  const auto claim = s_target >= along_.back() ? WheelRamp::Claim::kBraking : WheelRamp::Claim::kTurning;
   const Eigen::Vector2d to_target = target - p;
   const double alpha = wrap_angle(std::atan2(to_target.y(), to_target.x()) - pose.yaw);
   if (std::abs(alpha) > config_.turn_in_place_above) {
@@ -178,7 +191,7 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
     const double cap = std::min(config_.controller.max_wheel_speed,
                                 stoppable_turn_speed(std::abs(alpha) - 0.5 * config_.turn_in_place_above, config_));
     const double w = std::clamp(config_.controller.p1 * alpha, -cap, cap);
-    return limit({-w, w}, dt);
+    return ramp_.apply({-w, w}, dt, claim);
   }
   // rho: the distance left, so the robot keeps its speed along the path
   // and slows, as the seed's controller does, only when the end is near.
@@ -212,7 +225,7 @@ WheelSpeeds PathFollower::update(const Pose2& pose, double dt) {
   // rho itself the last metre is an exponential approach with a time
   // constant of 1 / (p2 r) = 1 s, and the robot creeps for seconds.
   const double rho = std::clamp(std::max(remaining_, brake / c.p2), std::min(config_.min_drive_speed / c.p2, room), room);
-  return limit(seed_control(pose, target, c, rho), dt);
+  return ramp_.apply(seed_control(pose, target, c, rho), dt, claim);
 }
 
 }  // namespace tiago::navigation

@@ -62,14 +62,18 @@ struct FollowerConfig {
 };
 
 /// Ramps wheel commands within an acceleration limit. Turning has the
-/// first claim on the limit: a steering command that lags behind the
-/// forward ramp makes the robot overshoot its heading.
+/// first claim on the limit unless the caller gives it to braking: a
+/// steering command that lags behind the forward ramp makes the robot
+/// overshoot its heading, and at a corner it cuts the corner.
 class WheelRamp {
  public:
   WheelRamp(double max_acceleration, double max_speed, WheelSpeeds start = {})
       : max_acceleration_(max_acceleration), max_speed_(max_speed), last_(start) {}
+  /// Which part of the change comes first when both do not fit.
+  enum class Claim { kTurning, kBraking };
   /// The command nearest to `w` that is reachable within `dt` seconds.
-  WheelSpeeds apply(WheelSpeeds w, double dt);
+  /// kBraking gives the first claim to slowing down, when `w` is slower.
+  WheelSpeeds apply(WheelSpeeds w, double dt, Claim first = Claim::kTurning);
   const WheelSpeeds& last() const { return last_; }
 
  private:

@@ -24,6 +24,14 @@ struct Run {
   int heading_reversals{0};
   FollowState state{FollowState::kDriving};
   Pose2 end;
+  std::vector<Eigen::Vector2d> trace;
+  /// How far the robot got past `goal`, reached along `direction`, m.
+  double overshoot(const Eigen::Vector2d& goal, const Eigen::Vector2d& direction) const {
+    double most = 0;
+    for (const auto& p : trace)
+      if ((p - goal).dot(direction) > 0) most = std::max(most, (p - goal).norm());
+    return most;
+  }
 };
 
 Run follow(Pose2 start, std::vector<Eigen::Vector2d> path, std::optional<double> heading, double limit_s = 60) {
@@ -45,6 +53,7 @@ Run follow(Pose2 start, std::vector<Eigen::Vector2d> path, std::optional<double>
     }
     last = w;
     robot.step(w, dt);
+    run.trace.emplace_back(robot.pose.x, robot.pose.y);
     if (run.time > 1.0) run.max_cross_track = std::max(run.max_cross_track, f.cross_track());
   }
   run.state = f.state();
@@ -113,6 +122,25 @@ TEST(PathFollower, SlowsForATurnMadeOfManySmallCorners) {
   ASSERT_EQ(run.state, FollowState::kDone);
   EXPECT_LT(std::hypot(run.end.x - 2.75, run.end.y + 0.6), 0.03);
   EXPECT_LT(run.max_cross_track, 0.06) << "the turn is taken slowly enough to follow it";
+}
+
+// Near the end of a path the steering point is the goal itself, so a few
+// centimetres off the path make a large heading error just as the robot
+// must brake. Braking has the first claim on the wheels then: with
+// steering first, the robot rolled on at 0.33 m/s past the goal and 18 cm
+// into a cabinet (level 1, seed 39; level 2, seed 27 into a table leg).
+TEST(PathFollower, NeverRollsPastTheEndOfThePath) {
+  double worst = 0;
+  for (const double turn : {-0.6, -0.4, -0.2, 0.2, 0.4, 0.6})
+    for (const double last : {0.1, 0.16, 0.25})
+      for (const double heading : {-0.4, 0.0, 0.4}) {
+        const Eigen::Vector2d corner(1.5, 0), direction(std::cos(turn), std::sin(turn));
+        const Eigen::Vector2d goal = corner + last * direction;
+        const auto run = follow({0, 0, heading}, {{0, 0}, corner, goal}, std::nullopt);
+        ASSERT_EQ(run.state, FollowState::kDone);
+        worst = std::max(worst, run.overshoot(goal, direction));
+      }
+  EXPECT_LT(worst, 0.04) << "m past the end of the path at most";
 }
 
 TEST(PathFollower, RespectsTheWheelSpeedAndAccelerationLimits) {
