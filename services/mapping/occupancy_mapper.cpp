@@ -10,6 +10,9 @@ namespace {
 
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 
+/// Beams on each side of a no-return that tell a dropout from open space.
+constexpr std::size_t kDropoutNeighbours = 2;
+
 }  // namespace
 
 OccupancyMapper::OccupancyMapper(const MapperConfig& config)
@@ -64,15 +67,29 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
   const Eigen::Vector2d origin(lidar.x, lidar.y);
   const float hit = static_cast<float>(config_.log_odds_hit);
   const float miss = static_cast<float>(config_.log_odds_miss);
+  const auto returned = [&](std::size_t i) {
+    const double r = scan.ranges[i];
+    return std::isfinite(r) && r >= scan.range_min && r < scan.range_max;
+  };
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     if (std::isnan(r) || r < scan.range_min) continue;
-    const bool returned = std::isfinite(r) && r < scan.range_max;
-    const double reach = returned ? r : scan.range_max;
+    double reach = returned(i) ? r : scan.range_max;
+    if (!returned(i)) {
+      // A beam that returned nothing beside beams that did is a dropout,
+      // not open space: it frees the cells only up to short of the nearest
+      // of its neighbours' returns. Freed to the maximum range, the 1 % of
+      // dropped beams at level 2 went through the walls, and the floor
+      // outside the room read as known and free.
+      for (std::size_t j = i > kDropoutNeighbours ? i - kDropoutNeighbours : 0;
+           j <= std::min(scan.ranges.size() - 1, i + kDropoutNeighbours); ++j)
+        if (j != i && returned(j)) reach = std::min(reach, scan.ranges[j] - info_.resolution);
+      if (reach <= 0) continue;
+    }
     if (!std::isfinite(reach)) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const Eigen::Vector2d dir_lidar(std::cos(a), std::sin(a));
-    if (returned && config_.body_radius > 0 && (r * dir_lidar - config_.body_centre).norm() < config_.body_radius)
+    if (returned(i) && config_.body_radius > 0 && (r * dir_lidar - config_.body_centre).norm() < config_.body_radius)
       continue;
     const double wa = lidar.yaw + a;
     const Eigen::Vector2d end = origin + reach * Eigen::Vector2d(std::cos(wa), std::sin(wa));
@@ -84,7 +101,7 @@ void OccupancyMapper::integrate(const Pose2& lidar, const Scan& scan) {
       if (!(c == last) && info_.contains(c)) update(info_.index(c), miss);
       return true;
     });
-    if (info_.contains(last)) update(info_.index(last), returned ? hit : miss);
+    if (info_.contains(last)) update(info_.index(last), returned(i) ? hit : miss);
   }
   ++scans_;
 }

@@ -53,7 +53,9 @@ class OccupancyMapper {
 
   /// Folds one scan, taken at `lidar` (the lidar's pose, not the base's),
   /// into the map. A reading at or beyond range_max (or infinite) frees
-  /// the cells up to range_max; a NaN or a reading under range_min teaches
+  /// the cells up to range_max, unless a beam within two of it returned:
+  /// then it is a dropout and frees the cells only up to a cell short of
+  /// the nearest such return. A NaN or a reading under range_min teaches
   /// nothing, nor does a scan from a pose that is not finite.
   void integrate(const Pose2& lidar, const Scan& scan);
 

@@ -51,6 +51,34 @@ TEST(OccupancyMapper, ABeamThatSawNothingFreesUpToMaximumRangeAndMarksNothing) {
   EXPECT_EQ(std::count(occ.data.begin(), occ.data.end(), grid::kOccupied), 0);
 }
 
+// A real lidar drops a beam now and then (the simulator, 1 % at level 2).
+// Freed to the maximum range, the dropped beams saw through the walls:
+// the floor outside the room read as known and free.
+TEST(OccupancyMapper, ADroppedBeamBesideReturnsDoesNotSeeThroughTheWall) {
+  MapperConfig c = small_map();
+  c.resolution = 0.025;
+  OccupancyMapper m(c);
+  Scan s;
+  s.angle_min = -0.05;
+  s.angle_increment = 0.01;
+  s.range_min = 0.2;
+  s.range_max = 5.6;
+  // A wall across x = 1.0125 (mid-cell) in front of the lidar at the origin.
+  for (int i = 0; i < 11; ++i) s.ranges.push_back(static_cast<float>(1.0125 / std::cos(s.angle_min + i * 0.01)));
+  s.ranges[5] = std::numeric_limits<float>::infinity();  // dropped, straight ahead
+  s.ranges[6] = std::numeric_limits<float>::infinity();  // and the next one
+  for (int k = 0; k < 5; ++k) m.integrate({0, 0, 0}, s);
+  EXPECT_EQ(value_at(m, 1.5, 0.0), -1) << "beyond the wall stays unknown";
+  EXPECT_EQ(value_at(m, 1.5, 0.01), -1);
+  EXPECT_EQ(value_at(m, 0.9, 0.0), 0) << "short of the wall is free";
+  EXPECT_EQ(value_at(m, 1.01, -0.005), 100) << "and the wall stays a wall";
+  // With nothing returned around it, a no-return is open space.
+  OccupancyMapper open(c);
+  std::fill(s.ranges.begin(), s.ranges.end(), std::numeric_limits<float>::infinity());
+  for (int k = 0; k < 5; ++k) open.integrate({0, 0, 0}, s);
+  EXPECT_EQ(value_at(open, 1.5, 0.0), 0);
+}
+
 TEST(OccupancyMapper, ReadingsUnderMinimumRangeOrNanTeachNothing) {
   OccupancyMapper m(small_map());
   m.integrate({0, 0, 0}, one_beam(0.1f));
