@@ -1,14 +1,14 @@
-# tiago::navigation — the seed's proportional controller and the path
-# follower. No DDS.
-add_library(tiago_navigation_lib STATIC controller.cpp obstacle_guard.cpp)
+# tiago::navigation — the seed's proportional controller, the path follower,
+# the guard and the Navigator that decides each tick. No DDS.
+add_library(tiago_navigation_lib STATIC controller.cpp navigator.cpp obstacle_guard.cpp)
 add_library(tiago::navigation ALIAS tiago_navigation_lib)
 target_link_libraries(tiago_navigation_lib PUBLIC tiago::common tiago::mapping Eigen3::Eigen)
 tiago_warnings(tiago_navigation_lib)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(navigation_unit_tests
-    SOURCES test/controller_test.cpp test/obstacle_guard_test.cpp
-    LIBS tiago::navigation
+    SOURCES test/controller_test.cpp test/navigator_test.cpp test/obstacle_guard_test.cpp
+    LIBS tiago::navigation tiago::planning
     LABELS "unit;navigation" TIMEOUT 60)
 endif()
 

@@ -1,0 +1,253 @@
+// The Navigator on a kinematic robot, with the real planner on a known
+// map: what a navigate request does from start to result, without DDS.
+#include "services/navigation/navigator.hpp"
+
+#include "services/mapping/cspace.hpp"
+#include "services/planning/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace tiago::navigation {
+namespace {
+
+constexpr RobotLimits kTiago{0.0985, 0.4044, 0.265, 5.08};
+constexpr Nanos kTick{10'000'000};  // 10 ms, the simulator's control period
+
+/// A 4 m x 3 m room with walls; `box` adds a 0.3 m square obstacle centred there.
+grid::OccupancyGrid room(std::optional<Eigen::Vector2d> box = std::nullopt) {
+  grid::OccupancyGrid map(grid::covering({-0.5, -1.5}, {3.5, 1.5}, 0.025), grid::kFree);
+  for (int i = 0; i < static_cast<int>(map.data.size()); ++i) {
+    const auto p = map.info.centre(map.info.cell(i));
+    const bool wall = p.x() < -0.45 || p.x() > 3.45 || std::abs(p.y()) > 1.45;
+    const bool in_box = box && (p - *box).cwiseAbs().maxCoeff() < 0.15;
+    if (wall || in_box) map.data[static_cast<std::size_t>(i)] = grid::kOccupied;
+  }
+  return map;
+}
+
+/// The world around the Navigator: a robot whose wheels follow their
+/// command within their acceleration limit, a planner answering on the
+/// next tick, a lidar that sees `points`.
+struct World : Port {
+  Pose2 pose;
+  WheelSpeeds command;
+  WheelRamp motors{kTiago.wheel_brake, 10.15};
+  std::vector<Result> results;
+  int feedbacks{0};
+  std::vector<PlanRequest> plans;
+  std::optional<std::pair<std::uint64_t, PlanReply>> reply;
+  Nanos now{0};
+  grid::OccupancyGrid cspace;
+  planning::Planner planner;
+  std::vector<Eigen::Vector2d> points;
+  double closest{INFINITY};  ///< m between the footprint and the nearest point, over the run
+
+  explicit World(const grid::OccupancyGrid& map) {
+    mapping::InflationConfig inflation;
+    inflation.margin = 0.08;
+    cspace = mapping::inflate(map, inflation);
+  }
+  void wheels(const WheelSpeeds& w) override { command = w; }
+  void result(const Result& r) override { results.push_back(r); }
+  void feedback(const Feedback&) override { ++feedbacks; }
+  std::uint64_t plan(const PlanRequest& r) override {
+    plans.push_back(r);
+    planning::PlanRequest q;
+    q.start = r.start;
+    q.goal = r.goal;
+    q.through_unknown = r.through_unknown;
+    const auto out = planner.plan(cspace, q);
+    reply = {{plans.size(), PlanReply{out.error == planning::PlanError::kOk, static_cast<int>(out.error),
+                                      out.message, out.path}}};
+    return plans.size();
+  }
+  std::optional<PlanReply> plan_reply(std::uint64_t seq, Nanos) override {
+    if (!reply || reply->first != seq) return std::nullopt;
+    auto r = std::move(reply->second);
+    reply.reset();
+    return r;
+  }
+  Measured measured() const {
+    const auto& w = motors.last();
+    const double v = kTiago.wheel_radius * (w.left + w.right) / 2;
+    const double omega = kTiago.wheel_radius * (w.right - w.left) / kTiago.wheel_separation;
+    return {pose, std::pair{v, omega}};
+  }
+  /// Runs `nav` until it has a result or `limit` s pass.
+  void run(Navigator& nav, double limit = 60) {
+    const std::size_t before = results.size();
+    for (const Nanos end = now + from_seconds(limit); results.size() == before && now < end; now += kTick) {
+      nav.tick(now, measured(), points.empty() ? nullptr : &points);
+      const double dt = to_seconds(kTick);
+      motors.apply(command, dt);
+      const auto [v, omega] = *measured().odometry;
+      pose.x += v * std::cos(pose.yaw + omega * dt / 2) * dt;
+      pose.y += v * std::sin(pose.yaw + omega * dt / 2) * dt;
+      pose.yaw = wrap_angle(pose.yaw + omega * dt);
+      for (const auto& p : points)
+        closest = std::min(closest, (p - Eigen::Vector2d(pose.x, pose.y)).norm() - kTiago.footprint_radius);
+    }
+  }
+};
+
+Request go_to(double x, double y, std::string id = "goal") {
+  Request r;
+  r.id = std::move(id);
+  r.mode = Request::Mode::kFollowPath;
+  r.goal = {x, y, 0};
+  return r;
+}
+
+TEST(Navigator, PlansToAGoalAndDrivesThereThenSaysSo) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  ASSERT_TRUE(nav.offer(go_to(2.5, 0.8), world.now, world.measured()));
+  world.run(nav);
+  ASSERT_EQ(world.results.size(), 1u);
+  const auto& r = world.results.back();
+  EXPECT_EQ(r.status, Result::Status::kOk) << r.message;
+  EXPECT_EQ(r.id, "goal");
+  EXPECT_EQ(world.plans.size(), 1u) << "nothing in the way: one plan";
+  EXPECT_LT(std::hypot(world.pose.x - 2.5, world.pose.y - 0.8), 0.03);
+  EXPECT_NEAR(r.distance_driven, std::hypot(2.5, 0.8), 0.1);
+  EXPECT_GT(world.feedbacks, 0);
+  EXPECT_DOUBLE_EQ(world.command.left, 0) << "the wheels are told to stop at the end";
+  EXPECT_EQ(nav.served(), 1u);
+}
+
+TEST(Navigator, AGoalThePlannerCannotReachFailsWithThePlannersReason) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(5.0, 0.0), world.now, world.measured());  // outside the room
+  world.run(nav, 5);
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kPlanFailed);
+  EXPECT_NE(world.results[0].plan_code, 0);
+  EXPECT_NE(world.results[0].message.find("planning failed"), std::string::npos) << world.results[0].message;
+}
+
+TEST(Navigator, SomethingOnThePathThatTheMapLacksIsDrivenRoundAfterANewPlan) {
+  // The lidar sees a box on the straight line that the map does not hold;
+  // once the map holds it too, the new path goes round it.
+  World world(room());
+  const Eigen::Vector2d box(1.5, 0.0);
+  for (double u = -0.15; u <= 0.15; u += 0.02)
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(u, -0.15), Eigen::Vector2d(u, 0.15),
+                                     Eigen::Vector2d(-0.15, u), Eigen::Vector2d(0.15, u)})
+      world.points.push_back(box + d);
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(3.0, 0.0), world.now, world.measured());
+  world.cspace = World(room(box)).cspace;  // the map has it by the first replan
+  world.run(nav);
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kOk) << world.results[0].message;
+  EXPECT_GE(world.plans.size(), 1u);
+  EXPECT_GT(world.closest, 0.0) << "the footprint never touched the box";
+}
+
+TEST(Navigator, AWayBlockedForGoodStopsBeforeTheObstacleAndFailsAsBlocked) {
+  // A wall across the room that neither the map nor any new path knows of:
+  // the guard stops the robot short of it and the request ends blocked.
+  World world(room());
+  for (double y = -1.45; y <= 1.45; y += 0.02) world.points.emplace_back(1.5, y);
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(3.0, 0.0), world.now, world.measured());
+  world.run(nav, 40);
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kBlocked) << world.results[0].message;
+  EXPECT_GT(world.closest, 0.0) << "stopped before contact";
+  EXPECT_LT(world.pose.x, 1.5 - kTiago.footprint_radius);
+}
+
+TEST(Navigator, ANewRequestWhileTheRobotRollsEndsTheOldOneAndWaitsForRest) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(3.0, 0.0, "first"), world.now, world.measured());
+  world.run(nav, 2.0);  // under way
+  ASSERT_TRUE(world.results.empty());
+  EXPECT_FALSE(nav.offer(go_to(0.0, 0.0, "second"), world.now, world.measured()));
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].id, "first");
+  EXPECT_EQ(world.results[0].status, Result::Status::kCancelled);
+  EXPECT_EQ(world.results[0].message, "preempted by second");
+  EXPECT_FALSE(nav.active());
+  // The wheels stop; once the robot is at rest the new request starts.
+  for (int i = 0; i < 300 && !nav.offer(go_to(0.0, 0.0, "second"), world.now, world.measured()); ++i)
+    world.run(nav, 0.01);
+  EXPECT_TRUE(nav.active());
+}
+
+TEST(Navigator, BadRequestsAreRefusedWithTheirReason) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  Request r = go_to(std::numeric_limits<double>::quiet_NaN(), 0);
+  nav.offer(r, world.now, world.measured());
+  Request far;
+  far.id = "far";
+  far.mode = Request::Mode::kDriveStraight;
+  far.distance = 2.5;
+  nav.offer(far, world.now, world.measured());
+  Request odd;
+  odd.id = "odd";
+  odd.mode = Request::Mode::kUnknown;
+  odd.raw_mode = 9;
+  nav.offer(odd, world.now, world.measured());
+  ASSERT_EQ(world.results.size(), 3u);
+  EXPECT_EQ(world.results[0].message, "a goal value is not finite");
+  EXPECT_EQ(world.results[1].message, "drive straight: at most 2 m");
+  EXPECT_EQ(world.results[2].message, "unknown mode 9");
+  for (const auto& res : world.results) EXPECT_EQ(res.status, Result::Status::kInvalidGoal);
+  EXPECT_TRUE(world.plans.empty());
+}
+
+TEST(Navigator, NoPoseYetFailsTheRequestAtOnce) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(1, 0), world.now, Measured{});
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kNoPose);
+}
+
+TEST(Navigator, DrivesStraightAndTurnsInPlace) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  Request straight;
+  straight.id = "straight";
+  straight.mode = Request::Mode::kDriveStraight;
+  straight.distance = 0.5;
+  nav.offer(straight, world.now, world.measured());
+  world.run(nav, 10);
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].message, "drove straight");
+  world.run(nav, 1.0);  // comes to rest
+  EXPECT_NEAR(world.pose.x, 0.5, 0.01);
+  Request turn;
+  turn.id = "turn";
+  turn.mode = Request::Mode::kTurnTo;
+  turn.goal.yaw = 1.5;
+  ASSERT_TRUE(nav.offer(turn, world.now, world.measured()));
+  world.run(nav, 10);
+  ASSERT_EQ(world.results.size(), 2u);
+  EXPECT_EQ(world.results[1].message, "turned");
+  EXPECT_NEAR(world.pose.yaw, 1.5, 0.04);
+}
+
+TEST(Navigator, ACancelOfTheActiveRequestStopsTheWheelsAndOthersAreIgnored) {
+  World world(room());
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(3.0, 0.0), world.now, world.measured());
+  world.run(nav, 2.0);
+  nav.cancel("another", world.now, world.measured());
+  EXPECT_TRUE(world.results.empty());
+  nav.cancel("goal", world.now, world.measured());
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kCancelled);
+  EXPECT_DOUBLE_EQ(world.command.left, 0);
+  EXPECT_DOUBLE_EQ(world.command.right, 0);
+}
+
+}  // namespace
+}  // namespace tiago::navigation
