@@ -286,12 +286,22 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
       w = {w.left * k, w.right * k};
     }
     if (safe < 0.02) {
+      // What stops the robot, in the world frame, for the log and the result.
+      const auto first = first_in_the_way(ahead, g, curvature);
+      const Eigen::Vector2d local = first ? first->point : Eigen::Vector2d::Zero();
+      const Eigen::Vector2d where(p.x + std::cos(p.yaw) * local.x() - std::sin(p.yaw) * local.y(),
+                                  p.y + std::sin(p.yaw) * local.x() + std::cos(p.yaw) * local.y());
       if (a.blocked_since < Nanos{0}) {
         a.blocked_since = t;
-        log::warn("navigation: {} stops: something {:.2f} m ahead", a.request.id, clearance_ahead(ahead, g, curvature));
+        log::warn("navigation: {} stops: something at ({:.2f}, {:.2f}), {:.2f} m ahead", a.request.id, where.x(),
+                  where.y(), first ? first->distance : INFINITY);
       }
       const double blocked = to_seconds(t - a.blocked_since);
-      if (blocked > config_.blocked_timeout) return finish(Status::kBlocked, "the way stayed blocked", t, m);
+      if (blocked > config_.blocked_timeout)
+        return finish(Status::kBlocked,
+                      fmt::format("blocked by an obstacle at ({:.2f}, {:.2f}) for {:.1f} s", where.x(), where.y(),
+                                  blocked),
+                      t, m);
       // The map has the obstacle by now: ask again for a way round it.
       if (a.request.mode == Request::Mode::kFollowPath && a.phase == Active::Phase::kFollowing &&
           t - a.last_plan >= from_seconds(config_.replan_after))

@@ -5,17 +5,19 @@
 
 namespace tiago::navigation {
 
-double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c, double curvature,
-                       double horizon) {
+std::optional<InTheWay> first_in_the_way(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c,
+                                         double curvature, double horizon) {
   const double r = c.footprint_radius + c.stop_margin;
   if (std::abs(curvature) < 1e-6) {
     // The disc moving along +x meets p once x reaches p.x - sqrt(r^2 - p.y^2).
-    double best = INFINITY;
+    std::optional<InTheWay> best;
     for (const auto& p : points) {
       if (std::abs(p.y()) >= r || p.x() < 0) continue;
-      best = std::min(best, std::max(0.0, p.x() - std::sqrt(r * r - p.y() * p.y())));
+      const double d = std::max(0.0, p.x() - std::sqrt(r * r - p.y() * p.y()));
+      if (!best || d < best->distance) best = InTheWay{d, p};
     }
-    return best <= horizon ? best : INFINITY;
+    if (best && best->distance <= horizon) return best;
+    return std::nullopt;
   }
   // On an arc: march the disc along it. Only points it can reach count,
   // and only while it moves towards them: a point behind the centre that
@@ -30,9 +32,15 @@ double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardCo
     const Eigen::Vector2d at(std::sin(curvature * s) / curvature, (1 - std::cos(curvature * s)) / curvature);
     const Eigen::Vector2d heading(std::cos(curvature * s), std::sin(curvature * s));
     for (const auto& p : near)
-      if ((p - at).squaredNorm() < r * r && (p - at).dot(heading) >= 0) return std::max(0.0, s - kStep);
+      if ((p - at).squaredNorm() < r * r && (p - at).dot(heading) >= 0) return InTheWay{std::max(0.0, s - kStep), p};
   }
-  return INFINITY;
+  return std::nullopt;
+}
+
+double clearance_ahead(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c, double curvature,
+                       double horizon) {
+  const auto first = first_in_the_way(points, c, curvature, horizon);
+  return first ? first->distance : INFINITY;
 }
 
 double safe_speed(const std::vector<Eigen::Vector2d>& points, double remaining, const GuardConfig& c,

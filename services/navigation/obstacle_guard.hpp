@@ -32,6 +32,17 @@ std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2&
 /// World points in the frame of a base at `pose` (x forward).
 std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& points, const Pose2& pose);
 
+/// The first of `points` (in the base frame) that the footprint, driving
+/// forward on an arc of `curvature`, would come within `stop_margin` of,
+/// and the distance (m) it can still drive before that; none within
+/// `horizon` m: nullopt.
+struct InTheWay {
+  double distance{0};
+  Eigen::Vector2d point{0, 0};
+};
+std::optional<InTheWay> first_in_the_way(const std::vector<Eigen::Vector2d>& points, const GuardConfig& c,
+                                         double curvature = 0, double horizon = 3.0);
+
 /// Distance (m) the robot can still drive forward on an arc of `curvature`
 /// (1/m, positive to the left; 0 is straight ahead) before its footprint
 /// comes within `stop_margin` of one of `points` (in the base frame);

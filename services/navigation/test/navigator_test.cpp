@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace tiago::navigation {
@@ -158,6 +159,15 @@ TEST(Navigator, AWayBlockedForGoodStopsBeforeTheObstacleAndFailsAsBlocked) {
   world.run(nav, 40);
   ASSERT_EQ(world.results.size(), 1u);
   EXPECT_EQ(world.results[0].status, Result::Status::kBlocked) << world.results[0].message;
+  // "blocked by an obstacle at (1.50, y) for 10.0 s": where, and how long.
+  double x = 0, y = 0, seconds = 0;
+  ASSERT_EQ(std::sscanf(world.results[0].message.c_str(), "blocked by an obstacle at (%lf, %lf) for %lf s", &x, &y,
+                        &seconds),
+            3)
+      << world.results[0].message;
+  EXPECT_NEAR(x, 1.5, 0.01);
+  EXPECT_LT(std::abs(y - world.pose.y), kTiago.footprint_radius);
+  EXPECT_NEAR(seconds, NavigationConfig{}.blocked_timeout, 0.1);
   EXPECT_GT(world.closest, 0.0) << "stopped before contact";
   EXPECT_LT(world.pose.x, 1.5 - kTiago.footprint_radius);
 }
