@@ -145,7 +145,7 @@ TEST(Navigator, SomethingOnThePathThatTheMapLacksIsDrivenRoundAfterANewPlan) {
   world.run(nav);
   ASSERT_EQ(world.results.size(), 1u);
   EXPECT_EQ(world.results[0].status, Result::Status::kOk) << world.results[0].message;
-  EXPECT_GE(world.plans.size(), 1u);
+  EXPECT_GE(world.plans.size(), 2u) << "the box seen on the path asked for a new path";
   EXPECT_GT(world.closest, 0.0) << "the footprint never touched the box";
 }
 
