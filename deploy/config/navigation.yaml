@@ -9,6 +9,7 @@ heading_tolerance: 0.035   # rad (2 degrees), when a request gives none
 stop_margin: 0.02          # m kept between the footprint and what the lidar sees ahead
 obstacle_horizon: 1.5      # m ahead along the path to look for what the lidar sees on it
 path_margin: 0.01          # m a path must keep between the footprint and what the lidar sees (else: a new path)
+goal_margin: 0.05          # m the end of a path must keep so (else a new path, whose end the planner moves; under mapping's margin)
 replan_after: 0.5          # s between requests for a new path while the way stays blocked
 blocked_timeout: 10.0      # s blocked before giving up (NAV_BLOCKED)
 plan_timeout: 10.0         # s of simulation time for a plan request

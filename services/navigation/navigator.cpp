@@ -19,6 +19,7 @@ template <class V> void NavigationConfig::visit(V& v) {
   v("stop_margin", stop_margin, config::Range{0, 0.5});
   v("obstacle_horizon", obstacle_horizon, config::Range{0, 5});
   v("path_margin", path_margin, config::Range{0, 0.5});
+  v("goal_margin", goal_margin, config::Range{0, 0.5});
   v("replan_after", replan_after, config::AtLeast{0});
   v("blocked_timeout", blocked_timeout, config::GreaterThan{0});
   v("plan_timeout", plan_timeout, config::GreaterThan{0});
@@ -46,6 +47,10 @@ struct Navigator::Active {
   std::optional<PathFollower> follower;
   Eigen::Vector2d target{0, 0};  ///< where the request ends (for new paths)
   std::uint64_t plan_seq{0};
+  /// The plan asked for was for an end that something the lidar sees
+  /// blocks (there, `end_block`): without a new path the request fails.
+  bool end_blocked{false};
+  Eigen::Vector2d end_block{0, 0};
   Nanos deadline{0}, started{0}, last_tick{-1}, last_feedback{-1'000'000'000'000}, blocked_since{-1},
       last_plan{-1'000'000'000'000};
   Pose2 start, last_pose;
@@ -113,6 +118,7 @@ void Navigator::finish(Result::Status status, const std::string& message, Nanos 
 void Navigator::request_plan(const Pose2& from, const std::string& why, Nanos now) {
   auto& a = *active_;
   a.plan_seq = port_.plan({{from.x, from.y}, a.target, a.request.through_unknown});
+  a.end_blocked = false;
   a.phase = Active::Phase::kPlanning;
   a.last_plan = now;
   if (!why.empty()) log::info("navigation: {} asks for a new path: {}", a.request.id, why);
@@ -213,6 +219,11 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
                              a.tolerance, last_sent_);
         } else if (!a.follower) {
           return finish(Status::kPlanFailed, "planning failed: " + r->message, t, m, r->code);
+        } else if (a.end_blocked) {
+          return finish(Status::kPlanFailed,
+                        fmt::format("something at ({:.2f}, {:.2f}) blocks the end of the path, and planning failed: {}",
+                                    a.end_block.x(), a.end_block.y(), r->message),
+                        t, m, r->code);
         } else {
           // The guard keeps the robot safe on the old path meanwhile.
           log::warn("navigation: {} keeps its path, no new one: {}", a.request.id, r->message);
@@ -240,6 +251,25 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
                        fmt::format("something at ({:.2f}, {:.2f}) is on the path {:.2f} m ahead", block->point.x(),
                                    block->point.y(), block->along),
                        t);
+      }
+      // The end of the path too near something the lidar sees now (a
+      // frontier's end planned through unseen floor beside a wall the robot
+      // could not see yet): a new path, whose end the planner moves to
+      // where the robot fits. Driven to the old end, the tucked arm, which
+      // reaches further than the base, met the wall.
+      if (obstacles && a.phase == Active::Phase::kFollowing && t - a.last_plan >= from_seconds(config_.replan_after)) {
+        const Eigen::Vector2d end = a.follower->path().back();
+        const Eigen::Vector2d* nearest = nullptr;
+        for (const auto& q : *obstacles)
+          if (!nearest || (q - end).squaredNorm() < (*nearest - end).squaredNorm()) nearest = &q;
+        if (nearest && (*nearest - end).norm() < robot_.footprint_radius + config_.goal_margin) {
+          request_plan(p,
+                       fmt::format("something at ({:.2f}, {:.2f}) is {:.2f} m from the end of the path", nearest->x(),
+                                   nearest->y(), (*nearest - end).norm()),
+                       t);
+          a.end_blocked = true;
+          a.end_block = *nearest;
+        }
       }
       break;
     }

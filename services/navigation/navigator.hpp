@@ -35,6 +35,8 @@ struct NavigationConfig {
                                     ///< (under the cspace's margin, or planned paths would block)
   double obstacle_horizon{1.5};     ///< m ahead along the path to look for what the lidar sees on it
   double path_margin{0.01};         ///< m a path must keep between the footprint and what the lidar sees
+  double goal_margin{0.05};         ///< m the end of a path must keep so (else a new path, whose end
+                                    ///< the planner moves; under the cspace's margin, or ends would move for ever)
   double replan_after{0.5};         ///< s between requests for a new path while the way is blocked
   double blocked_timeout{10.0};     ///< s blocked before giving up with NAV_BLOCKED
   double plan_timeout{10.0};        ///< s of simulation time for a plan request

@@ -149,6 +149,27 @@ TEST(Navigator, SomethingOnThePathThatTheMapLacksIsDrivenRoundAfterANewPlan) {
   EXPECT_GT(world.closest, 0.0) << "the footprint never touched the box";
 }
 
+TEST(Navigator, AnEndThatTurnsOutBesideAWallMovesToWhereTheRobotFits) {
+  // Exploration plans through unseen floor: the end of the path was chosen
+  // before the lidar saw the wall 0.29 m from it. The base would fit there;
+  // the tucked arm, reaching 0.405 m from the base centre, would not.
+  grid::OccupancyGrid walled = room();
+  for (int i = 0; i < static_cast<int>(walled.data.size()); ++i)
+    if (std::abs(walled.info.centre(walled.info.cell(i)).x() - 2.1) < 0.1)
+      walled.data[static_cast<std::size_t>(i)] = grid::kOccupied;
+  World world(room());
+  for (double y = -1.45; y <= 1.45; y += 0.02) world.points.emplace_back(2.0, y);
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(1.71, 0.0), world.now, world.measured());
+  world.cspace = World(walled).cspace;  // the map has the wall by the first replan
+  world.run(nav);
+  ASSERT_EQ(world.results.size(), 1u);
+  EXPECT_EQ(world.results[0].status, Result::Status::kOk) << world.results[0].message;
+  EXPECT_GE(world.plans.size(), 2u);
+  EXPECT_GT(2.0 - world.pose.x, 0.33) << "the robot stops where the planner moved the end to, clear of the "
+                                          "wall by the cspace's margin, not 0.29 m from it";
+}
+
 TEST(Navigator, AWayBlockedForGoodStopsBeforeTheObstacleAndFailsAsBlocked) {
   // A wall across the room that neither the map nor any new path knows of:
   // the guard stops the robot short of it and the request ends blocked.
