@@ -14,6 +14,8 @@ lift: 0.10                 # m to lift a grasped jar
 place_above: 0.012         # m: a held jar is let go this far above the surface (from 3 cm it fell, and the judge saw it move 2.6 cm)
 line_spacing: 0.03         # m between IK solutions along the straight approach onto a jar
 line_tolerance: 0.003      # m the fingers may stray from that line between two solutions (closer ones are solved where they would)
+approach_turn: 0.2         # rad: a grasp or a place is tried straight from the base, then turned round the jar by +-0.2, +-0.4 rad ...
+approach_turns: 2          # ... this many steps each way (a jar is round: a turn takes the fingers off a box beside it)
 jar_height: 0.115          # m (the world's jars): a held jar's centre is half this above its base
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 lockstep: true             # take part in the simulator's lockstep

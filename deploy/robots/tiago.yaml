@@ -73,8 +73,14 @@ joints:
 
 # Frames fixed to a link, with no mass of their own.
 frames:
-  # Where the fingers close on an object: between the finger pads.
+  # Where the fingers close on an object: between the finger pads, at their middle.
   - {name: grasp_frame, parent: gripper_link, xyz: [0.12, 0, 0], rpy: [0, 0, 0]}
+  # Where the robot puts the axis of a jar it grasps, and holds it: 1.5 cm
+  # out from the pads' middle, so that the 5 cm pads reach 1 cm past the
+  # axis, not 2.5 cm (they clear a box that stands 1.2 cm behind a jar), and
+  # the arm reaches 1.5 cm further. The pads still close on the jar's widest
+  # part, 1.5 cm inside their tips.
+  - {name: hold_frame, parent: gripper_link, xyz: [0.135, 0, 0], rpy: [0, 0, 0]}
   # The base lidar (Hokuyo URG-04LX-UG01), x forward.
   - {name: base_laser_link, parent: base_link, xyz: [0.202, 0, -0.004], rpy: [0, 0, 0]}
   # The head camera, x forward, y left, z up (not the optical frame).

@@ -45,7 +45,7 @@ const char* to_string(IkError e);
 
 struct IkConfig {
   /// The frame (a link or a frame of the description) that is placed on the target.
-  std::string frame{"grasp_frame"};
+  std::string frame{"hold_frame"};
   /// The joints the solver moves; every other joint keeps its seed value.
   std::vector<std::string> joints{"torso_lift_joint", "arm_1_joint", "arm_2_joint", "arm_3_joint",
                                   "arm_4_joint",      "arm_5_joint", "arm_6_joint", "arm_7_joint"};
@@ -142,7 +142,7 @@ class IkSolver {
 
 /// The grasp-frame targets for a side grasp of a jar.
 struct GraspTargets {
-  Eigen::Isometry3d grasp{Eigen::Isometry3d::Identity()};      ///< grasp_frame at the jar's centre
+  Eigen::Isometry3d grasp{Eigen::Isometry3d::Identity()};      ///< hold_frame at the jar's centre
   Eigen::Isometry3d pre_grasp{Eigen::Isometry3d::Identity()};  ///< the same, backed off along the approach
   Eigen::Vector3d approach{1, 0, 0};                           ///< unit, the gripper's x axis, base_link
 };
@@ -159,7 +159,7 @@ struct JarGraspConfig {
   double pitch_rad{0};
 };
 
-/// Targets for grasp_frame that close the fingers horizontally round a jar
+/// Targets for hold_frame that close the fingers horizontally round a jar
 /// whose centre is at `jar_centre` (base_link, m): the gripper's x axis
 /// (out of the wrist) points from config.approach_from towards the jar,
 /// tilted down by config.pitch_rad, its y axis (the fingers' sliding axis)

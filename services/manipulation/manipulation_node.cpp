@@ -30,6 +30,8 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("place_above", task.place_above, config::Range{0, 0.1});
   v("line_spacing", task.line_spacing, config::Range{0.005, 0.2});
   v("line_tolerance", task.line_tolerance, config::Range{1e-4, 0.05});
+  v("approach_turn", task.approach_turn, config::Range{0, 1.0});
+  v("approach_turns", task.approach_turns, config::Range{0, 8});
   v("jar_height", jar_height, config::GreaterThan{0});
   v("robot", robot);
   v("lockstep", lockstep);
@@ -248,7 +250,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   // base stands, carrying a jar if the fingers hold one.
   const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&
                        !(state->left_finger < c.closed_below && state->right_finger < c.closed_below);
-  const Eigen::Vector3d grasp_point = base * kinematics_.pose("grasp_frame", state->q).translation();
+  const Eigen::Vector3d grasp_point = base * kinematics_.pose("hold_frame", state->q).translation();
   std::string target_label;
   const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)
                                                : ArmScene();

@@ -57,9 +57,9 @@ ArmModel::ArmModel(const robot::Kinematics& kinematics, ArmModelConfig config)
           for (const auto& sphere : decompose(s, link, config_.min_radius)) spheres_.push_back(sphere);
   }
   const auto frame = std::find_if(d.frames.begin(), d.frames.end(),
-                                  [&](const robot::Frame& f) { return f.name == config_.grasp_frame; });
+                                  [&](const robot::Frame& f) { return f.name == config_.hold_frame; });
   if (frame == d.frames.end())
-    throw std::invalid_argument(fmt::format("arm model: no frame '{}' in {}", config_.grasp_frame, d.file));
+    throw std::invalid_argument(fmt::format("arm model: no frame '{}' in {}", config_.hold_frame, d.file));
   grasp_link_ = kinematics_.link_index(frame->parent);
   grasp_in_link_ = robot::from_xyz_rpy(frame->xyz, frame->rpy);
 }

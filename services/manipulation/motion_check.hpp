@@ -36,7 +36,7 @@ struct ArmSphere {
 /// `min_radius` (a thin plate gets spheres of that radius, poking out of it).
 std::vector<ArmSphere> decompose(const robot::Shape& shape, int link, double min_radius = 0.01);
 
-/// A jar in the gripper: a vertical cylinder centred at grasp_frame, along
+/// A jar in the gripper: a vertical cylinder centred at hold_frame, along
 /// the gripper's z axis.
 /// A jar, upright; when held by a grasp of `grasp_pitch` (TaskConfig), its
 /// axis leans by that from the grasp frame's z axis.
@@ -53,7 +53,7 @@ struct ArmModelConfig {
                                  "arm_4_link",      "arm_5_link", "arm_6_link", "arm_7_link",
                                  "gripper_link",    "gripper_left_finger_link", "gripper_right_finger_link"};
   double min_radius{0.01};  ///< m
-  std::string grasp_frame{"grasp_frame"};
+  std::string hold_frame{"hold_frame"};  ///< where a held jar's axis is (the robot description's)
 };
 
 /// The arm as spheres.

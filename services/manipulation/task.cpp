@@ -341,6 +341,27 @@ std::vector<Eigen::VectorXd> ik_seeds(const IkSolver& ik, const Eigen::VectorXd&
   return seeds;
 }
 
+/// The turns of the approach to try, in order (TaskConfig::approach_turns).
+std::vector<double> approach_turns(const TaskConfig& c) {
+  std::vector<double> turns{0.0};
+  for (int i = 1; i <= c.approach_turns && c.approach_turn > 0; ++i) {
+    turns.push_back(i * c.approach_turn);
+    turns.push_back(-i * c.approach_turn);
+  }
+  return turns;
+}
+
+/// The grasp targets round a jar (or a held jar over its place) whose
+/// centre is `centre` (base_link), the approach from base_link's origin
+/// turned by `turn` rad about the jar's vertical axis.
+GraspTargets turned_grasp(const Eigen::Vector3d& centre, const TaskConfig& c, double turn) {
+  JarGraspConfig g;
+  g.pre_grasp_distance_m = c.pre_grasp_distance;
+  g.pitch_rad = c.grasp_pitch;
+  g.approach_from = centre.head<2>() + Eigen::Rotation2Dd(turn) * -centre.head<2>();
+  return jar_grasp(centre, g);
+}
+
 /// Why the IK seeds of a grasp or a place failed, counted by kind (the
 /// text with its numbers left out), each kind with its first text: at most
 /// one reason a seed, that of its last attempt (the whole chain's); a seed
@@ -353,6 +374,7 @@ class SeedFailures {
     if (it != kinds_.end()) ++it->count;
     else kinds_.push_back({std::move(kind), why, 1});
   }
+  bool empty() const { return kinds_.empty(); }
   /// MANIP_UNREACHABLE with the commonest kind (the first met, of equals):
   /// "the grasp pose: gripper_link would touch ... (19 of 32 IK solutions
   /// tried)". The first seed's reason named a worktop where a box was what
@@ -422,12 +444,6 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
                 const TaskConfig& c, const MotionChecks* checks) {
   const auto t0 = Clock::now();
   const auto& k = ik.kinematics();
-  JarGraspConfig g;
-  g.pre_grasp_distance_m = c.pre_grasp_distance;
-  g.pitch_rad = c.grasp_pitch;
-  const auto targets = jar_grasp(jar_centre, g);
-  Eigen::Isometry3d lifted = targets.grasp;
-  lifted.translation().z() += c.lift;
   std::optional<ArmChecker> empty_hand, to_pre_grasp;
   if (checks) {
     empty_hand.emplace(checks->checker.holding(std::nullopt));
@@ -437,66 +453,75 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
   SeedFailures failures;
-  // Each seed lifts with the arm alone, then (if that fails or touches
-  // something) with the whole chain. The lift is a line of IK solutions,
-  // as the approach is: one joint-space move of the arm alone swings the
-  // jar along an arc that dragged it on the worktop.
-  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {
-    const std::size_t i = a / 2;
-    const IkSolver& lifter = a % 2 == 0 ? arm : ik;
-    Plan p;
-    bool jumped = false;
-    Eigen::VectorXd pre, at, up;
-    std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
-    if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
-        !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose",
-                    line, p, jumped) ||
-        !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise,
-                    p, jumped)) {
-      if (jumped) {
-        if (a % 2 == 1) failures.add(p.message);
-      } else if (a == 1) {
-        return p;  // out of reach from the start: not a matter of collisions
-      }
-      continue;
-    }
-    Eigen::VectorXd from = start;
-    if (checks) {  // the fingers open before the arm moves and stay so round the jar
-      from = with_fingers(k, from, c.open_position);
-      pre = with_fingers(k, pre, c.open_position);
-      for (auto& q : line) q = with_fingers(k, q, c.open_position);
-      for (auto& q : rise) q = with_fingers(k, q, c.open_position);
-    }
-    at = line.back();
-    up = rise.back();
-    if (checks) {
-      const double step = checks->planner.max_step;
-      auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
-      if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
-      for (std::size_t j = 0; j < line.size() && !why; ++j)
-        why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
-      for (std::size_t j = 0; j < rise.size() && !why; ++j)
-        why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
-      if (why) {
-        if (a % 2 == 1) failures.add(*why);
+  std::optional<Plan> out_of_reach;  // the first turn's, when the start's own solve fails
+  std::size_t tried = 0;
+  for (const double turn : approach_turns(c)) {
+    const auto targets = turned_grasp(jar_centre, c, turn);
+    Eigen::Isometry3d lifted = targets.grasp;
+    lifted.translation().z() += c.lift;
+    // Each seed lifts with the arm alone, then (if that fails or touches
+    // something) with the whole chain. The lift is a line of IK solutions,
+    // as the approach is: one joint-space move of the arm alone swings the
+    // jar along an arc that dragged it on the worktop.
+    for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {
+      const std::size_t i = a / 2;
+      if (a % 2 == 0) ++tried;
+      const IkSolver& lifter = a % 2 == 0 ? arm : ik;
+      Plan p;
+      bool jumped = false;
+      Eigen::VectorXd pre, at, up;
+      std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
+      if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
+          !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose",
+                      line, p, jumped) ||
+          !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise,
+                      p, jumped)) {
+        if (jumped) {
+          if (a % 2 == 1) failures.add(p.message);
+        } else if (a == 1) {  // out of reach from the start: not a matter of collisions
+          if (!out_of_reach) out_of_reach = p;
+          break;
+        }
         continue;
       }
+      Eigen::VectorXd from = start;
+      if (checks) {  // the fingers open before the arm moves and stay so round the jar
+        from = with_fingers(k, from, c.open_position);
+        pre = with_fingers(k, pre, c.open_position);
+        for (auto& q : line) q = with_fingers(k, q, c.open_position);
+        for (auto& q : rise) q = with_fingers(k, q, c.open_position);
+      }
+      at = line.back();
+      up = rise.back();
+      if (checks) {
+        const double step = checks->planner.max_step;
+        auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
+        if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
+        for (std::size_t j = 0; j < line.size() && !why; ++j)
+          why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
+        for (std::size_t j = 0; j < rise.size() && !why; ++j)
+          why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
+        if (why) {
+          if (a % 2 == 1) failures.add(*why);
+          continue;
+        }
+      }
+      p.steps = {gripper("open", c.open_position, 0.5)};
+      if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
+        if (a % 2 == 1) failures.add(p.message);
+        continue;
+      }
+      for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
+      p.steps.push_back(gripper("close", 0.0, c.close_time));
+      p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
+      for (const auto& q : rise) p.steps.push_back(slow("lift", q, c));
+      p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
+      p.cost += travel(k, pre, at) + travel(k, at, up);
+      p.planning_seconds = since(t0);
+      return p;
     }
-    p.steps = {gripper("open", c.open_position, 0.5)};
-    if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
-      if (a % 2 == 1) failures.add(p.message);
-      continue;
-    }
-    for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
-    p.steps.push_back(gripper("close", 0.0, c.close_time));
-    p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
-    for (const auto& q : rise) p.steps.push_back(slow("lift", q, c));
-    p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
-    p.cost += travel(k, pre, at) + travel(k, at, up);
-    p.planning_seconds = since(t0);
-    return p;
   }
-  auto p = failures.plan(seeds.size());
+  auto p = out_of_reach && failures.empty() ? *out_of_reach : failures.plan(tried);
   p.planning_seconds = since(t0);
   return p;
 }
@@ -505,76 +530,80 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
                 const Eigen::VectorXd& start, const TaskConfig& c, const MotionChecks* checks) {
   const auto t0 = Clock::now();
   const auto& k = ik.kinematics();
-  JarGraspConfig g;
-  g.pre_grasp_distance_m = c.pre_grasp_distance;
-  g.pitch_rad = c.grasp_pitch;
-  const auto targets =
-      jar_grasp(surface_point + Eigen::Vector3d(0, 0, held_jar_centre_height + c.place_above), g);
-  Eigen::Isometry3d above = targets.grasp;
-  above.translation().z() += c.lift;
+  const Eigen::Vector3d held_centre = surface_point + Eigen::Vector3d(0, 0, held_jar_centre_height + c.place_above);
   std::optional<ArmChecker> let_go;
   if (checks) let_go.emplace(checks->checker.holding(std::nullopt));
   const auto seeds = ik_seeds(ik, start, checks);
   const IkSolver arm = arm_alone(ik);
   SeedFailures failures;
-  for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // the arm alone lowers first, as plan_grasp lifts
-    const std::size_t i = a / 2;
-    const IkSolver& lowerer = a % 2 == 0 ? arm : ik;
-    Plan p;
-    bool jumped = false;
-    Eigen::VectorXd over, down, back;
-    std::vector<Eigen::VectorXd> fall, away;  // above to the place, the place back to the pre-grasp distance
-    // The place is solved first and the line up from it after, so that the
-    // arm alone lowers onto it from where it reaches: a place 1 m out that
-    // the whole chain reaches with the torso down is out of the arm's reach
-    // from the torso's height above it. The retreat keeps the open fingers
-    // on the line they came in on, as the approach onto a jar does: one
-    // joint-space move bowed sideways and the fingers met the jar let go
-    // (3 of 20 level-1 runs).
-    if (!solve(ik, targets.grasp, seeds[i], IkGoal::kPose, "the place", down, p) ||
-        !solve_line(lowerer, targets.grasp, above, c.line_spacing, c.line_tolerance, down, "above the place", fall,
-                    p, jumped) ||
-        !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat", away,
-                    p, jumped)) {
-      if (jumped) {
-        if (a % 2 == 1) failures.add(p.message);
-      } else if (a == 1) {
-        return p;
-      }
-      continue;
-    }
-    over = fall.back();  // the line up from the place, turned round to go down it
-    std::reverse(fall.begin(), fall.end());
-    fall.erase(fall.begin());
-    fall.push_back(down);
-    for (auto& q : away) q = with_fingers(k, q, c.open_position);
-    back = away.back();
-    if (checks) {
-      const double step = checks->planner.max_step;
-      const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
-      auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
-      if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
-      for (std::size_t j = 0; j < fall.size() && !why; ++j)
-        why = straight_collision(checks->checker, "lowering onto the place", j == 0 ? over : fall[j - 1], fall[j], step);
-      for (std::size_t j = 0; j < away.size() && !why; ++j)
-        why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
-      if (why) {
-        if (a % 2 == 1) failures.add(*why);
+  std::optional<Plan> out_of_reach;  // the first turn's, when the start's own solve fails
+  std::size_t tried = 0;
+  for (const double turn : approach_turns(c)) {
+    const auto targets = turned_grasp(held_centre, c, turn);
+    Eigen::Isometry3d above = targets.grasp;
+    above.translation().z() += c.lift;
+    for (std::size_t a = 0; a < 2 * seeds.size(); ++a) {  // the arm alone lowers first, as plan_grasp lifts
+      const std::size_t i = a / 2;
+      if (a % 2 == 0) ++tried;
+      const IkSolver& lowerer = a % 2 == 0 ? arm : ik;
+      Plan p;
+      bool jumped = false;
+      Eigen::VectorXd over, down, back;
+      std::vector<Eigen::VectorXd> fall, away;  // above to the place, the place back to the pre-grasp distance
+      // The place is solved first and the line up from it after, so that the
+      // arm alone lowers onto it from where it reaches: a place 1 m out that
+      // the whole chain reaches with the torso down is out of the arm's reach
+      // from the torso's height above it. The retreat keeps the open fingers
+      // on the line they came in on, as the approach onto a jar does: one
+      // joint-space move bowed sideways and the fingers met the jar let go
+      // (3 of 20 level-1 runs).
+      if (!solve(ik, targets.grasp, seeds[i], IkGoal::kPose, "the place", down, p) ||
+          !solve_line(lowerer, targets.grasp, above, c.line_spacing, c.line_tolerance, down, "above the place", fall,
+                      p, jumped) ||
+          !solve_line(ik, targets.grasp, targets.pre_grasp, c.line_spacing, c.line_tolerance, down, "the retreat",
+                      away, p, jumped)) {
+        if (jumped) {
+          if (a % 2 == 1) failures.add(p.message);
+        } else if (a == 1) {
+          if (!out_of_reach) out_of_reach = p;
+          break;
+        }
         continue;
       }
+      over = fall.back();  // the line up from the place, turned round to go down it
+      std::reverse(fall.begin(), fall.end());
+      fall.erase(fall.begin());
+      fall.push_back(down);
+      for (auto& q : away) q = with_fingers(k, q, c.open_position);
+      back = away.back();
+      if (checks) {
+        const double step = checks->planner.max_step;
+        const Eigen::VectorXd open_down = with_fingers(k, down, c.open_position);
+        auto why = pose_collision(checks->checker, {{"above the place", &over}, {"the place", &down}});
+        if (!why) why = pose_collision(*let_go, {{"the retreat", &back}});
+        for (std::size_t j = 0; j < fall.size() && !why; ++j)
+          why = straight_collision(checks->checker, "lowering onto the place", j == 0 ? over : fall[j - 1], fall[j],
+                                   step);
+        for (std::size_t j = 0; j < away.size() && !why; ++j)
+          why = straight_collision(*let_go, "the retreat", j == 0 ? open_down : away[j - 1], away[j], step);
+        if (why) {
+          if (a % 2 == 1) failures.add(*why);
+          continue;
+        }
+      }
+      if (!add_move(p, k, "above the place", start, over, c.speed_scale, checks, checks ? &checks->checker : nullptr)) {
+        if (a % 2 == 1) failures.add(p.message);
+        continue;
+      }
+      for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
+      p.steps.push_back(gripper("open", c.open_position, 0.5));
+      for (const auto& q : away) p.steps.push_back(slow("retreat", q, c));
+      p.cost += travel(k, over, down) + travel(k, down, back);
+      p.planning_seconds = since(t0);
+      return p;
     }
-    if (!add_move(p, k, "above the place", start, over, c.speed_scale, checks, checks ? &checks->checker : nullptr)) {
-      if (a % 2 == 1) failures.add(p.message);
-      continue;
-    }
-    for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
-    p.steps.push_back(gripper("open", c.open_position, 0.5));
-    for (const auto& q : away) p.steps.push_back(slow("retreat", q, c));
-    p.cost += travel(k, over, down) + travel(k, down, back);
-    p.planning_seconds = since(t0);
-    return p;
   }
-  auto p = failures.plan(seeds.size());
+  auto p = out_of_reach && failures.empty() ? *out_of_reach : failures.plan(tried);
   p.planning_seconds = since(t0);
   return p;
 }

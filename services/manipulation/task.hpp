@@ -64,6 +64,15 @@ struct TaskConfig {
   /// m the fingers may stray from such a line between two of its solutions
   /// (less than the 5 mm they clear a jar by).
   double line_tolerance{0.003};
+  /// A jar is round, so a grasp (or a place) may come at it from any side:
+  /// it is tried with the gripper pointing from base_link's origin at the
+  /// jar, then with that approach turned about the jar's vertical axis by
+  /// +-approach_turn, +-2 approach_turn, ... up to approach_turns steps
+  /// each way (rad; a count, 0: straight only). A turn moves the fingers
+  /// round the jar, off a box that stands beside or behind it, and gives
+  /// the arm another posture near the edge of its reach.
+  double approach_turn{0.2};
+  int approach_turns{2};
 };
 
 /// One step of a task.

@@ -6,7 +6,7 @@ namespace tiago::perception {
 
 namespace {
 /// Where the fingers close (the manipulation service's grasp point).
-constexpr const char* kGrasp = "grasp_frame";
+constexpr const char* kGrasp = "hold_frame";  // a held jar's axis
 }  // namespace
 
 RobotBody robot_body(const robot::Kinematics& kinematics, const Eigen::VectorXd& q, double x, double y, double yaw,
@@ -41,9 +41,9 @@ RobotBody robot_body(const robot::Kinematics& kinematics, const Eigen::VectorXd&
       body.parts.push_back(part);
     }
   }
-  const bool has_grasp_frame =
+  const bool has_hold_frame =
       std::any_of(description.frames.begin(), description.frames.end(), [](const auto& f) { return f.name == kGrasp; });
-  if (load_radius > 0 && has_grasp_frame) {
+  if (load_radius > 0 && has_hold_frame) {
     BodyPart load;
     load.part_in_world = base * kinematics.pose(kGrasp, q);
     load.half = Eigen::Vector3d::Constant(load_radius);

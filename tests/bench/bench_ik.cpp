@@ -1,5 +1,5 @@
 // bench_ik: the manipulation service's inverse kinematics (torso lift and
-// 7-DOF arm, grasp_frame, full pose) on random reachable targets: seeded
+// 7-DOF arm, hold_frame, full pose) on random reachable targets: seeded
 // random joint configurations within the limits, their forward kinematics
 // the targets, each solved from one fixed seed configuration (a named
 // pose). The anchor is TRAC-IK, about 99.5 % solved at under 1 ms.

@@ -20,7 +20,8 @@ const std::string kWorld = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
 
 /// The robot parked in front of the counter, facing the honey jar.
 struct Bench {
-  Bench() : sim(world(), robot::load_robot(robot::default_robot_file())), ik(sim.kinematics()) {}
+  Bench() : Bench(world()) {}
+  explicit Bench(sim::World w) : sim(std::move(w), robot::load_robot(robot::default_robot_file())), ik(sim.kinematics()) {}
   static sim::World world() {
     auto w = sim::load_world(kWorld);
     const auto& honey = w.jars[0];
@@ -395,9 +396,12 @@ TEST(ManipulationTask, AGraspWhoseGripperWouldDipIntoTheWorktopIsUnreachableAndS
   const auto plan = plan_grasp(b.ik, b.in_base(low), b.state().q, b.config, &checks);
   EXPECT_EQ(plan.error, TaskError::kUnreachable);
   EXPECT_NE(plan.message.find("east_counter"), std::string::npos) << plan.message;
-  // The seeds' commonest reason, and how many of them met it.
+  // The seeds' commonest reason, how many of them met it, and how many were
+  // tried: 32 for each turn of the approach that got past the start's own solve.
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(plan.message, m, std::regex(R"(\((\d+) of 32 IK solutions tried\))"))) << plan.message;
+  ASSERT_TRUE(std::regex_search(plan.message, m, std::regex(R"(\((\d+) of (\d+) IK solutions tried\))")))
+      << plan.message;
+  EXPECT_GE(std::stoi(m[2]), 32) << plan.message;
   EXPECT_GT(std::stoi(m[1]), 16) << plan.message;
   // Unchecked, the same request has a plan.
   EXPECT_EQ(plan_grasp(b.ik, b.in_base(low), b.state().q, b.config).error, TaskError::kOk);
@@ -428,5 +432,95 @@ TEST(ManipulationTask, TheWayToThePreGraspIsCheckedAgainstTheJarToGrasp) {
   EXPECT_EQ(plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks).error, TaskError::kOk);
 }
 
+// A box stands 1 cm behind the jar, a little to one side (as cereal_yellow
+// stood 1.2 cm behind jam_red in level 1, seed 2). The robot holds a jar's
+// axis at hold_frame, 1.5 cm out from the pads' middle, so the pads reach
+// 1 cm past the axis: the grasp touches nothing but the jar. Held at the
+// pads' middle (grasp_frame), they would reach 2.5 cm past it, into the
+// margin round the box, and the grasp is refused.
+TEST(ManipulationTask, AJarCloseInFrontOfABoxIsGraspedWithTheFingertipsShortOfTheBox) {
+  auto w = Bench::world();
+  const auto& jar = w.jars[0];
+  w.boxes.push_back({"cereal_behind", {0.08, 0.20, 0.30}, 1.0, {0.2, 0.5, 0.9},
+                     jar.base + Eigen::Vector3d(jar.radius + 0.01 + 0.04, 0.02, 0), 0.0});
+  Bench b(w);
+  const auto& honey = b.sim.world().jars[0];
+  const auto& box = b.sim.world().boxes.back();
+  const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  // The box as perception reports it: a column of half its thickness
+  // (manipulation.yaml's box_radius) round its centre, up to its top; with
+  // the margin the behaviour tree checks a stand-point with (the service's
+  // 3 cm and 1.5 cm for where the base stops).
+  SceneConfig margins;
+  margins.margin += 0.015;
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {},
+                       {{box.name, box.base.head<2>(), 0.04, box.base.z() + box.size.z()}}, margins);
+  const auto& p = b.sim.base_pose();
+  const ArmModel model(b.sim.kinematics());
+  const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+  const MotionChecks checks{checker};
+
+  IkConfig at_pads;
+  at_pads.frame = "grasp_frame";
+  ArmModelConfig held_at_pads;
+  held_at_pads.hold_frame = "grasp_frame";
+  const IkSolver ik_at_pads(b.sim.kinematics(), at_pads);
+  const ArmModel model_at_pads(b.sim.kinematics(), held_at_pads);
+  const ArmChecker checker_at_pads(model_at_pads, scene, {p.x, p.y, p.yaw});
+  const MotionChecks checks_at_pads{checker_at_pads};
+  const auto refused = plan_grasp(ik_at_pads, b.in_base(centre), b.state().q, b.config, &checks_at_pads);
+  EXPECT_EQ(refused.error, TaskError::kUnreachable);
+  EXPECT_NE(refused.message.find("finger_link would touch cereal_behind"), std::string::npos) << refused.message;
+
+  const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  const auto start = b.jar(0);
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp);
+  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
+  EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "lifted";
+  const auto touched = touches(b.sim, 0, honey.name);
+  for (const auto& t : touched) ADD_FAILURE() << t;
+  EXPECT_TRUE(touched.empty());
+}
+
+// A jar is round: a grasp straight from the base whose finger would touch
+// a thin bottle standing beside the jar is turned round the jar instead,
+// and that grasp lifts the jar in the simulator.
+TEST(ManipulationTask, AGraspWhoseFingerWouldTouchABottleBesideTheJarTurnsRoundTheJar) {
+  Bench b;
+  const auto& honey = b.sim.world().jars[0];
+  const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  // 9 cm from the jar's axis, 1.1 rad round from straight behind it (the
+  // robot stands on the jar's -x side): by the left finger.
+  const Eigen::Vector2d bottle = centre.head<2>() + 0.09 * Eigen::Vector2d(std::cos(1.1), std::sin(1.1));
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {},
+                       {{"a bottle", bottle, 0.01, centre.z() + 0.2}});
+  const ArmModel model(b.sim.kinematics());
+  const auto& p = b.sim.base_pose();
+  const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+  const MotionChecks checks{checker};
+
+  TaskConfig straight = b.config;
+  straight.approach_turns = 0;
+  const auto refused = plan_grasp(b.ik, b.in_base(centre), b.state().q, straight, &checks);
+  EXPECT_EQ(refused.error, TaskError::kUnreachable);
+  EXPECT_NE(refused.message.find("finger_link would touch a bottle"), std::string::npos) << refused.message;
+
+  ASSERT_GT(b.config.approach_turns, 0);
+  const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  const auto start = b.jar(0);
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp);
+  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
+  EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "lifted";
+  // The fingers closed across a turned approach: the gripper's x axis, level,
+  // points at the jar from aside of the straight line from the base.
+  const Eigen::Vector3d x = b.sim.kinematics().pose("grasp_frame", b.state().q).linear().col(0);
+  const Eigen::Vector3d to_jar = b.in_base(centre);
+  const double turn = std::atan2(x.y(), x.x()) - std::atan2(to_jar.y(), to_jar.x());
+  EXPECT_GT(std::abs(turn), 0.5 * b.config.approach_turn) << turn;
+}
 }  // namespace
 }  // namespace tiago::manipulation
