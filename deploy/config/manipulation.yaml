@@ -11,6 +11,9 @@ close_time: 1.0            # s to close the fingers
 pre_grasp_distance: 0.12   # m back from the jar along the approach
 grasp_pitch: 0.25          # rad the gripper points down, grasping and placing (the forearm clears a worktop's edge)
 lift: 0.10                 # m to lift a grasped jar
+back_up: 0.2               # m the base backs up after a grasp (carry.xml's "back up"): the lifted arm and jar are checked along it
+lift_step: 0.05            # m: when that back-up would touch something (a jar the arm reached past), the lift is raised by this,
+lift_max: 0.20             # ... up to this
 place_above: 0.012         # m: a held jar is let go this far above the surface (from 3 cm it fell, and the judge saw it move 2.6 cm)
 line_spacing: 0.03         # m between IK solutions along the straight approach onto a jar
 line_tolerance: 0.003      # m the fingers may stray from that line between two solutions (closer ones are solved where they would)

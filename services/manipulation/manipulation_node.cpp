@@ -27,6 +27,9 @@ template <class V> void ManipulationConfig::visit(V& v) {
   v("pre_grasp_distance", task.pre_grasp_distance, config::Range{0, 0.5});
   v("grasp_pitch", task.grasp_pitch, config::Range{-1.0, 1.0});
   v("lift", task.lift, config::Range{0, 0.5});
+  v("back_up", task.back_up, config::Range{0, 1.0});
+  v("lift_step", task.lift_step, config::Range{0.01, 0.5});
+  v("lift_max", task.lift_max, config::Range{0, 0.5});
   v("place_above", task.place_above, config::Range{0, 0.1});
   v("line_spacing", task.line_spacing, config::Range{0.005, 0.2});
   v("line_tolerance", task.line_tolerance, config::Range{1e-4, 0.05});
@@ -262,6 +265,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
     const Eigen::Vector3d jar = base * target;
     checks.target = SceneObject{target_label.empty() ? "the jar to grasp" : target_label, jar.head<2>(),
                                 config_.jar_radius, jar.z() + config_.jar_height / 2};
+    checks.grasped = HeldObject{config_.jar_radius, config_.jar_height, c.grasp_pitch};
   }
   const MotionChecks* guard = config_.check_motions ? &checks : nullptr;
   Plan plan;

@@ -332,6 +332,35 @@ std::optional<std::string> straight_collision(const ArmChecker& checker, const c
   return fmt::format("{}: {}", what, describe(*m.collision));
 }
 
+/// Whether the arm at q, holding the jar just grasped, touches nothing while
+/// the base backs straight up c.back_up m from where it stands (checked
+/// every kBackUpStep m). A held jar within the margin of something where it
+/// was lifted (a box beside it, whose faces the camera saw) leaves it, as a
+/// move from within the margin does (add_move): from the first step that
+/// touches nothing on, every step must touch nothing.
+constexpr double kBackUpStep = 0.02;  // m
+std::optional<std::string> back_up_collision(const MotionChecks& checks, const TaskConfig& c,
+                                             const Eigen::VectorXd& q) {
+  if (!checks.grasped || c.back_up <= 0) return std::nullopt;
+  const auto& b = checks.checker.base();
+  const int n = std::max(1, static_cast<int>(std::ceil(c.back_up / kBackUpStep)));
+  std::optional<Collision> beside;
+  bool left = false;
+  for (int i = 0; i <= n; ++i) {
+    const double d = c.back_up * i / n;
+    const ArmChecker at(checks.checker.model(), checks.checker.scene(),
+                        {b.x - d * std::cos(b.yaw), b.y - d * std::sin(b.yaw), b.yaw}, checks.grasped);
+    const auto hit = at.check(q);
+    if (!hit) left = true;
+    else if (left)
+      return fmt::format("the back-up, {:.2f} m back with the jar lifted: {}", d, describe(*hit));
+    else if (!beside)
+      beside = hit;
+  }
+  if (!left) return fmt::format("the back-up with the jar lifted: within the margin all the way: {}", describe(*beside));
+  return std::nullopt;
+}
+
 /// The IK seeds to try: the start, then seeded random configurations.
 std::vector<Eigen::VectorXd> ik_seeds(const IkSolver& ik, const Eigen::VectorXd& start, const MotionChecks* checks) {
   std::vector<Eigen::VectorXd> seeds{start};
@@ -457,8 +486,11 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
   std::size_t tried = 0;
   for (const double turn : approach_turns(c)) {
     const auto targets = turned_grasp(jar_centre, c, turn);
-    Eigen::Isometry3d lifted = targets.grasp;
-    lifted.translation().z() += c.lift;
+    const auto lifted = [&](double lift) {
+      Eigen::Isometry3d t = targets.grasp;
+      t.translation().z() += lift;
+      return t;
+    };
     // Each seed lifts with the arm alone, then (if that fails or touches
     // something) with the whole chain. The lift is a line of IK solutions,
     // as the approach is: one joint-space move of the arm alone swings the
@@ -469,13 +501,13 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
       const IkSolver& lifter = a % 2 == 0 ? arm : ik;
       Plan p;
       bool jumped = false;
-      Eigen::VectorXd pre, at, up;
+      Eigen::VectorXd pre, at;
       std::vector<Eigen::VectorXd> line, rise;  // pre-grasp to grasp, grasp to lifted, straight
       if (!solve(ik, targets.pre_grasp, seeds[i], IkGoal::kPose, "the pre-grasp pose", pre, p) ||
           !solve_line(ik, targets.pre_grasp, targets.grasp, c.line_spacing, c.line_tolerance, pre, "the grasp pose",
                       line, p, jumped) ||
-          !solve_line(lifter, targets.grasp, lifted, c.line_spacing, c.line_tolerance, line.back(), "the lift", rise,
-                      p, jumped)) {
+          !solve_line(lifter, targets.grasp, lifted(c.lift), c.line_spacing, c.line_tolerance, line.back(), "the lift",
+                      rise, p, jumped)) {
         if (jumped) {
           if (a % 2 == 1) failures.add(p.message);
         } else if (a == 1) {  // out of reach from the start: not a matter of collisions
@@ -492,20 +524,44 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
         for (auto& q : rise) q = with_fingers(k, q, c.open_position);
       }
       at = line.back();
-      up = rise.back();
       if (checks) {
         const double step = checks->planner.max_step;
+        const auto lift_collision = [&](const std::vector<Eigen::VectorXd>& up) {
+          auto why = pose_collision(*empty_hand, {{"the lift", &up.back()}});
+          for (std::size_t j = 0; j < up.size() && !why; ++j)
+            why = straight_collision(*empty_hand, "the lift", j == 0 ? at : up[j - 1], up[j], step);
+          return why;
+        };
         auto why = pose_collision(*to_pre_grasp, {{"the pre-grasp pose", &pre}});
-        if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}, {"the lift", &up}});
+        if (!why) why = pose_collision(*empty_hand, {{"the grasp pose", &at}});
         for (std::size_t j = 0; j < line.size() && !why; ++j)
           why = straight_collision(*empty_hand, "the approach onto the jar", j == 0 ? pre : line[j - 1], line[j], step);
-        for (std::size_t j = 0; j < rise.size() && !why; ++j)
-          why = straight_collision(*empty_hand, "the lift", j == 0 ? at : rise[j - 1], rise[j], step);
+        if (!why) why = lift_collision(rise);
+        bool back_up_touches = false;
+        if (!why) back_up_touches = (why = back_up_collision(*checks, c, rise.back())).has_value();
+        // A back-up that would touch something (another jar the arm reached
+        // past) with the jar lifted higher, as far as the arm lifts it
+        // touching nothing.
+        for (double lift = c.lift + c.lift_step; back_up_touches && lift <= c.lift_max + 1e-9; lift += c.lift_step) {
+          std::vector<Eigen::VectorXd> higher;
+          Plan unused;
+          bool unused_jump = false;
+          if (!solve_line(lifter, targets.grasp, lifted(lift), c.line_spacing, c.line_tolerance, at, "the lift", higher,
+                          unused, unused_jump))
+            break;
+          for (auto& q : higher) q = with_fingers(k, q, c.open_position);
+          if (lift_collision(higher)) break;
+          if (back_up_collision(*checks, c, higher.back())) continue;
+          rise = std::move(higher);
+          why.reset();
+          back_up_touches = false;
+        }
         if (why) {
           if (a % 2 == 1) failures.add(*why);
           continue;
         }
       }
+      const Eigen::VectorXd up = rise.back();
       p.steps = {gripper("open", c.open_position, 0.5)};
       if (!add_move(p, k, "pre-grasp", from, pre, c.speed_scale, checks, to_pre_grasp ? &*to_pre_grasp : nullptr)) {
         if (a % 2 == 1) failures.add(p.message);
@@ -620,6 +676,7 @@ Plan plan_grasp_from(const IkSolver& ik, const ArmModel& model, const ArmScene& 
   const ArmChecker checker(model, scene, base);
   MotionChecks checks{checker, planner};
   checks.target = SceneObject{"the jar to grasp", jar_centre.head<2>(), jar.radius, jar_centre.z() + jar.height / 2};
+  checks.grasped = HeldObject{jar.radius, jar.height, c.grasp_pitch};
   const auto world_to_base = ik.kinematics().base_link_in_world(base.x, base.y, base.yaw).inverse();
   return plan_grasp(ik, world_to_base * jar_centre, start, c, &checks);
 }

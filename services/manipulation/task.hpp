@@ -59,6 +59,15 @@ struct TaskConfig {
   /// down upright): the forearm clears a worktop's edge it crosses aslant
   double grasp_pitch{0.25};
   double lift{0.10};                 ///< m to lift a grasped jar
+  /// m the base backs straight up after a grasp, the jar lifted (the
+  /// behaviour tree's "back up", services/bt/trees/carry.xml): with checks,
+  /// the arm and the jar are checked along it; 0: not checked.
+  double back_up{0.2};
+  /// When the back-up at `lift` would touch something (a jar grasped past
+  /// another in front of it, whose top is 1.5 cm above the lifted jar's
+  /// base), the lift is raised by lift_step up to lift_max (m).
+  double lift_step{0.05};
+  double lift_max{0.20};
   double place_above{0.012};         ///< m: a held jar's base is released this far above the surface
   double line_spacing{0.03};         ///< m between the IK solutions of the straight approach onto a jar
   /// m the fingers may stray from such a line between two of its solutions
@@ -130,6 +139,9 @@ struct MotionChecks {
   /// it), and left out from there on.
   std::optional<SceneObject> target{};
   double target_margin{0.01};  ///< m
+  /// plan_grasp: the jar once held, checked in the lifted pose along the
+  /// back-up (TaskConfig::back_up); without it the back-up is not checked.
+  std::optional<HeldObject> grasped{};
 };
 
 /// The steps of each request, or why there are none. `start` is the
@@ -159,7 +171,9 @@ Plan plan_reach(const IkSolver& ik, const Eigen::Vector3d& target, const Eigen::
 /// check the forces, lift, check it is still held. With checks the jar
 /// being grasped must not be in the checker's scene, and the checker's
 /// held object is ignored (the hand is empty until the close; during the
-/// lift the jar leaves the surface it stands on).
+/// lift the jar leaves the surface it stands on); with checks->grasped the
+/// lifted arm and jar are checked along the back-up that follows, and the
+/// lift raised when they would touch.
 Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eigen::VectorXd& start,
                 const TaskConfig& c, const MotionChecks* checks = nullptr);
 /// Above the spot, down until the held jar's base is just above

@@ -29,6 +29,25 @@ TEST(MissionTrees, TheShippedTreesLoadWithTheMissionNodes) {
   }
 }
 
+// The grasp's plan checks the lifted jar along a back-up of
+// TaskConfig::back_up (and lifts it higher when that would touch): the
+// tree's back-up after a grasp must be that one.
+TEST(MissionTrees, TheBackUpAfterAGraspIsTheOneTheGraspIsPlannedFor) {
+  MissionContext context;
+  Factory factory;
+  register_mission_nodes(factory, context);
+  TreeOptions options;
+  options.clock = [] { return 0.0; };
+  const auto tree = factory.load_file(TIAGO_SOURCE_DIR "/services/bt/trees/three_jars.xml", options);
+  int back_ups = 0;
+  tree.visit([&](const Node& n, int) {
+    if (n.type() != "DriveStraight" || n.name() != "back up") return;
+    ++back_ups;
+    EXPECT_DOUBLE_EQ(n.get_input<double>("distance"), -manipulation::TaskConfig{}.back_up) << "line " << n.line();
+  });
+  EXPECT_GT(back_ups, 0);
+}
+
 TEST(MissionTrees, TheTreesHoldNoCoordinatesOfTheRoom) {
   // A position is "x;y" or "x;y;z" in a port; the trees must find them all.
   const std::regex position(R"(="\s*-?[0-9.]+\s*;\s*-?[0-9.]+)");

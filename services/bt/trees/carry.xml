@@ -69,6 +69,8 @@
           <Say message="gripped" what="{label}"/>
         </Sequence>
       </RetryUntilSuccessful>
+      <!-- The grasp is planned for this back-up (manipulation's back_up):
+           it lifts the jar clear of what the back-up would drag it through. -->
       <DriveStraight name="back up" distance="-0.2"/>
       <ArmPose name="carry" pose="tucked"/>
       <!-- A spot that turns out not to do (the arm's plan from where the

@@ -522,5 +522,69 @@ TEST(ManipulationTask, AGraspWhoseFingerWouldTouchABottleBesideTheJarTurnsRoundT
   const double turn = std::atan2(x.y(), x.x()) - std::atan2(to_jar.y(), to_jar.x());
   EXPECT_GT(std::abs(turn), 0.5 * b.config.approach_turn) << turn;
 }
+// A jar grasped past another in front of it (level 1, seed 16): lifted the
+// usual 10 cm, its base is 1.5 cm below the other's top, and the base's
+// back-up after the grasp (the behaviour tree's) drags it through that jar.
+// The plan checks the lifted arm and jar along the back-up and lifts
+// higher; in the simulator the grasp and the back-up touch nothing else.
+TEST(ManipulationTask, AJarGraspedPastAnotherIsLiftedClearOfItForTheBackUp) {
+  // Where they stood in that run, from the honey jar: jam_purple 19 cm in
+  // front of it and to the right, the base where the stand-point search put it.
+  auto w = Bench::world();
+  const Eigen::Vector3d honey_base = w.jars[0].base;
+  w.jars[2].base = honey_base + Eigen::Vector3d(-0.138, -0.131, 0);
+  w.robot_start = {honey_base.x() - 0.824, honey_base.y() - 0.224, 0.51};
+  const auto& honey = w.jars[0];
+  const auto& jam = w.jars[2];
+  const ArmScene scene(places::load_places(places::default_places_file()), {}, {},
+                       {{jam.label, jam.base.head<2>(), jam.radius, jam.base.z() + jam.height}});
+  const ArmModel model(robot::Kinematics(robot::load_robot(robot::default_robot_file())));
+  const ArmChecker checker(model, scene, {w.robot_start.x, w.robot_start.y, w.robot_start.yaw});
+  MotionChecks unchecked{checker}, checks{checker};
+  checks.grasped = HeldObject{honey.radius, honey.height, TaskConfig{}.grasp_pitch};
+
+  // Plans the grasp with `checks` and `config`, grasps, backs the base up;
+  // the jar's lift, and what else the robot touched.
+  const auto grasp_and_back_up = [&](const MotionChecks& with, const TaskConfig& config, double& lift,
+                                     std::vector<std::string>& touched) {
+    Bench b(w);
+    const auto start = b.jar(0);
+    const Eigen::Vector3d centre = start.translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+    const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, config, &with);
+    ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+    Task grasp(plan.steps, b.sim.kinematics(), config);
+    b.run(grasp);
+    ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
+    lift = b.jar(0).translation().z() - start.translation().z();
+    const Eigen::Vector2d from(b.sim.base_pose().x, b.sim.base_pose().y);
+    while ((Eigen::Vector2d(b.sim.base_pose().x, b.sim.base_pose().y) - from).norm() < config.back_up) {
+      ASSERT_FALSE(b.sim.command_wheels(-2.0, -2.0).has_value());
+      b.sim.step(0.01);
+    }
+    ASSERT_FALSE(b.sim.command_wheels(0, 0).has_value());
+    for (int i = 0; i < 100; ++i) b.sim.step(0.01);
+    EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "still held";
+    touched = touches(b.sim, 0, honey.name);
+  };
+  const TaskConfig config;
+  double lift = 0;
+  std::vector<std::string> touched;
+  grasp_and_back_up(unchecked, config, lift, touched);
+  EXPECT_NEAR(lift, config.lift, 0.01);
+  ASSERT_FALSE(touched.empty()) << "without the check, the lifted jar meets jam_purple";
+  EXPECT_NE(touched.front().find(jam.name), std::string::npos) << touched.front();
+
+  TaskConfig low = config;
+  low.lift_max = low.lift;
+  Bench b(w);
+  const Eigen::Vector3d centre = b.jar(0).translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+  EXPECT_EQ(plan_grasp(b.ik, b.in_base(centre), b.state().q, low, &checks).error, TaskError::kUnreachable)
+      << "no lift of 10 cm clears jam_purple";
+
+  grasp_and_back_up(checks, config, lift, touched);
+  EXPECT_GT(lift, config.lift + 0.02) << "lifted higher than the usual lift";
+  for (const auto& t : touched) ADD_FAILURE() << t;
+  EXPECT_TRUE(touched.empty());
+}
 }  // namespace
 }  // namespace tiago::manipulation
