@@ -170,6 +170,31 @@ TEST(Navigator, AnEndThatTurnsOutBesideAWallMovesToWhereTheRobotFits) {
                                           "wall by the cspace's margin, not 0.29 m from it";
 }
 
+TEST(Navigator, AnEndBesideAWallWithNoFreeCellNearItFailsWithWhereAndWhy) {
+  // As above, but the map by the first replan has no free cell within the
+  // planner's goal tolerance of the end: the request fails, saying what
+  // blocks the end and why no new path was found.
+  grid::OccupancyGrid walled = room();
+  for (int i = 0; i < static_cast<int>(walled.data.size()); ++i)
+    if (walled.info.centre(walled.info.cell(i)).x() > 1.3) walled.data[static_cast<std::size_t>(i)] = grid::kOccupied;
+  World world(room());
+  for (double y = -1.45; y <= 1.45; y += 0.02) world.points.emplace_back(2.0, y);
+  Navigator nav({}, kTiago, world);
+  nav.offer(go_to(1.71, 0.0), world.now, world.measured());
+  world.cspace = World(walled).cspace;
+  world.run(nav);
+  ASSERT_EQ(world.results.size(), 1u);
+  const auto& r = world.results[0];
+  EXPECT_EQ(r.status, Result::Status::kPlanFailed) << r.message;
+  double x = 0, y = 0;
+  ASSERT_EQ(std::sscanf(r.message.c_str(), "something at (%lf, %lf) blocks the end of the path", &x, &y), 2) << r.message;
+  EXPECT_NEAR(x, 2.0, 0.01);
+  EXPECT_NEAR(y, 0.0, 0.03);
+  EXPECT_NE(r.message.find("planning failed: "), std::string::npos) << r.message;
+  EXPECT_LT(world.pose.x, 1.3) << "stopped where the map is still free";
+  EXPECT_GT(world.closest, 0.0);
+}
+
 TEST(Navigator, AWayBlockedForGoodStopsBeforeTheObstacleAndFailsAsBlocked) {
   // A wall across the room that neither the map nor any new path knows of:
   // the guard stops the robot short of it and the request ends blocked.
