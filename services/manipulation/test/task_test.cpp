@@ -61,6 +61,15 @@ struct Bench {
       sim.step(0.01);
     }
   }
+  /// Runs a grasp's plan to its end: it must succeed and leave jar `i` lifted.
+  void grasp(const Plan& plan, std::size_t i = 0) {
+    ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+    const double z = jar(i).translation().z();
+    Task task(plan.steps, sim.kinematics(), config);
+    run(task);
+    ASSERT_EQ(task.error(), TaskError::kOk) << task.message() << " in " << task.phase();
+    EXPECT_GT(jar(i).translation().z(), z + 0.08) << "lifted";
+  }
   /// A jar's centre in base_link, as perception would give it.
   Eigen::Vector3d in_base(const Eigen::Vector3d& world_point) const {
     const auto& p = sim.base_pose();
@@ -472,13 +481,7 @@ TEST(ManipulationTask, AJarCloseInFrontOfABoxIsGraspedWithTheFingertipsShortOfTh
   EXPECT_EQ(refused.error, TaskError::kUnreachable);
   EXPECT_NE(refused.message.find("finger_link would touch cereal_behind"), std::string::npos) << refused.message;
 
-  const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
-  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
-  const auto start = b.jar(0);
-  Task grasp(plan.steps, b.sim.kinematics(), b.config);
-  b.run(grasp);
-  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
-  EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "lifted";
+  ASSERT_NO_FATAL_FAILURE(b.grasp(plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks)));
   const auto touched = touches(b.sim, 0, honey.name);
   for (const auto& t : touched) ADD_FAILURE() << t;
   EXPECT_TRUE(touched.empty());
@@ -508,13 +511,7 @@ TEST(ManipulationTask, AGraspWhoseFingerWouldTouchABottleBesideTheJarTurnsRoundT
   EXPECT_NE(refused.message.find("finger_link would touch a bottle"), std::string::npos) << refused.message;
 
   ASSERT_GT(b.config.approach_turns, 0);
-  const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks);
-  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
-  const auto start = b.jar(0);
-  Task grasp(plan.steps, b.sim.kinematics(), b.config);
-  b.run(grasp);
-  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message() << " in " << grasp.phase();
-  EXPECT_GT(b.jar(0).translation().z(), start.translation().z() + 0.08) << "lifted";
+  ASSERT_NO_FATAL_FAILURE(b.grasp(plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &checks)));
   // The fingers closed across a turned approach: the gripper's x axis, level,
   // points at the jar from aside of the straight line from the base.
   const Eigen::Vector3d x = b.sim.kinematics().pose("grasp_frame", b.state().q).linear().col(0);
