@@ -63,7 +63,7 @@ tiago_warnings(tiago_bt)
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(bt_mission_tests
     SOURCES test/mission_trees_test.cpp test/mission_nodes_test.cpp
-    LIBS tiago::bt_mission tiago::test_support
+    LIBS tiago::bt_mission tiago::test_support yaml-cpp
     LABELS "unit;bt" TIMEOUT 30)
   target_compile_definitions(bt_mission_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -4,6 +4,7 @@
 #include "services/bt/target_tally.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <fstream>
 #include <regex>
@@ -39,6 +40,9 @@ TEST(MissionTrees, TheBackUpAfterAGraspIsTheOneTheGraspIsPlannedFor) {
   TreeOptions options;
   options.clock = [] { return 0.0; };
   const auto tree = factory.load_file(TIAGO_SOURCE_DIR "/services/bt/trees/three_jars.xml", options);
+  // tiago_manipulation reads the deployment's file; tiago_bt's choices use the defaults.
+  const double shipped = YAML::LoadFile(TIAGO_SOURCE_DIR "/deploy/config/manipulation.yaml")["back_up"].as<double>();
+  EXPECT_DOUBLE_EQ(shipped, manipulation::TaskConfig{}.back_up) << "deploy/config/manipulation.yaml";
   int back_ups = 0;
   tree.visit([&](const Node& n, int) {
     if (n.type() != "DriveStraight" || n.name() != "back up") return;
