@@ -146,6 +146,9 @@ ArmScene::ArmScene(const places::Places& places, const grid::GridInfo& map_info,
   const Eigen::Vector2d pad = Eigen::Vector2d::Constant(config.padding + config.resolution);
   info_ = grid::covering(lo - pad, hi + pad, config.resolution);
   tops_.assign(info_.size(), kNothing);
+  blocks_x_ = (info_.width + kBlock - 1) / kBlock;
+  blocks_y_ = (info_.height + kBlock - 1) / kBlock;
+  block_reach_.assign(static_cast<std::size_t>(blocks_x_) * static_cast<std::size_t>(blocks_y_), kNothing);
   kinds_.assign(info_.size(), SourceKind::kNone);
   sources_.assign(info_.size(), 0);
 
@@ -259,6 +262,9 @@ void ArmScene::raise(grid::Cell c, float top, SourceKind kind, std::uint16_t sou
   const auto i = static_cast<std::size_t>(info_.index(c));
   if (top <= tops_[i]) return;
   tops_[i] = top;
+  auto& block = block_reach_[static_cast<std::size_t>((c.y / kBlock) * blocks_x_ + c.x / kBlock)];
+  // A micrometre up: a bound, whatever float's rounding of the sum.
+  block = std::max(block, top + static_cast<float>(margin(kind)) + 1e-6f);
   kinds_[i] = kind;
   sources_[i] = source;
 }

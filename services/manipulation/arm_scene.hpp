@@ -123,11 +123,26 @@ class ArmScene {
   const SceneConfig& config() const { return config_; }
   bool empty() const { return tops_.empty(); }
 
+  /// Cells per side of a block of the scene (below).
+  static constexpr int kBlock = 4;
+  /// An upper bound on top + margin over the block of kBlock x kBlock cells
+  /// that holds cell (kBlock bx, kBlock by), kNothing outside the grid: a
+  /// sphere whose lowest point is at or above it touches nothing in the
+  /// block. The arm's check passes over such blocks, which for the arm
+  /// above a table or a worktop are nearly all of them.
+  float block_reach(int bx, int by) const {
+    return bx >= 0 && by >= 0 && bx < blocks_x_ && by < blocks_y_
+               ? block_reach_[static_cast<std::size_t>(by * blocks_x_ + bx)]
+               : kNothing;
+  }
+
  private:
   void raise(grid::Cell c, float top, SourceKind kind, std::uint16_t source);
   grid::GridInfo info_;
   SceneConfig config_;
   std::vector<float> tops_;
+  int blocks_x_{0}, blocks_y_{0};
+  std::vector<float> block_reach_;  ///< block_reach's, kept by raise()
   std::vector<SourceKind> kinds_;
   std::vector<std::uint16_t> sources_;  ///< index into names_ (surfaces, then objects)
   std::vector<std::string> names_;

@@ -122,10 +122,24 @@ std::optional<Collision> ArmChecker::check(const Eigen::VectorXd& q) const {
     if (scene_->empty()) return std::nullopt;
     const double R_max = s.radius + max_margin;
     const double lowest = c.z() - R_max;
+    // The cells of the grid within R_max in x and y, in rows; a block of
+    // them whose reach (top and margin) the sphere clears is passed over whole.
     const auto a = info.cell_of(c.head<2>() - Eigen::Vector2d::Constant(R_max));
     const auto b = info.cell_of(c.head<2>() + Eigen::Vector2d::Constant(R_max));
-    for (int y = a.y; y <= b.y; ++y)
-      for (int x = a.x; x <= b.x; ++x) {
+    const int x0 = std::max(a.x, 0), x1 = std::min(b.x, info.width - 1);
+    const int y0 = std::max(a.y, 0), y1 = std::min(b.y, info.height - 1);
+    constexpr int B = ArmScene::kBlock;
+    const double bottom = c.z() - s.radius;
+    bool near = false;
+    for (int by = y0 / B; by <= y1 / B && !near; ++by)
+      for (int bx = x0 / B; bx <= x1 / B && !near; ++bx) near = scene_->block_reach(bx, by) > bottom;
+    if (!near) return std::nullopt;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (scene_->block_reach(x / B, y / B) <= bottom) {
+          x = (x / B + 1) * B - 1;  // the block's last cell; the loop steps past it
+          continue;
+        }
         const float top = scene_->top({x, y});
         if (top <= lowest) continue;
         // The distance from the sphere's centre to the column of the cell.

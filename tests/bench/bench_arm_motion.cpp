@@ -4,8 +4,12 @@
 // scan plane as the "map", the other jars and boxes as detections), the
 // honey jar is planned for from a grid of base poses in front of the
 // counter with plan_grasp and its checks; and the named-pose move from a
-// lifted grasp back to tucked, carrying the jar. Figures on stdout as
-// FIGURE lines (DESIGN.md).
+// lifted grasp back to tucked, carrying the jar; and, as the tree's
+// PlaceSpot pays it, plan_place_from onto spots near the kitchen table's
+// east edge from base poses east of them, carrying a jar from tucked; and
+// the single check that RRT-Connect pays for every configuration, at
+// seeded random configurations of the arm over that table.
+// Figures on stdout as FIGURE lines (DESIGN.md).
 #include "common/robot/kinematics.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/manipulation/task.hpp"
@@ -16,6 +20,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace {
@@ -115,7 +120,52 @@ int main() {
     fmt::print("tuck carrying the jar: {} ({} moves){}\n", to_string(tuck.error), tuck_moves,
                tuck.replanned.empty() ? "" : ", " + tuck.replanned.front());
   }
+  // Places onto the table, from tucked, as PlaceSpot rates its spots.
+  const auto& table = places.placement();
+  const HeldObject held{honey.radius, honey.height, config.grasp_pitch};
+  std::vector<double> place_ms;
+  int placeable = 0;
+  const auto place_t0 = Clock::now();
+  for (double sy = table.lo().y() + 0.1; sy <= table.hi().y() - 0.1 + 1e-9; sy += 0.3)
+    for (double sx : {table.hi().x() - 0.1, table.hi().x() - 0.3}) {
+      const Eigen::Vector3d spot(sx, sy, table.height);
+      for (double d : {0.55, 0.7})
+        for (double dyaw : {-0.4, 0.0, 0.4}) {
+          const double x = table.hi().x() + d, y = sy;
+          const auto t0 = Clock::now();
+          const auto plan = plan_place_from(ik, model, scene, {x, y, M_PI + dyaw}, spot, held, tucked, config);
+          place_ms.push_back(ms_since(t0));
+          placeable += plan.error == TaskError::kOk;
+        }
+    }
+  const double place_total_ms = ms_since(place_t0);
+
+  // One check at random configurations within the joint limits, the base
+  // facing the table's east edge: the joint planner's workload.
+  std::mt19937 rng(7);
+  std::vector<Eigen::VectorXd> samples;
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::VectorXd q = tucked;
+    for (const auto& j : k.description().joints) {
+      const int qi = k.joint_index(j.name);
+      if (qi >= 0 && j.upper > j.lower) q[qi] = std::uniform_real_distribution<double>(j.lower, j.upper)(rng);
+    }
+    samples.push_back(q);
+  }
+  const ArmChecker over_table(model, scene, {table.hi().x() + 0.6, (table.lo().y() + table.hi().y()) / 2, M_PI},
+                              held);
+  std::vector<double> check_us;
+  int touching = 0;
+  for (int round = 0; round < 5; ++round) {
+    touching = 0;
+    const auto t0 = Clock::now();
+    for (const auto& q : samples) touching += !over_table.free(q);
+    check_us.push_back(1e3 * ms_since(t0) / static_cast<double>(samples.size()));
+  }
   fmt::print("{} base poses, {} with a plan ({} of them replanned round something)\n", total, ok, replanned);
+  fmt::print("{} place plans onto {}, {} of them found\n", place_ms.size(), table.name, placeable);
+  fmt::print("{} random configurations over {}, {} of them touching something\n", samples.size(), table.name,
+             touching);
   fmt::print("FIGURE arm_scene_build_median_ms {:.2f} ms\n", stats::percentile(scene_ms, 0.5));
   fmt::print("FIGURE plan_grasp_unchecked_median_ms {:.3f} ms\n", stats::percentile(unchecked_ms, 0.5));
   fmt::print("FIGURE plan_grasp_checked_median_ms {:.3f} ms\n", stats::percentile(checked_ms, 0.5));
@@ -125,5 +175,8 @@ int main() {
   fmt::print("FIGURE plan_grasp_base_poses_ok {:.3f} fraction\n", total ? double(ok) / total : 0.0);
   fmt::print("FIGURE plan_grasp_cost_median {:.2f} rad\n", stats::percentile(cost, 0.5));
   fmt::print("FIGURE tuck_carrying_ms {:.3f} ms\n", tuck_ms);
+  fmt::print("FIGURE plan_place_from_median_ms {:.3f} ms\n", stats::percentile(place_ms, 0.5));
+  fmt::print("FIGURE plan_place_from_total_ms {:.1f} ms\n", place_total_ms);
+  fmt::print("FIGURE arm_check_median_us {:.2f} us\n", stats::percentile(check_us, 0.5));
   return 0;
 }
