@@ -26,6 +26,7 @@
 #include "services/manipulation/motion_check.hpp"
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace tiago::bt {
@@ -481,23 +482,37 @@ FootprintCheck footprint_check(const grid::OccupancyGrid& map, const places::Pla
   };
 }
 
-/// A stand pose for `work` on `target`; logs the choice or why there is none.
-std::optional<Stand> stand_for(const MissionContext& m, const Eigen::Vector3d& target, bool place,
-                               const StandConfig& config, bool quiet = false) {
-  const auto cs = cspace_of(m);
+/// What choosing a stand-point needs that is the same for every target:
+/// the configuration space, the walk lengths from the robot over it, and
+/// the lidar's map for the footprint check.
+struct StandGround {
+  grid::OccupancyGrid cspace;
+  grid::Grid<float> walk;
+  std::optional<grid::OccupancyGrid> map;
+};
+
+/// Logs why there is none.
+std::optional<StandGround> stand_ground(const MissionContext& m) {
+  auto cs = cspace_of(m);
   const auto robot = m.position();
   if (!cs || !robot) {
     log::warn("bt: {}: no configuration space or no pose to choose a stand-point with", stamp(m));
     return std::nullopt;
   }
-  const auto walk = walk_distances(*cs, *robot, 100, 0.5);
-  const auto scene = scene_of(m, target);
+  auto walk = walk_distances(*cs, *robot, 100, 0.5);
   const auto map_msg = m.settled(m.map);
-  const auto map = map_msg ? std::optional(dds::from_msg(*map_msg)) : std::nullopt;
-  const auto choice =
-      choose_stand(*cs, walk, target.head<2>(), config, arm_check(m, scene, target, place),
-                   map ? footprint_check(*map, *m.places, m.ik->kinematics().description().base.footprint_radius)
-                       : FootprintCheck{});
+  return StandGround{std::move(*cs), std::move(walk),
+                     map_msg ? std::optional(dds::from_msg(*map_msg)) : std::nullopt};
+}
+
+/// A stand pose for `work` on `target`; logs the choice or why there is none.
+std::optional<Stand> stand_for(const MissionContext& m, const StandGround& ground, const Eigen::Vector3d& target,
+                               bool place, const StandConfig& config, bool quiet = false) {
+  const auto scene = scene_of(m, target);
+  const auto choice = choose_stand(
+      ground.cspace, ground.walk, target.head<2>(), config, arm_check(m, scene, target, place),
+      ground.map ? footprint_check(*ground.map, *m.places, m.ik->kinematics().description().base.footprint_radius)
+                 : FootprintCheck{});
   const std::string what = place ? "an IK solution for the place" : "an IK solution for the grasp";
   if (!choice.best) {
     if (!quiet)
@@ -529,7 +544,9 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
         const auto work = n.get_input<std::string>("work");
         if (work != "grasp" && work != "place")
           throw std::runtime_error(n.describe() + ": work must be grasp or place, not '" + work + "'");
-        const auto s = stand_for(m, {t[0], t[1], t[2]}, work == "place", StandConfig{});
+        const auto ground = stand_ground(m);
+        if (!ground) return Status::kFailure;
+        const auto s = stand_for(m, *ground, {t[0], t[1], t[2]}, work == "place", StandConfig{});
         if (!s) return Status::kFailure;
         n.set_output("pose", to_vec(s->pose));
         n.set_output("approach", to_vec(s->approach));
@@ -562,20 +579,31 @@ void register_choice_nodes(Factory& f, MissionContext& m) {
                     obstacles.size());
           return Status::kFailure;
         }
+        const auto ground = stand_ground(m);
+        if (!ground) return Status::kFailure;
+        // A stand-point outside the cspace's margin beats any in it,
+        // whatever their costs (stand_points.hpp): the spots' stands in the
+        // margin are looked for only when no spot has one outside. Within a
+        // round, a spot's poses are checked only while they could beat the
+        // best stand so far.
         StandConfig c;
         c.max_checks = 12;
         c.enough = 2;
         std::optional<Stand> best;
         Eigen::Vector3d best_spot{0, 0, 0};
-        for (const auto& p : spots) {
-          const Eigen::Vector3d spot(p.x(), p.y(), table.height);
-          const auto s = stand_for(m, spot, true, c, true);
-          // A spot whose stand-point is outside the cspace's margin beats
-          // any whose is in it, whatever their costs (stand_points.hpp).
-          if (s && (!best || std::pair(s->closer > 0, s->cost) < std::pair(best->closer > 0, best->cost))) {
-            best = s;
-            best_spot = spot;
+        for (const bool in_margin : {false, true}) {
+          c.outside = !in_margin;
+          c.inside = in_margin;
+          for (const auto& p : spots) {
+            c.beat = best ? best->cost : std::numeric_limits<double>::infinity();
+            const Eigen::Vector3d spot(p.x(), p.y(), table.height);
+            const auto s = stand_for(m, *ground, spot, true, c, true);
+            if (s && (!best || s->cost < best->cost)) {
+              best = s;
+              best_spot = spot;
+            }
           }
+          if (best) break;
         }
         if (!best) {
           log::warn("bt: {}: out of reach: none of the {} free spots on {} has a stand-point with an IK solution "

@@ -129,20 +129,20 @@ StandChoice choose_stand(const grid::OccupancyGrid& cs, const grid::Grid<float>&
     checked = 0;
     std::vector<int> refused(static_cast<std::size_t>(std::max(1, config.sectors)), 0);
     for (const auto i : order) {
-      if (done()) break;
+      if (done() || candidates[i].cost >= config.beat) break;  // the rest are no cheaper
       auto& n = refused[static_cast<std::size_t>(sector_of[i])];
       if (n >= config.sector_refusals) later.push_back(i);
       else if (!check(i)) ++n;
     }
     for (const auto i : later) {
       if (done()) break;
-      check(i);
+      if (candidates[i].cost < config.beat) check(i);
     }
   };
   // A pose in the margin, approached straight, only when none outside it
   // will do: it has a budget of checks of its own.
-  pass(false);
-  if (!out.best) pass(true);
+  if (config.outside) pass(false);
+  if (config.inside && !out.best) pass(true);
   std::stable_sort(out.refusals.begin(), out.refusals.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   return out;

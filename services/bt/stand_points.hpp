@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,15 @@ struct StandConfig {
   /// corner of two worktops is within reach only from the corner of the
   /// floor the footprint clears.
   int approach_cspace{99};
+  /// The passes that run: the candidates outside the configuration space's
+  /// margin, then, if none of them passed, those in it.
+  bool outside{true};
+  bool inside{true};
+  /// Candidates whose cost before the arm's term is not below this are not
+  /// given to the reach check: the caller has a stand this cheap already
+  /// (PlaceSpot, from the spots it rated before). The arm's term is never
+  /// negative, so they could not beat it.
+  double beat{std::numeric_limits<double>::infinity()};
 };
 
 /// A base pose and what it costs.

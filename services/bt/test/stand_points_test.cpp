@@ -124,6 +124,64 @@ TEST(StandPoints, APoseInTheMarginIsApproachedStraightFromOneOutsideIt) {
   EXPECT_FALSE(choose_stand(g, walk, jar, StandConfig{}, within(0.65, jar), blocked).best);
 }
 
+// PlaceSpot rates up to 24 spots, each from up to 12 stand poses; a
+// refused pose costs the joint planner's whole budget (20-40 s of the
+// tree's time per place at 2d5201e). A pose that could not beat a stand
+// the caller already has is not checked, and the answer is the same.
+TEST(StandPoints, APoseThatCannotBeatTheCallersStandIsNotChecked) {
+  const auto g = room_with_counter();
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  int calls = 0;
+  const auto counted = [&](const Eigen::Vector3d& pose, std::string& why) {
+    ++calls;
+    return within(0.9)(pose, why);
+  };
+  const auto all = choose_stand(g, walk, {3.2, 2.0}, StandConfig{}, counted);
+  ASSERT_TRUE(all.best);
+  const int all_calls = calls;
+  EXPECT_EQ(all_calls, StandConfig{}.enough) << "the cheapest four pass";
+
+  // A bound just above the best's cost: fewer checks, the same best.
+  StandConfig bounded;
+  bounded.beat = all.best->cost - StandConfig{}.arm_weight * all.best->arm + 1e-9;
+  calls = 0;
+  const auto some = choose_stand(g, walk, {3.2, 2.0}, bounded, counted);
+  ASSERT_TRUE(some.best);
+  EXPECT_LT(calls, all_calls);
+  EXPECT_EQ(some.best->pose, all.best->pose);
+
+  // A bound no pose's walk is below: nothing is checked, nothing chosen.
+  bounded.beat = 0;
+  calls = 0;
+  EXPECT_FALSE(choose_stand(g, walk, {3.2, 2.0}, bounded, counted).best);
+  EXPECT_EQ(calls, 0);
+}
+
+TEST(StandPoints, OnlyThePassesAskedForRun) {
+  const auto g = room_with_counter();
+  const auto walk = walk_distances(g, {0.5, 2.0}, 100, 0.5);
+  const Eigen::Vector2d jar(3.4, 2.0);  // reached only from the margin, as below
+  const auto footprint = [](const Eigen::Vector2d& p) { return p.x() <= 2.85; };
+  StandConfig inside_only;
+  inside_only.outside = false;
+  int calls = 0;
+  const auto counted = [&](const Eigen::Vector3d& pose, std::string& why) {
+    ++calls;
+    return within(0.65, jar)(pose, why);
+  };
+  const auto c = choose_stand(g, walk, jar, inside_only, counted, footprint);
+  ASSERT_TRUE(c.best);
+  EXPECT_GT(c.best->closer, 0);
+  EXPECT_EQ(calls, c.checked);
+  const auto both = choose_stand(g, walk, jar, StandConfig{}, counted, footprint);
+  ASSERT_TRUE(both.best);
+  EXPECT_EQ(both.best->pose, c.best->pose);
+  EXPECT_EQ(both.checked, c.checked + StandConfig{}.max_checks) << "the outside pass spent its budget in vain";
+  StandConfig outside_only;
+  outside_only.inside = false;
+  EXPECT_FALSE(choose_stand(g, walk, jar, outside_only, counted, footprint).best);
+}
+
 TEST(StandPoints, FloorThatCannotBeDrivenToIsNotChosen) {
   auto g = room_with_counter();
   // A wall closing the counter's side off from the robot.
