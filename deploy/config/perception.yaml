@@ -33,3 +33,4 @@ height_map:
   load_radius: 0.1         # m about the grasp point: a jar in the gripper is the robot's too
   publish_period: 0.5      # s of simulation time between publications
   ceiling: 1.3             # m: points higher up are left out (a wall cabinet would hide the worktop under it)
+  object_margin: 0.03      # m round a detected jar (this frame's sighting, its track): its points are the jar's, not cells (no more than manipulation's margin)

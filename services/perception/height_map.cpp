@@ -92,7 +92,8 @@ bool looked_through(const Eigen::Vector3d& p, const float* depth, const CameraMo
 
 }  // namespace
 
-FrameUpdate HeightMap::integrate(const float* depth, const CameraModel& camera, const RobotBody& body) {
+FrameUpdate HeightMap::integrate(const float* depth, const CameraModel& camera, const RobotBody& body,
+                                 const std::vector<Column>& objects) {
   FrameUpdate update;
   scratch_.clear();
   const double body_r2 = body.radius * body.radius;
@@ -105,6 +106,10 @@ FrameUpdate HeightMap::integrate(const float* depth, const CameraModel& camera, 
       const Eigen::Vector3d p = camera.point(u, v, d);
       if (p.z() > config_.ceiling) continue;
       if ((p.head<2>() - body.centre).squaredNorm() < body_r2 || parts.contains(p)) continue;
+      if (std::any_of(objects.begin(), objects.end(), [&](const Column& o) {
+            return p.z() < o.top && (p.head<2>() - o.centre).squaredNorm() < o.radius * o.radius;
+          }))
+        continue;
       const grid::Cell c = info_.cell_of(p.head<2>());
       if (!info_.contains(c)) continue;
       scratch_.emplace_back(info_.index(c), static_cast<float>(p.z()));

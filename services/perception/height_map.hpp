@@ -37,6 +37,12 @@ struct HeightMapConfig {
   /// what stands where the arm works, not what hangs above it (a wall
   /// cabinet over a worktop would hide the worktop's back half).
   double ceiling{1.3};
+  /// m added to a detected jar's radius, and to its top, for the column
+  /// its points are left out in (tiago_perception: this frame's sighting
+  /// and its track). No more than the scene's margin round a detected jar
+  /// (manipulation.yaml's `margin`), so that nothing the arm could touch
+  /// beside a jar is lost.
+  double object_margin{0.03};
 
   template <class V> void visit(V& v) {
     v("resolution", resolution, config::Range{0.005, 1.0});
@@ -50,6 +56,7 @@ struct HeightMapConfig {
     v("load_radius", load_radius, config::Range{0, 1});
     v("publish_period", publish_period, config::GreaterThan{0});
     v("ceiling", ceiling, config::GreaterThan{0});
+    v("object_margin", object_margin, config::Range{0, 0.2});
   }
 };
 
@@ -78,6 +85,20 @@ struct RobotBody {
   std::vector<BodyPart> parts;
 };
 
+/// A detected object as the arm's scene holds it: a vertical column of
+/// `radius` round `centre` (world x, y, m) up to `top` (m). The points in it
+/// are the object's, which needs no cells of its own: a jar's points, spread
+/// by each frame's pose error (the gps's 1 cm, the compass's 5 mrad) to
+/// cells past the scene's margin round it and kept there (a cell behind a
+/// jar is never looked through), made the gripper "touch something the
+/// camera saw" beside the jar it was to grasp, and stayed where a jar had
+/// been carried from (level 2, seeds 9 and 13).
+struct Column {
+  Eigen::Vector2d centre{0, 0};
+  double radius{0};
+  double top{0};
+};
+
 /// What one frame did to the map.
 struct FrameUpdate {
   int points{0};  ///< pixels that gave a point inside the grid, off the robot
@@ -104,8 +125,9 @@ class HeightMap {
   /// shows only the floor under a table's edge (the top out of the picture)
   /// leaves the table as it was. A drop of less than about 2 cells' sides
   /// seen from steeply above may stay. Cells the frame did not see keep
-  /// their height.
-  FrameUpdate integrate(const float* depth, const CameraModel& camera, const RobotBody& body);
+  /// their height. Points in one of `objects` are left out too.
+  FrameUpdate integrate(const float* depth, const CameraModel& camera, const RobotBody& body,
+                        const std::vector<Column>& objects = {});
 
   const grid::GridInfo& info() const { return info_; }
   const HeightMapConfig& config() const { return config_; }

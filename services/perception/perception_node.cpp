@@ -89,13 +89,23 @@ void PerceptionNode::write_snapshot_locked(Nanos t, std::size_t first_new, const
 }
 
 void PerceptionNode::update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera,
-                                              const robot::PlanarPose& base) {
+                                              const robot::PlanarPose& base, const std::vector<Observation>& seen) {
   // The same pose and joints as the camera's (camera_pose_locked checked their tick).
   const auto q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
   const auto& c = config_.height_map;
+  // The jars this frame saw (their points moved with its pose error) and
+  // the jars tracked: the scene holds each as a column of its own.
+  std::vector<Column> jars;
+  const auto add = [&](std::size_t class_index, const Eigen::Vector3d& p) {
+    const auto& k = config_.classes[class_index];
+    if (k.cylinder) jars.push_back({p.head<2>(), k.radius + c.object_margin, p.z() + k.height / 2 + c.object_margin});
+  };
+  for (const auto& o : seen) add(o.class_index, o.position);
+  for (const auto& tr : tracker_.tracks()) add(tr.class_index, tr.position);
   height_map_.integrate(depth, camera,
                         robot_body(kinematics_, q, base.x, base.y, base.yaw,
-                                   c.body_margin, c.load_radius));
+                                   c.body_margin, c.load_radius),
+                        jars);
   // Due by simulation time only, on a tick that brought a frame: the same
   // frames and the same publications in every lockstep run.
   const auto period =
@@ -141,7 +151,6 @@ void PerceptionNode::on_tick(Nanos t) {
   camera.camera_in_world = *pose;
   std::vector<float> z(static_cast<std::size_t>(w * h));
   std::memcpy(z.data(), depth.data().data(), z.size() * sizeof(float));
-  update_height_map_locked(t, z.data(), camera, *base);
   std::vector<Observation> seen;
   for (const auto& b : segment({w, h, rgb.data().data()}, config_.classes))
     if (auto o = locate(b, config_.classes[b.class_index], z.data(), camera)) seen.push_back(*o);
@@ -152,6 +161,7 @@ void PerceptionNode::on_tick(Nanos t) {
   for (const auto& tr : forgotten)
     log::info("perception: forgot '{}' at ({:.3f}, {:.3f}, {:.3f}): seen through in {} images running",
               config_.classes[tr.class_index].label, tr.position.x(), tr.position.y(), tr.position.z(), tr.misses);
+  update_height_map_locked(t, z.data(), camera, *base, seen);
   ++frames_;
   if (tracker_.tracks().size() > before && !config_.snapshot_dir.empty()) write_snapshot_locked(t, before, seen);
   rgb_.reset();

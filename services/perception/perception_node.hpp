@@ -35,8 +35,8 @@ class PerceptionNode {
   void on_tick(Nanos t);
   std::optional<Eigen::Isometry3d> camera_pose_locked(Nanos t, const robot::PlanarPose& base) const;
   void write_snapshot_locked(Nanos t, std::size_t first_new, const std::vector<Observation>& seen);
-  void update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera,
-                                const robot::PlanarPose& base);
+  void update_height_map_locked(Nanos t, const float* depth, const CameraModel& camera, const robot::PlanarPose& base,
+                                const std::vector<Observation>& seen);
 
   PerceptionConfig config_;
   robot::Kinematics kinematics_;

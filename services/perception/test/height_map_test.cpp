@@ -293,6 +293,34 @@ TEST(HeightMap, AnArmReachingBeyondTheFootprintIsDroppedByItsParts) {
   EXPECT_GT(seen, 1000);
 }
 
+TEST(HeightMap, ADetectedJarsPointsAreLeftOutAndWhatStandsBesideItIsKept) {
+  // A jar (as a 9 cm square column, 11.5 cm tall) and, 4 cm from its side,
+  // a box: the frame's pose is 2 cm off, so the jar's points land 2 cm
+  // aside of where it stands, where the frame's sighting of it is too.
+  const Box3 jar{{1.105, -0.045, 0}, {1.195, 0.045, 0.115}};
+  const Box3 box{{1.235, -0.1, 0}, {1.315, 0.1, 0.3}};
+  const auto depth = render(camera_at({0, 0.02, 1.2}, 0, 0.6), {jar, box});
+  const Column sighting{{1.15, -0.02}, 0.045 + 0.03, -0.02 + 0.115 + 0.03};
+
+  HeightMap m(wide()), blind(wide());
+  m.integrate(depth.data(), kCamera, kNoBody, {sighting});
+  blind.integrate(depth.data(), kCamera, kNoBody);
+  double jar_top = 0, box_top = 0, blind_jar_top = 0;
+  for (std::size_t i = 0; i < m.info().size(); ++i) {
+    const auto cell = m.info().cell(static_cast<int>(i));
+    const Eigen::Vector2d c = m.info().centre(cell);
+    const bool near_jar = (c - sighting.centre).norm() < 0.1, on_box = inside(c, box, 0.0);
+    if (const auto h = m.height(cell)) {
+      if (near_jar && !on_box) jar_top = std::max(jar_top, *h);
+      if (on_box) box_top = std::max(box_top, *h);
+    }
+    if (const auto h = blind.height(cell); h && near_jar && !on_box) blind_jar_top = std::max(blind_jar_top, *h);
+  }
+  EXPECT_GT(blind_jar_top, 0.1) << "without the column the jar's points make cells";
+  EXPECT_LT(jar_top, 0.01) << "with it, round the jar only the floor is seen";
+  EXPECT_NEAR(box_top, 0.3, 1e-3) << "the box beside the jar is kept";
+}
+
 TEST(BodyPart, HoldsWhatIsInsideItsShape) {
   BodyPart p;
   p.part_in_world = Eigen::Translation3d(1, 0, 0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());
