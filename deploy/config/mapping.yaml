@@ -14,3 +14,11 @@ load: ""                   # map YAML to start from; empty: an empty map
 save: ""                   # map YAML to write on exit (and every save_period), with <stem>_cspace.yaml
 save_period: 0.0           # s of simulation time between saves; 0: only on exit
 lockstep: true             # take part in the simulator's lockstep
+# What the head camera saw standing on the floor (perception's height_map,
+# as it was 0.5 s before the tick) is solid in the cspace too: a chair's
+# seat, a box below the lidar's plane, a table the places file does not
+# know. The height map lowers a cell where a frame sees through its old top.
+seen_layer:
+  enabled: true
+  floor_margin: 0.05       # m: seen lower than this is floor
+  solid_margin: 0.08       # m: seen this near a surface of the places file is that surface (solid already)

@@ -17,3 +17,13 @@ speed_for_timeout: 0.1     # m/s: a goal times out after its length / this + 20 
 feedback_period: 0.2       # s between feedback messages
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 lockstep: true             # take part in the simulator's lockstep
+places: ""                 # the room's surfaces; empty: deploy/places/kitchen.yaml (what the camera sees near one is that surface)
+# What the head camera saw standing on the floor (perception's height_map,
+# as it was 0.5 s before the tick) is in the way as the lidar's returns are:
+# the guard and the path's checks see a chair's seat and a box below the
+# lidar's plane. The same rules as tiago_mapping's seen_layer.
+seen_layer:
+  enabled: true
+  floor_margin: 0.05       # m: seen lower than this is floor
+  solid_margin: 0.08       # m: seen this near a surface of the places file is that surface
+seen_range: 2.5            # m from the robot within which seen cells count

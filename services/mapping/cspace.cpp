@@ -1,9 +1,11 @@
 #include "services/mapping/cspace.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace tiago::mapping {
 
@@ -61,6 +63,36 @@ grid::OccupancyGrid with_solids(grid::OccupancyGrid map, const std::vector<Solid
         if ((c.array() >= r.lo.array()).all() && (c.array() <= r.hi.array()).all()) map[{x, y}] = grid::kOccupied;
       }
   }
+  return map;
+}
+
+std::vector<std::uint8_t> seen_obstacle_cells(const grid::GridInfo& info, const std::vector<std::int8_t>& cm,
+                                              const std::vector<Solid>& solids, const SeenLayerConfig& config) {
+  if (cm.size() != info.size())
+    throw std::invalid_argument(fmt::format("seen layer: the height map has {} cells, its info says {}", cm.size(),
+                                            info.size()));
+  std::vector<std::uint8_t> out(info.size(), 0);
+  if (!config.enabled) return out;
+  const int threshold = static_cast<int>(std::ceil(config.floor_margin * 100 - 1e-9));
+  for (std::size_t i = 0; i < cm.size(); ++i) {
+    if (cm[i] < 0 || cm[i] < threshold) continue;
+    const Eigen::Vector2d p = info.centre(info.cell(static_cast<int>(i)));
+    out[i] = std::none_of(solids.begin(), solids.end(), [&](const Solid& s) {
+      return (s.lo - p).cwiseMax(p - s.hi).cwiseMax(0.0).norm() <= config.solid_margin;
+    });
+  }
+  return out;
+}
+
+grid::OccupancyGrid with_seen(grid::OccupancyGrid map, const grid::GridInfo& info, const std::vector<std::int8_t>& cm,
+                              const std::vector<Solid>& solids, const SeenLayerConfig& config) {
+  const auto seen = seen_obstacle_cells(info, cm, solids, config);
+  if (info.size() == 0) return map;
+  for (int y = 0; y < map.info.height; ++y)
+    for (int x = 0; x < map.info.width; ++x) {
+      const auto c = info.cell_of(map.info.centre({x, y}));
+      if (info.contains(c) && seen[static_cast<std::size_t>(info.index(c))]) map[{x, y}] = grid::kOccupied;
+    }
   return map;
 }
 

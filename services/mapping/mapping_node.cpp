@@ -31,6 +31,7 @@ template <class V> void MappingConfig::visit(V& v) {
   v("save", save);
   v("save_period", save_period, config::AtLeast{0});
   v("lockstep", lockstep);
+  v("seen_layer", seen_layer);
 }
 
 MappingConfig load_mapping_config(const std::string& path) { return config::load<MappingConfig>(path); }
@@ -91,6 +92,8 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
     std::lock_guard lock(mutex_);
     scan_ = m;
   });
+  // Published every 0.5 s: kSettled and one period, and one to spare.
+  seen_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "height_map", Qos::latched(), 4);
   pose_source_ = std::make_unique<dds::PoseSource>(node, robot);
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep,
@@ -152,23 +155,33 @@ void MappingNode::publish() {
     t = now_;
     last_publish_ = t;
   }
-  const auto cs = cspace_of(map);
+  const auto seen = seen_->settled(t);
+  const auto cs = cspace_of(map, seen ? &*seen : nullptr);
   map_pub_->publish(dds::to_msg(map, t));
   cspace_pub_->publish(dds::to_msg(cs, t));
 }
 
-grid::OccupancyGrid MappingNode::cspace_of(const grid::OccupancyGrid& map) const {
-  return inflate(with_solids(map, solids_), inflation_);
+grid::OccupancyGrid MappingNode::cspace_of(const grid::OccupancyGrid& map,
+                                           const nav_msgs::msg::OccupancyGrid* seen) const {
+  auto solid = with_solids(map, solids_);
+  if (seen) {
+    const auto g = dds::from_msg(*seen);
+    solid = with_seen(std::move(solid), g.info, g.data, solids_, config_.seen_layer);
+  }
+  return inflate(solid, inflation_);
 }
 
 void MappingNode::save(const std::string& yaml_path) {
   grid::OccupancyGrid map;
+  Nanos t;
   {
     std::lock_guard lock(mutex_);
     map = mapper_.occupancy();
+    t = now_;
   }
+  const auto seen = seen_->settled(t);
   save_map(map, yaml_path);
-  save_map(cspace_of(map), cspace_path(yaml_path));
+  save_map(cspace_of(map, seen ? &*seen : nullptr), cspace_path(yaml_path));
   log::info("mapping: saved {} and {} ({} scans)", yaml_path, cspace_path(yaml_path).string(), scans_integrated());
 }
 

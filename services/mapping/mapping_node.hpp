@@ -5,11 +5,14 @@
 /// `cspace` (latched, at most once per `publish_period` of simulation time),
 /// and the map on disk in map_server format when asked to. The map is the
 /// lidar's; in the cspace the places file's surfaces are solid too (the
-/// lidar's plane passes under a worktop's overhang and a table's top).
+/// lidar's plane passes under a worktop's overhang and a table's top), and
+/// so is what the head camera saw standing on the floor (perception's
+/// `height_map`, as it was kSettled before the tick: a chair's seat).
 
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
 #include "common/dds/pose_source.hpp"
+#include "common/dds/stamped_history.hpp"
 #include "common/dds/types.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/mapping/cspace.hpp"
@@ -38,6 +41,7 @@ struct MappingConfig {
   std::string save;                        ///< map YAML to write (atomically) at each save and on exit
   double save_period{0};                   ///< s of simulation time between saves; 0: only on exit
   bool lockstep{true};                     ///< take part in the simulator's lockstep
+  SeenLayerConfig seen_layer;              ///< what the head camera saw (perception's height_map) in the cspace
 
   template <class V> void visit(V& v);
 };
@@ -62,8 +66,9 @@ class MappingNode {
   MappingNode(dds::Node& node, const MappingConfig& config, const robot::RobotDescription& robot);
   void on_tick(Nanos t);
 
-  /// The map's configuration space, the places file's surfaces solid.
-  grid::OccupancyGrid cspace_of(const grid::OccupancyGrid& map) const;
+  /// The map's configuration space, the places file's surfaces and what
+  /// the camera saw (`seen`, perception's height_map; may be null) solid.
+  grid::OccupancyGrid cspace_of(const grid::OccupancyGrid& map, const nav_msgs::msg::OccupancyGrid* seen) const;
 
   MappingConfig config_;
   InflationConfig inflation_;
@@ -78,6 +83,7 @@ class MappingNode {
   std::uint64_t stale_scans_{0};
   std::unique_ptr<dds::Publisher<nav_msgs::msg::OccupancyGrid>> map_pub_, cspace_pub_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::LaserScan>> scan_sub_;
+  std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> seen_;  ///< perception's height_map
   std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::LockstepParticipant> lockstep_;  // last: ticks may come at once
 };

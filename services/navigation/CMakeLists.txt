@@ -15,7 +15,7 @@ endif()
 # tiago::navigation_node — the DDS adapter, and the tiago_navigation executable.
 add_library(tiago_navigation_node STATIC navigation_node.cpp route.cpp)
 add_library(tiago::navigation_node ALIAS tiago_navigation_node)
-target_link_libraries(tiago_navigation_node PUBLIC tiago::navigation tiago::dds tiago::robot)
+target_link_libraries(tiago_navigation_node PUBLIC tiago::navigation tiago::dds tiago::robot tiago::places)
 tiago_warnings(tiago_navigation_node)
 
 add_executable(tiago_navigation main.cpp)

@@ -2,6 +2,7 @@
 
 #include "common/dds/conversions.hpp"
 #include "common/logging.hpp"
+#include "common/places/places.hpp"
 #include "common/robot/kinematics.hpp"
 #include "common/robot/robot_description.hpp"
 #include "services/mapping/scan_msg.hpp"
@@ -67,6 +68,12 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
                scan_sub_->matched() > 0 && planner_->servers() > 0;
       });
   wheels_pub_ = node.publisher<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", dds::Qos::reliable());
+  for (const auto& surface : places::load_places(config.places.empty() ? places::default_places_file()
+                                                                       : std::filesystem::path(config.places))
+                                 .surfaces)
+    solids_.push_back({surface.lo(), surface.hi()});
+  // Published every 0.5 s: kSettled and one period, and one to spare.
+  seen_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "height_map", dds::Qos::latched(), 4);
   pose_source_ = std::make_unique<dds::PoseSource>(node, robot);
   scan_sub_ = node.subscribe<sensor_msgs::msg::LaserScan>("scan", dds::Qos::sensor(), [this](const auto& m) {
     std::lock_guard lock(mutex_);
@@ -184,6 +191,23 @@ void NavigationNode::on_tick(Nanos t) {
     const Nanos ts = dds::from_msg(scan_->header().stamp());
     if (ts == pose_stamp_) obstacles_ = scan_points(mapping::to_scan(*scan_), *measured_.pose, lidar_in_base_);
     if (ts <= pose_stamp_) scan_.reset();
+  }
+  // What the camera saw, as every lockstep run had it.
+  if (const auto seen = seen_->settled(t); seen && dds::from_msg(seen->header().stamp()) != seen_stamp_) {
+    seen_stamp_ = dds::from_msg(seen->header().stamp());
+    const auto g = dds::from_msg(*seen);
+    const auto cells = mapping::seen_obstacle_cells(g.info, g.data, solids_, config_.seen_layer);
+    seen_points_.clear();
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (cells[i]) seen_points_.push_back(g.info.centre(g.info.cell(static_cast<int>(i))));
+  }
+  if (obstacles_ && measured_.pose && !seen_points_.empty()) {
+    auto all = *obstacles_;
+    const Eigen::Vector2d at(measured_.pose->x, measured_.pose->y);
+    for (const auto& p : seen_points_)
+      if ((p - at).norm() < config_.seen_range) all.push_back(p);
+    navigator_->tick(t, measured_, &all);
+    return;
   }
   navigator_->tick(t, measured_, obstacles_ ? &*obstacles_ : nullptr);
 }

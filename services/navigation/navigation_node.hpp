@@ -6,6 +6,7 @@
 /// lidar sweep to a Navigator (navigator.hpp) every control tick, and its
 /// wheel commands, plan requests, feedback and results back to the topics.
 
+#include "common/dds/stamped_history.hpp"
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
 #include "common/dds/node.hpp"
@@ -50,6 +51,10 @@ class NavigationNode : private Port {
   /// The latest sweep's returns in the world frame, placed with the pose
   /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves on).
   std::optional<std::vector<Eigen::Vector2d>> obstacles_;
+  std::vector<mapping::Solid> solids_;          ///< the places file's surfaces
+  std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> seen_;  ///< perception's height_map
+  Nanos seen_stamp_{-1};                        ///< of the height map seen_points_ come from
+  std::vector<Eigen::Vector2d> seen_points_;    ///< its cells that are in the way, world
   std::vector<tiago_msgs::msg::NavigateGoal> goals_;  ///< arrived, to start on the tick after they were sent
   std::vector<tiago_msgs::msg::GoalId> cancels_;     ///< arrived, to apply on the next tick
   std::unique_ptr<dds::LockstepParticipant> lockstep_;

@@ -26,6 +26,9 @@ template <class V> void NavigationConfig::visit(V& v) {
   v("speed_for_timeout", speed_for_timeout, config::GreaterThan{0});
   v("feedback_period", feedback_period, config::GreaterThan{0});
   v("robot", robot);
+  v("places", places);
+  v("seen_layer", seen_layer);
+  v("seen_range", seen_range, config::AtLeast{0});
   v("lockstep", lockstep);
 }
 

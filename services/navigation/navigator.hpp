@@ -8,6 +8,7 @@
 /// calls of a Navigator and its Port back into topics.
 
 #include "common/clock.hpp"
+#include "services/mapping/cspace.hpp"
 #include "services/navigation/controller.hpp"
 
 #include <Eigen/Core>
@@ -43,6 +44,14 @@ struct NavigationConfig {
   double speed_for_timeout{0.1};    ///< m/s: a goal times out after length / this + 20 s
   double feedback_period{0.2};      ///< s between feedback messages
   std::string robot;                ///< robot description; empty: deploy/robots/tiago.yaml
+  /// The room's surfaces (the places file; empty: deploy/places/kitchen.yaml):
+  /// what the camera sees near one is that surface, not in the way.
+  std::string places;
+  /// What the head camera saw standing on the floor (perception's
+  /// height_map, as it was kSettled before the tick) is in the way too, as
+  /// the lidar's returns are: a chair's seat, a box under the lidar's plane.
+  mapping::SeenLayerConfig seen_layer;
+  double seen_range{2.5};           ///< m from the robot within which seen cells count
   bool lockstep{true};
 
   template <class V> void visit(V& v);

@@ -38,17 +38,23 @@ const std::string kKitchen = TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml";
 /// simulator's time starts once they and the test's driver have joined.
 class Stack {
  public:
-  Stack(int domain, const fs::path& run, const std::string& world, const std::vector<std::string>& mapping_args = {})
+  /// With `camera`, tiago_perception too, whose height map the
+  /// configuration space holds.
+  Stack(int domain, const fs::path& run, const std::string& world, const std::vector<std::string>& mapping_args = {},
+        bool camera = false)
       : run_(run) {
     fs::create_directories(run);
     const auto env = test::dds_env(domain, "info");
     const std::string build = TIAGO_BUILD_DIR;
-    start("sim", {build + "/simulator/tiago_sim", "--world", world, "--wait-for", "4", "--no-camera"}, env);
+    std::vector<std::string> sim{build + "/simulator/tiago_sim", "--world", world, "--wait-for", camera ? "5" : "4"};
+    if (!camera) sim.push_back("--no-camera");
+    start("sim", sim, env);
     std::vector<std::string> mapping{build + "/services/mapping/tiago_mapping"};
     mapping.insert(mapping.end(), mapping_args.begin(), mapping_args.end());
     start("mapping", mapping, env);
     start("planning", {build + "/services/planning/tiago_planning"}, env);
     start("navigation", {build + "/services/navigation/tiago_navigation"}, env);
+    if (camera) start("perception", {build + "/services/perception/tiago_perception"}, env);
   }
   ~Stack() {
     for (auto it = processes_.rbegin(); it != processes_.rend(); ++it) {
@@ -279,6 +285,42 @@ TEST(NavigationInSimulator, AChairMovedOntoThePathIsNotHitAndTheRobotGoesRoundIt
   const auto nav = stack.log("navigation");
   EXPECT_NE(nav.find("is on the path"), std::string::npos) << "saw the chair on its path: " << nav;
   if (!HasFailure()) fs::remove_all(run);
+}
+
+// Something the lidar's plane (9.45 cm) passes under, as it passes under
+// a chair's seat or a table's top: a box from 0.2 m to 0.7 m up beside the
+// path's second leg, 2.5 cm into the footprint's way, between the wall
+// and the table's chairs. The head camera sees it from the turn, 1.9 m
+// off; its height map puts it in the configuration space and among the
+// points navigation checks its path against, and the robot goes west of
+// it without touching it. (With the cspace alone, the followed path was
+// never checked against it: the robot drove into it, 3 contacts.)
+TEST(NavigationInSimulator, AnOverhangTheLidarPassesUnderIsDrivenRoundWithNoContact) {
+  const auto run = run_folder("nav_overhang");
+  fs::create_directories(run);
+  YAML::Node world = YAML::LoadFile(kKitchen);
+  world["fixtures"].push_back(YAML::Load("{name: overhang, size: [0.3, 0.4, 0.5], position: [1.09, -2.1, 0.45]}"));
+  std::ofstream(run / "world.yaml") << world;
+  const double west_face = 1.09 - 0.15, north_face = -1.9, south_face = -2.3, radius = 0.265;
+  ASSERT_LT(west_face, kLPath[1].x() + radius) << "the path as given runs the footprint into it";
+
+  Stack stack(test::test_domain(59), run, (run / "world.yaml").string(), {"--save", (run / "map.yaml").string()}, true);
+  OneGoal step{follow(kLPath, 0.0)};
+  Driver driver(test::test_domain(59), std::ref(step));
+  ASSERT_TRUE(driver.wait(180s)) << stack.logs();
+  ASSERT_TRUE(step.result.has_value());
+  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
+  const auto truth = driver.truth();
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(truth.back().collisions, 0u) << "touched the overhang or something else";
+  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
+  double east = -INFINITY;
+  for (const auto& s : truth)
+    if (s.y < north_face + radius && s.y > south_face - radius) east = std::max(east, s.x);
+  EXPECT_LT(east + radius, west_face) << "the footprint passed under the overhang, to x = " << east + radius;
+  const auto nav = stack.log("navigation");
+  EXPECT_NE(nav.find("is on the path"), std::string::npos) << "saw the overhang on its path: " << nav;
+  if (!HasFailure()) fs::remove_all(run);  // else the saved map_cspace.pgm shows what the layer held
 }
 
 TEST(NavigationInSimulator, ACancelStopsTheWheelsOnTheNextControlTick) {

@@ -62,6 +62,46 @@ TEST(Cspace, ASurfaceTheLidarSeesNothingOfIsSolidAndKeepsTheRobotOff) {
   EXPECT_EQ(with_solids(map, {{{5, 5}, {6, 6}}}).data, map.data);
 }
 
+// A chair's seat at 0.45 m over legs the lidar's plane sees as four dots:
+// from the height map, the seat is an obstacle; the floor, a surface's
+// edge seen a cell out and unseen cells are not.
+TEST(Cspace, WhatTheCameraSawStandingOnTheFloorIsSolid) {
+  const auto map = free_room();
+  // The height map: 5 cm cells over the room, offset from the map's grid.
+  grid::GridInfo seen = grid::covering({-0.1, -0.1}, {3.1, 3.1}, 0.05);
+  std::vector<std::int8_t> cm(seen.size(), -1);
+  const auto set = [&](Eigen::Vector2d lo, Eigen::Vector2d hi, std::int8_t h) {
+    for (int i = 0; i < static_cast<int>(seen.size()); ++i) {
+      const auto c = seen.centre(seen.cell(i));
+      if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) cm[static_cast<std::size_t>(i)] = h;
+    }
+  };
+  set({0, 0}, {3, 3}, 0);                 // floor seen everywhere
+  set({1.0, 1.0}, {1.4, 1.4}, 45);        // the seat
+  set({2.0, 2.0}, {2.2, 2.2}, 3);         // a rug, 3 cm
+  set({0.5, 2.56}, {1.5, 2.59}, 90);      // a worktop's edge seen a cell (5 cm) out of the solid
+  set({2.5, 0.5}, {2.7, 0.7}, -1);        // never seen
+  const std::vector<Solid> solids{{{0.5, 2.6}, {1.5, 3.0}}};
+  const auto layer = with_seen(map, seen, cm, solids, SeenLayerConfig{});
+  EXPECT_EQ(layer[map.info.cell_of({1.2, 1.2})], grid::kOccupied) << "the seat";
+  EXPECT_EQ(layer[map.info.cell_of({1.02, 1.38})], grid::kOccupied) << "its corner";
+  EXPECT_EQ(layer[map.info.cell_of({0.9, 1.2})], grid::kFree) << "beside it";
+  EXPECT_EQ(layer[map.info.cell_of({2.1, 2.1})], grid::kFree) << "the rug is floor";
+  EXPECT_EQ(layer[map.info.cell_of({1.0, 2.56})], grid::kFree) << "the worktop's edge is the worktop";
+  EXPECT_EQ(layer[map.info.cell_of({2.6, 0.6})], grid::kFree) << "unseen adds nothing";
+
+  // The robot keeps its footprint off the seat, which the lidar misses.
+  const auto cs = inflate(layer, InflationConfig{});
+  EXPECT_EQ(cs[map.info.cell_of({1.2 - 0.3, 1.2})], 100);
+  EXPECT_EQ(inflate(map, InflationConfig{})[map.info.cell_of({1.2, 1.2})], 0) << "without the layer: free";
+
+  SeenLayerConfig off;
+  off.enabled = false;
+  EXPECT_EQ(with_seen(map, seen, cm, solids, off).data, map.data);
+  cm.pop_back();
+  EXPECT_THROW(with_seen(map, seen, cm, solids, SeenLayerConfig{}), std::invalid_argument);
+}
+
 TEST(Cspace, ObstacleDistanceIsEuclidean) {
   auto map = free_room(1.0, 0.1);
   map[{0, 0}] = grid::kOccupied;
