@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <mutex>
 
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
     }
     std::mutex mutex;
     tiago::eval::MotionWatch watch;
+    tiago::eval::StillWatch still;
     std::vector<tiago::eval::ContactRecord> contacts;
     std::optional<tiago_msgs::msg::GroundTruth> first, last;
     double path = 0;
@@ -88,6 +90,10 @@ int main(int argc, char** argv) {
             wall_first = std::chrono::steady_clock::now();
           }
           watch.add(object_poses(m), m.held());
+          const auto& q = m.robot().orientation();
+          still.add_base(tiago::to_seconds(tiago::dds::from_msg(m.header().stamp())),
+                         {m.robot().position().x(), m.robot().position().y(),
+                          std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()))});
           last = m;
           wall_last = std::chrono::steady_clock::now();
         });
@@ -106,6 +112,7 @@ int main(int argc, char** argv) {
             joint_motion_s +=
                 tiago::eval::least_joint_motion_time(robot, m.name(), last_joints->position(), m.position());
           last_joints = m;
+          still.add_joints(tiago::to_seconds(tiago::dds::from_msg(m.header().stamp())), m.position());
         });
     tiago::log::info(
         "tiago_evaluate: listening to rt/sim/ground_truth, rt/sim/contacts and rt/joint_states; writes {} when stopped",
@@ -123,6 +130,7 @@ int main(int argc, char** argv) {
       const auto moved = watch.moved();
       // The simulator stops at its duration, which is the limit.
       const bool over_time = time_limit > 0 && sim_time >= time_limit - 0.05;
+      for (auto& c : contacts) c.robot_still = still.still(c.time_s);
       const auto why = tiago::eval::failures(v, world, last->collisions(), contacts, moved, over_time, time_limit);
       j["success"] = why.empty();
       j["failures"] = nlohmann::json::array();
@@ -132,6 +140,7 @@ int main(int argc, char** argv) {
         j["contacts"].push_back({{"time_s", c.time_s},
                                  {"robot_part", c.robot_part},
                                  {"other", c.other},
+                                 {"robot_still", c.robot_still},
                                  {"position", {c.where.x(), c.where.y(), c.where.z()}}});
       j["moved_objects"] = nlohmann::json::array();
       for (const auto& m : moved)

@@ -118,20 +118,68 @@ std::vector<Failure> failures(const MissionVerdict& verdict, const sim::World& w
     }
     out.push_back({"jar_not_placed", j.name + " " + where});
   }
-  if (contacts > 0) {
-    std::string detail = fmt::format("{} contact(s)", contacts);
-    for (std::size_t i = 0; i < reported.size() && i < 3; ++i)
-      detail += fmt::format("{}{} touched {} at t = {:.1f} s", i == 0 ? ": " : "; ", reported[i].robot_part,
-                            reported[i].other, reported[i].time_s);
-    if (reported.size() > 3) detail += "; ...";
-    out.push_back({"contact", detail});
-  }
+  std::vector<ContactRecord> made, struck;
+  for (const auto& c : reported)
+    (c.robot_still && pushing(world, c.other, c.time_s) ? struck : made).push_back(c);
+  auto listed = [](std::string detail, const std::vector<ContactRecord>& cs, const char* verb) {
+    for (std::size_t i = 0; i < cs.size() && i < 3; ++i)
+      detail += fmt::format("{}{} {} {} at t = {:.1f} s", i == 0 ? ": " : "; ", cs[i].robot_part, verb, cs[i].other,
+                            cs[i].time_s);
+    if (cs.size() > 3) detail += "; ...";
+    return detail;
+  };
+  // The simulator's count holds the contacts whose details were lost too: the robot's, for all we know.
+  const std::size_t by_robot = std::max<std::size_t>(contacts, reported.size()) - struck.size();
+  if (by_robot > 0) out.push_back({"contact", listed(fmt::format("{} contact(s)", by_robot), made, "touched")});
+  if (!struck.empty())
+    out.push_back({"struck_while_still",
+                   listed(fmt::format("{} contact(s) a pushed chair made with the robot standing still", struck.size()),
+                          struck, "was struck by")});
   for (const auto& m : moved)
     out.push_back({"object_moved", fmt::format("{} moved {:.3f} m and tipped {:.1f} degrees while not carried", m.name,
                                                m.moved_m, m.tilt_deg)});
   if (time_limit_passed)
     out.push_back({"time_limit", fmt::format("the time limit of {:.0f} s of simulated time passed", time_limit_s)});
   return out;
+}
+
+void StillWatch::add_base(double t, const Eigen::Vector3d& pose) { base_.emplace_back(t, pose); }
+
+void StillWatch::add_joints(double t, const std::vector<double>& positions) { joints_.emplace_back(t, positions); }
+
+bool StillWatch::still(double t, double window, double tolerance_m, double tolerance_rad) const {
+  // From the last sample at or before the window's start to the last at or before t.
+  auto span = [&](const auto& samples) {
+    auto end = std::upper_bound(samples.begin(), samples.end(), t,
+                                [](double v, const auto& s) { return v < s.first; });
+    auto begin = std::upper_bound(samples.begin(), end, t - window,
+                                  [](double v, const auto& s) { return v < s.first; });
+    if (begin == samples.begin()) return std::pair{end, end};  // nothing before the window
+    return std::pair{std::prev(begin), end};
+  };
+  const auto [b0, b1] = span(base_);
+  const auto [j0, j1] = span(joints_);
+  if (b0 == b1 || j0 == j1) return false;
+  for (auto it = b0; it != b1; ++it) {
+    const Eigen::Vector3d d = it->second - b0->second;
+    if (d.head<2>().norm() >= tolerance_m || std::abs(std::remainder(d.z(), 2 * M_PI)) >= tolerance_rad) return false;
+  }
+  for (auto it = j0; it != j1; ++it) {
+    if (it->second.size() != j0->second.size()) return false;
+    for (std::size_t k = 0; k < it->second.size(); ++k)
+      if (std::abs(it->second[k] - j0->second[k]) >= tolerance_rad) return false;
+  }
+  return true;
+}
+
+const sim::Motion* pushing(const sim::World& world, const std::string& other, double t, double linger) {
+  for (const auto& m : world.motions) {
+    if (other.rfind(m.object + "_", 0) != 0) continue;
+    double length = 0;
+    for (std::size_t i = 1; i < m.path.size(); ++i) length += (m.path[i] - m.path[i - 1]).norm();
+    if (t >= m.start_s && t <= m.start_s + length / m.speed_mps + linger) return &m;
+  }
+  return nullptr;
 }
 
 double horizontal_reach(const robot::RobotDescription& robot) {

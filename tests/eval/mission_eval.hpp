@@ -81,12 +81,39 @@ struct ContactRecord {
   double time_s{0};
   std::string robot_part, other;
   Eigen::Vector3d where{Eigen::Vector3d::Zero()};
+  bool robot_still{false};  ///< the robot stood still just before (StillWatch)
 };
+
+/// Whether the robot stood still, base and joints, over a span of a run.
+class StillWatch {
+ public:
+  /// The base's pose (x, y, yaw; world, m and rad) at `t` s.
+  void add_base(double t, const Eigen::Vector3d& pose);
+  /// The joints' positions at `t` s, in one order over the run.
+  void add_joints(double t, const std::vector<double>& positions);
+  /// Whether over the `window` s up to `t` the base moved less than
+  /// `tolerance_m` and turned, and every joint moved, less than
+  /// `tolerance_rad` (a joint's m count as rad), with a sample of each
+  /// before the window began (else nothing says it stood still).
+  bool still(double t, double window = 0.5, double tolerance_m = 0.005, double tolerance_rad = 0.01) const;
+
+ private:
+  std::vector<std::pair<double, Eigen::Vector3d>> base_;
+  std::vector<std::pair<double, std::vector<double>>> joints_;
+};
+
+/// The motion of the world that pushes the chair `other` (a chair's part:
+/// `<chair>_seat`, ...) at `t` s, from its start until `linger` s after
+/// it ends; nothing if none does.
+const sim::Motion* pushing(const sim::World& world, const std::string& other, double t, double linger = 0.5);
 
 /// Every reason the run failed, the jars first: a run succeeds only with
 /// every jar placed, no contact and nothing moved that the robot did not
 /// carry, within the time limit. `contacts` counts all the simulator saw;
-/// `reported` holds those whose details arrived.
+/// `reported` holds those whose details arrived. A contact that a pushed
+/// chair made with the robot standing still is told apart from one the
+/// robot made ("struck_while_still", not "contact"): still a failure,
+/// since the robot could have got out of the way.
 std::vector<Failure> failures(const MissionVerdict& verdict, const sim::World& world, unsigned contacts,
                               const std::vector<ContactRecord>& reported, const std::vector<MotionWatch::Moved>& moved,
                               bool time_limit_passed, double time_limit_s);

@@ -138,6 +138,47 @@ TEST(Failures, AnArmTouchingTheCounterFailsTheRunAndNamesThePart) {
             std::vector<std::string>{"contact"});
 }
 
+// Level 3 pushes a chair across the floor: a chair that runs into the
+// robot while it stands still is told apart from the robot driving into it.
+TEST(Failures, APushedChairThatStrikesTheRobotStandingStillIsToldApart) {
+  auto pushed = kKitchen;
+  // 0.68 + 0.87 m at 0.8 m/s: pushed from t = 20.0 to 21.94 s.
+  pushed.motions.push_back({"chair_3", 20.0, 0.8, {{-0.18, -1.87}, {0.5, -1.87}, {0.5, -1.0}}});
+  EXPECT_EQ(pushing(pushed, "chair_3_seat", 21.0), &pushed.motions[0]);
+  EXPECT_EQ(pushing(pushed, "chair_3_leg_2", 22.3), &pushed.motions[0]) << "just after: it was still coming";
+  EXPECT_EQ(pushing(pushed, "chair_3_seat", 19.9), nullptr) << "not yet pushed";
+  EXPECT_EQ(pushing(pushed, "chair_3_seat", 23.0), nullptr) << "long stopped";
+  EXPECT_EQ(pushing(pushed, "chair_2_seat", 21.0), nullptr) << "another chair";
+
+  const auto w = carried_run(kPlaced);
+  std::vector<ContactRecord> reported{{21.5, "base", "chair_3_leg_2", {0.5, -1.3, 0.05}, true}};
+  auto why = failures(judge(pushed, kPlaced), pushed, 1, reported, w.moved(), false, 0);
+  EXPECT_EQ(reasons(why), std::vector<std::string>{"struck_while_still"});
+  EXPECT_NE(why[0].detail.find("base was struck by chair_3_leg_2 at t = 21.5 s"), std::string::npos) << why[0].detail;
+  reported[0].robot_still = false;  // the robot drove into it
+  EXPECT_EQ(reasons(failures(judge(pushed, kPlaced), pushed, 1, reported, w.moved(), false, 0)),
+            std::vector<std::string>{"contact"});
+  reported[0].robot_still = true;
+  reported[0].other = "chair_2_seat";  // standing where it stood
+  EXPECT_EQ(reasons(failures(judge(pushed, kPlaced), pushed, 1, reported, w.moved(), false, 0)),
+            std::vector<std::string>{"contact"});
+}
+
+TEST(StillWatch, TheRobotStandsStillOnlyWhenNeitherItsBaseNorAJointMoved) {
+  StillWatch s;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.1 * i;
+    s.add_base(t, {i < 10 ? 0.02 * i : 0.2, 0, 0});  // drives 0.2 m, stops at t = 1.0 s
+    s.add_joints(t, {0.0, t < 1.6 ? 0.0 : 0.2});     // a joint moves at t = 1.6 s
+  }
+  EXPECT_FALSE(s.still(0.9)) << "driving";
+  EXPECT_FALSE(s.still(1.2)) << "stopped 0.2 s ago: the window saw it move";
+  EXPECT_TRUE(s.still(1.55));
+  EXPECT_FALSE(s.still(1.8)) << "the arm moved";
+  EXPECT_FALSE(StillWatch{}.still(1.0)) << "nothing seen";
+  EXPECT_FALSE(s.still(0.2)) << "no sample before the window";
+}
+
 TEST(Failures, AJarDroppedOnTheFloorIsNotPlacedAndSaysWhere) {
   auto dropped = kPlaced;
   dropped[0] = at("honey_jar", 0.3, -0.9, 0.0, 1.5);
