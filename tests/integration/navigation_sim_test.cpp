@@ -323,6 +323,40 @@ TEST(NavigationInSimulator, AnOverhangTheLidarPassesUnderIsDrivenRoundWithNoCont
   if (!HasFailure()) fs::remove_all(run);  // else the saved map_cspace.pgm shows what the layer held
 }
 
+// Level 3's moving obstacle: a chair pushed across the path's second leg
+// from the fridge's side westwards at 0.5 m/s, from t = 3.5 s to 5.2 s,
+// while the robot turns the corner and sets off south (it was at y = -0.10
+// when the chair stopped, 1.4 m short of it), to stand where the given
+// path runs the footprint into it. The lidar sees it come; the robot goes
+// round it (east, towards the fridge: it passed at x = 0.94) and arrives,
+// with no contact made by it or by the chair.
+TEST(NavigationInSimulator, AChairPushedAcrossThePathWhileTheRobotDrivesIsNotHit) {
+  const auto run = run_folder("nav_pushed");
+  fs::create_directories(run);
+  YAML::Node world = YAML::LoadFile(kKitchen);
+  world["chairs"]["places"].push_back(YAML::Load("{name: chair_pushed, x: 1.2, y: -1.5, yaw: 0.0}"));
+  world["motions"] = YAML::Load("[{object: chair_pushed, start: 3.5, speed: 0.5, path: [[1.2, -1.5], [0.35, -1.5]]}]");
+  std::ofstream(run / "world.yaml") << world;
+  const double legs_east = 0.35 + 0.19, radius = 0.265;
+  ASSERT_LT(kLPath[1].x() - radius, legs_east) << "where it ends, the path as given runs the footprint into it";
+
+  Stack stack(test::test_domain(62), run, (run / "world.yaml").string());
+  OneGoal step{follow(kLPath, 0.0)};
+  Driver driver(test::test_domain(62), std::ref(step));
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(step.result.has_value());
+  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
+  const auto truth = driver.truth();
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(truth.back().collisions, 0u) << "touched the chair or something else";
+  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
+  double east = -INFINITY;
+  for (const auto& s : truth)
+    if (std::abs(s.y + 1.5) < 0.1) east = std::max(east, s.x);
+  EXPECT_GT(east - radius, legs_east) << "passed where the chair stopped no further east than " << east;
+  if (!HasFailure()) fs::remove_all(run);
+}
+
 TEST(NavigationInSimulator, ACancelStopsTheWheelsOnTheNextControlTick) {
   const auto run = run_folder("nav_cancel");
   Stack stack(test::test_domain(52), run, kKitchen);
