@@ -84,14 +84,14 @@ Eigen::Vector2d fit_circle(const std::vector<Eigen::Vector2d>& pts, double r, Ei
 
 }  // namespace
 
-bool partial(const Blob& blob, const float* depth, const CameraModel& camera) {
+Cuts cuts(const Blob& blob, const float* depth, const CameraModel& camera) {
+  Cuts out;
   const auto& b = blob.box;
-  if (b.x <= 0 || b.y <= 0 || b.x + b.width >= camera.width || b.y + b.height >= camera.height) return true;
+  out.border = b.x <= 0 || b.y <= 0 || b.x + b.width >= camera.width || b.y + b.height >= camera.height;
+  if (out.border) return out;
   std::vector<char> in(static_cast<std::size_t>(b.width * b.height), 0);
   auto local = [&](int u, int v) { return static_cast<std::size_t>((v - b.y) * b.width + (u - b.x)); };
   for (int i : blob.pixels) in[local(i % camera.width, i / camera.width)] = 1;
-  // Left, right and above: below a jar is the surface it stands on, nearer
-  // the camera than the jar's foot when seen from above.
   constexpr int kSides[3][2] = {{-1, 0}, {1, 0}, {0, -1}};
   for (int i : blob.pixels) {
     const int u = i % camera.width, v = i / camera.width;
@@ -102,10 +102,29 @@ bool partial(const Blob& blob, const float* depth, const CameraModel& camera) {
       const bool inside = nu >= b.x && nu < b.x + b.width && nv >= b.y && nv < b.y + b.height;
       if (inside && in[local(nu, nv)]) continue;
       const float n = depth[nv * camera.width + nu];
-      if (std::isfinite(n) && n < d - kOccluderStep) return true;
+      if (!std::isfinite(n) || n >= d - kOccluderStep) continue;
+      (s[1] < 0 ? out.above : out.side) = true;
+      if (out.above && out.side) return out;
     }
   }
-  return false;
+  return out;
+}
+
+bool spans_width(const std::vector<Eigen::Vector2d>& seen, const Eigen::Vector2d& axis, const Eigen::Vector2d& eye,
+                 double r, double slack) {
+  const Eigen::Vector2d to = axis - eye;
+  const double range = to.norm();
+  if (seen.empty() || range <= r) return false;
+  const Eigen::Vector2d across(-to.y() / range, to.x() / range);
+  double lo = 0, hi = 0;
+  for (const auto& p : seen) {
+    const double a = (p - axis).dot(across);
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+  }
+  // The tangent points of the silhouette lie r sqrt(1 - r^2 / range^2) either side of the axis.
+  const double half = r * std::sqrt(1 - r * r / (range * range));
+  return hi - lo >= 2 * half - slack;
 }
 
 std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, const float* depth,
@@ -145,7 +164,13 @@ std::optional<Observation> locate(const Blob& blob, const ColourClass& cls, cons
   // The fit's spread over its samples, and depth's own ~0.2 % of range.
   const double range = (surface - cam).norm();
   o.sigma = std::hypot(rms / std::sqrt(static_cast<double>(flat.size())) + 0.002, 0.002 * range);
-  o.partial = partial(blob, depth, camera);
+  // Something nearer beside a jar hid none of it when what is seen spans
+  // its width, less two pixels at its range: the 102 jar sightings nothing
+  // was beside in a level-2 run fell at most 1.7 px short (the edges'
+  // shading, the depth of grazing pixels).
+  const Cuts cut = cuts(blob, depth, camera);
+  const bool whole_width = cls.cylinder && spans_width(flat, axis, cam, cls.radius, 2 * range / camera.fx);
+  o.partial = cut.border || cut.above || (cut.side && !whole_width);
   if (o.partial) o.sigma = std::max(o.sigma, kPartialSigma);
   o.box = blob.box;
   o.pixels = static_cast<int>(pts.size());

@@ -48,7 +48,9 @@ struct Observation {
   /// Cut by the image's border or by something nearer (another jar, the
   /// arm): what is seen of it is not all of it, and its place is biased
   /// towards what is; its sigma is then at least kPartialSigma (the
-  /// tracker lets it start a track, never join one).
+  /// tracker lets it start a track, never join one). Something nearer
+  /// only beside a cylinder whose whole width is seen (spans_width) cut
+  /// nothing off it.
   bool partial{false};
 };
 
@@ -58,10 +60,27 @@ constexpr double kPartialSigma = 0.03;
 /// m: a neighbouring pixel this much nearer than a blob's is in front of it.
 constexpr double kOccluderStep = 0.03;
 
-/// Whether `blob` touches the image's border, or a pixel left of, right of
-/// or above it that is not in it has a depth more than kOccluderStep
-/// nearer than its own (something in front hides part of it).
-bool partial(const Blob& blob, const float* depth, const CameraModel& camera);
+/// What may cut part of a blob off: the image's border, or a pixel not in
+/// it with a depth more than kOccluderStep nearer than its own (something
+/// in front), left or right of it (`side`) or above it. Below a jar is the
+/// surface it stands on, nearer the camera than its foot seen from above.
+struct Cuts {
+  bool border{false}, side{false}, above{false};
+  bool any() const { return border || side || above; }
+};
+Cuts cuts(const Blob& blob, const float* depth, const CameraModel& camera);
+
+/// Whether `blob` may be cut: cuts(...).any().
+inline bool partial(const Blob& blob, const float* depth, const CameraModel& camera) {
+  return cuts(blob, depth, camera).any();
+}
+
+/// Whether the points seen of an upright cylinder of radius `r` with its
+/// axis at `axis` (the floor plan, world, m) span its whole width as seen
+/// from `eye`, less `slack` m: whatever stands beside it in the image then
+/// hid none of it.
+bool spans_width(const std::vector<Eigen::Vector2d>& seen, const Eigen::Vector2d& axis, const Eigen::Vector2d& eye,
+                 double r, double slack);
 
 /// Places `blob` in the world from `depth` (m, one float a pixel, NaN where
 /// nothing is in range). Nothing if too few of its pixels have a depth.

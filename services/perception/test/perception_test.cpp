@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -278,6 +279,32 @@ TEST(Locate, ASightingCutByTheBorderOrBySomethingNearerIsPartial) {
   at_border.box.x = 0;
   for (auto& i : at_border.pixels) i -= 7;
   EXPECT_TRUE(partial(at_border, depth.data(), camera)) << "cut by the image's edge";
+  EXPECT_TRUE(cuts(blob, left.data(), camera).side);
+  EXPECT_FALSE(cuts(blob, left.data(), camera).above);
+  EXPECT_TRUE(cuts(blob, above.data(), camera).above);
+  EXPECT_FALSE(cuts(blob, above.data(), camera).side);
+}
+
+// Level 2, seed 4: honey 5 cm behind a cereal box's side, seen past its
+// edge from along the worktop. The box is beside the jar in the image, the
+// whole jar in view: the sighting is whole. Seen from a little further
+// round, the box hides 2 cm of it: partial.
+TEST(Locate, SomethingBesideAJarHidesNoneOfItWhenItsWholeWidthIsSeen) {
+  const Eigen::Vector2d eye(0, 0), axis(1.5, 0);
+  const double r = 0.045;
+  std::vector<Eigen::Vector2d> seen;
+  for (int i = 0; i <= 40; ++i) {  // the arc that faces the eye, tangent point to tangent point
+    const double reach = std::acos(r / axis.norm());
+    const double a = M_PI - reach + 2 * reach * i / 40.0;
+    seen.push_back(axis + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  const double pixel = 1.5 / 292.0;
+  EXPECT_TRUE(spans_width(seen, axis, eye, r, 2 * pixel));
+  std::vector<Eigen::Vector2d> cut;
+  for (const auto& p : seen)
+    if (p.y() < r - 0.02) cut.push_back(p);
+  EXPECT_FALSE(spans_width(cut, axis, eye, r, 2 * pixel));
+  EXPECT_FALSE(spans_width({}, axis, eye, r, 2 * pixel)) << "nothing seen";
 }
 
 TEST(PerceptionConfig, RejectsAFileWithoutClassesOrWithARepeatedLabel) {
