@@ -216,6 +216,36 @@ fs::path run_folder(const std::string& name) {
 // fridge into the south part of the kitchen: 3.3 m with a right-angle turn.
 const std::vector<Eigen::Vector2d> kLPath{{0, 0}, {0.7, 0}, {0.7, -2.6}};
 
+/// Drives kLPath in `stack`'s world and checks what every test of an
+/// obstacle on it asks: the request succeeded, nothing was touched, and the
+/// base stopped within 3 cm of the end. The ground truth, empty if the run
+/// did not finish.
+std::vector<TruthSample> drive_l_path_untouched(int domain, Stack& stack, std::chrono::seconds limit) {
+  OneGoal step{follow(kLPath, 0.0)};
+  Driver driver(domain, std::ref(step));
+  if (!driver.wait(limit) || !step.result) {
+    ADD_FAILURE() << "no result within " << limit.count() << " s\n" << stack.logs();
+    return {};
+  }
+  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
+  auto truth = driver.truth();
+  if (truth.empty()) {
+    ADD_FAILURE() << "no ground truth";
+    return {};
+  }
+  EXPECT_EQ(truth.back().collisions, 0u) << "touched the obstacle or something else";
+  EXPECT_LT(std::hypot(truth.back().x - kLPath.back().x(), truth.back().y - kLPath.back().y()), 0.03);
+  return truth;
+}
+
+/// The furthest east the base's centre got while its y was within (lo, hi).
+double furthest_east(const std::vector<TruthSample>& truth, double lo, double hi) {
+  double east = -INFINITY;
+  for (const auto& s : truth)
+    if (s.y > lo && s.y < hi) east = std::max(east, s.x);
+  return east;
+}
+
 TEST(NavigationInSimulator, DrivesAnLShapedPathAndStopsWithin3cmFacingTheWayAsked) {
   const auto run = run_folder("nav_l_path");
   Stack stack(test::test_domain(50), run, kKitchen);
@@ -268,19 +298,10 @@ TEST(NavigationInSimulator, AChairMovedOntoThePathIsNotHitAndTheRobotGoesRoundIt
   std::ofstream(run / "world.yaml") << world;
 
   Stack stack(test::test_domain(51), run, (run / "world.yaml").string(), {"--load", (run / "prior.yaml").string()});
-  OneGoal step{follow(kLPath, 0.0)};
-  Driver driver(test::test_domain(51), std::ref(step));
-  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
-  ASSERT_TRUE(step.result.has_value());
-  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
-  const auto truth = driver.truth();
+  const auto truth = drive_l_path_untouched(test::test_domain(51), stack, 120s);
   ASSERT_FALSE(truth.empty());
-  EXPECT_EQ(truth.back().collisions, 0u) << "touched the chair or something else";
-  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
   // It went round the chair's east side: there is room.
-  double east = -INFINITY;
-  for (const auto& s : truth)
-    if (std::abs(s.y + 1.3) < 0.1) east = std::max(east, s.x);
+  const double east = furthest_east(truth, -1.4, -1.2);
   EXPECT_GT(east, 0.64 + 0.265) << "passed the chair (legs to x = 0.64) no further east than " << east;
   const auto nav = stack.log("navigation");
   EXPECT_NE(nav.find("is on the path"), std::string::npos) << "saw the chair on its path: " << nav;
@@ -305,18 +326,9 @@ TEST(NavigationInSimulator, AnOverhangTheLidarPassesUnderIsDrivenRoundWithNoCont
   ASSERT_LT(west_face, kLPath[1].x() + radius) << "the path as given runs the footprint into it";
 
   Stack stack(test::test_domain(59), run, (run / "world.yaml").string(), {"--save", (run / "map.yaml").string()}, true);
-  OneGoal step{follow(kLPath, 0.0)};
-  Driver driver(test::test_domain(59), std::ref(step));
-  ASSERT_TRUE(driver.wait(180s)) << stack.logs();
-  ASSERT_TRUE(step.result.has_value());
-  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
-  const auto truth = driver.truth();
+  const auto truth = drive_l_path_untouched(test::test_domain(59), stack, 180s);
   ASSERT_FALSE(truth.empty());
-  EXPECT_EQ(truth.back().collisions, 0u) << "touched the overhang or something else";
-  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
-  double east = -INFINITY;
-  for (const auto& s : truth)
-    if (s.y < north_face + radius && s.y > south_face - radius) east = std::max(east, s.x);
+  const double east = furthest_east(truth, south_face - radius, north_face + radius);
   EXPECT_LT(east + radius, west_face) << "the footprint passed under the overhang, to x = " << east + radius;
   const auto nav = stack.log("navigation");
   EXPECT_NE(nav.find("is on the path"), std::string::npos) << "saw the overhang on its path: " << nav;
@@ -341,18 +353,9 @@ TEST(NavigationInSimulator, AChairPushedAcrossThePathWhileTheRobotDrivesIsNotHit
   ASSERT_LT(kLPath[1].x() - radius, legs_east) << "where it ends, the path as given runs the footprint into it";
 
   Stack stack(test::test_domain(62), run, (run / "world.yaml").string());
-  OneGoal step{follow(kLPath, 0.0)};
-  Driver driver(test::test_domain(62), std::ref(step));
-  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
-  ASSERT_TRUE(step.result.has_value());
-  EXPECT_EQ(step.result->error_code(), Code::OK) << step.result->message() << "\n" << stack.log("navigation");
-  const auto truth = driver.truth();
+  const auto truth = drive_l_path_untouched(test::test_domain(62), stack, 120s);
   ASSERT_FALSE(truth.empty());
-  EXPECT_EQ(truth.back().collisions, 0u) << "touched the chair or something else";
-  EXPECT_LT(std::hypot(truth.back().x - 0.7, truth.back().y + 2.6), 0.03);
-  double east = -INFINITY;
-  for (const auto& s : truth)
-    if (std::abs(s.y + 1.5) < 0.1) east = std::max(east, s.x);
+  const double east = furthest_east(truth, -1.6, -1.4);
   EXPECT_GT(east - radius, legs_east) << "passed where the chair stopped no further east than " << east;
   if (!HasFailure()) fs::remove_all(run);
 }
