@@ -70,11 +70,6 @@ struct Cuts {
 };
 Cuts cuts(const Blob& blob, const float* depth, const CameraModel& camera);
 
-/// Whether `blob` may be cut: cuts(...).any().
-inline bool partial(const Blob& blob, const float* depth, const CameraModel& camera) {
-  return cuts(blob, depth, camera).any();
-}
-
 /// Whether the points seen of an upright cylinder of radius `r` with its
 /// axis at `axis` (the floor plan, world, m) span its whole width as seen
 /// from `eye`, less `slack` m: whatever stands beside it in the image then

@@ -256,7 +256,7 @@ TEST(Tracker, ATrackHiddenBehindSomethingNearerIsKept) {
   EXPECT_FALSE(sees_through(far.data(), camera, {1.0, 2.0, 0.0}, 0.06)) << "out of the picture";
 }
 
-TEST(Locate, ASightingCutByTheBorderOrBySomethingNearerIsPartial) {
+TEST(Locate, TheBorderOrSomethingNearerBesideOrAboveMayCutABlob) {
   const CameraModel camera = pinhole(20, 20, 1.0);
   // A 6 x 6 blob in the middle at 1 m, the background at 2 m.
   Blob blob;
@@ -265,20 +265,20 @@ TEST(Locate, ASightingCutByTheBorderOrBySomethingNearerIsPartial) {
     for (int u = 7; u < 13; ++u) blob.pixels.push_back(v * 20 + u);
   std::vector<float> depth(400, 2.0f);
   for (int i : blob.pixels) depth[static_cast<std::size_t>(i)] = 1.0f;
-  EXPECT_FALSE(partial(blob, depth.data(), camera)) << "all of it in view";
+  EXPECT_FALSE(cuts(blob, depth.data(), camera).any()) << "all of it in view";
   auto below = depth;
   for (int u = 7; u < 13; ++u) below[13 * 20 + u] = 0.9f;  // the surface it stands on, in front of its foot
-  EXPECT_FALSE(partial(blob, below.data(), camera)) << "what is below it does not hide it";
+  EXPECT_FALSE(cuts(blob, below.data(), camera).any()) << "what is below it does not hide it";
   auto left = depth;
   for (int v = 7; v < 13; ++v) left[static_cast<std::size_t>(v * 20 + 6)] = 0.6f;  // another jar in front
-  EXPECT_TRUE(partial(blob, left.data(), camera));
+  EXPECT_TRUE(cuts(blob, left.data(), camera).any());
   auto above = depth;
   above[6 * 20 + 9] = 0.5f;  // the arm
-  EXPECT_TRUE(partial(blob, above.data(), camera));
+  EXPECT_TRUE(cuts(blob, above.data(), camera).any());
   Blob at_border = blob;
   at_border.box.x = 0;
   for (auto& i : at_border.pixels) i -= 7;
-  EXPECT_TRUE(partial(at_border, depth.data(), camera)) << "cut by the image's edge";
+  EXPECT_TRUE(cuts(at_border, depth.data(), camera).any()) << "cut by the image's edge";
   EXPECT_TRUE(cuts(blob, left.data(), camera).side);
   EXPECT_FALSE(cuts(blob, left.data(), camera).above);
   EXPECT_TRUE(cuts(blob, above.data(), camera).above);
