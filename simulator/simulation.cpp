@@ -177,7 +177,7 @@ void Simulation::step(double dt) {
   push_objects();
   physics_->advance(dt);
   time_ += Nanos{std::llround(dt * 1e9)};
-  play_motions();
+  play_motions(dt);
   detect_contacts();
   const Eigen::Vector2d at(base_.pose().x, base_.pose().y);
   if (trail_.empty() || (at - trail_.back()).norm() >= 0.05 || time_ - trail_time_ >= Nanos{500'000'000}) {
@@ -186,12 +186,14 @@ void Simulation::step(double dt) {
   }
 }
 
-const Fixture* Simulation::base_collides(const Pose2& p) const {
+const Fixture* Simulation::base_collides(const Pose2& p, const std::vector<std::size_t>* only) const {
   const auto& b = description().base;
   const BodyCylinder body[] = {{0.0, b.footprint_radius, 0.0, b.height}, {-0.062, 0.2, b.height, 1.6}};
+  const std::size_t n = only ? only->size() : world_.fixtures.size();
   for (const auto& c : body) {
     const double cx = p.x + c.x_offset * std::cos(p.yaw), cy = p.y + c.x_offset * std::sin(p.yaw);
-    for (const auto& f : world_.fixtures) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Fixture& f = world_.fixtures[only ? (*only)[k] : k];
       const double z = f.pose.translation().z(), h = f.size.z() / 2;
       if (z + h < c.z_lo || z - h > c.z_hi) continue;
       if (circle_hits_box(cx, cy, c.radius, f)) return &f;
@@ -311,11 +313,14 @@ void Simulation::push_objects() {
   physics_->set_pushers(pushers, held_ ? static_cast<int>(*held_) : -1);
 }
 
-void Simulation::play_motions() {
-  for (const auto& m : moving_) {
+void Simulation::play_motions(double dt) {
+  for (auto& m : moving_) {
     const auto& motion = world_.motions[m.motion];
     const auto& path = motion.path;
-    double s = std::max(0.0, time() - motion.start_s) * motion.speed_mps;
+    if (time() <= motion.start_s) continue;
+    // The part of this step after the push starts.
+    const double step = std::min(dt, time() - motion.start_s) * motion.speed_mps;
+    double s = m.travelled + step;
     Eigen::Vector2d at = path.back();
     for (std::size_t k = 0; k + 1 < path.size(); ++k) {
       const double leg = (path[k + 1] - path[k]).norm();
@@ -326,13 +331,38 @@ void Simulation::play_motions() {
       s -= leg;
     }
     const Eigen::Vector2d shift = at - path.front();
+    std::vector<Eigen::Isometry3d> before;
+    for (const std::size_t i : m.fixtures) before.push_back(world_.fixtures[i].pose);
+    auto place = [&](const std::vector<Eigen::Isometry3d>& poses) {
+      for (std::size_t k = 0; k < m.fixtures.size(); ++k) world_.fixtures[m.fixtures[k]].pose = poses[k];
+    };
+    std::vector<Eigen::Isometry3d> next;
+    for (const auto& T0 : m.start) {
+      Eigen::Isometry3d T = T0;
+      T.pretranslate(Eigen::Vector3d(shift.x(), shift.y(), 0));
+      next.push_back(T);
+    }
+    place(next);
+    if (const Fixture* f = base_collides(base_.pose(), &m.fixtures)) {
+      // The robot is in the way: the chair stays touching it.
+      place(before);
+      if (!m.held) {
+        const Pose2 p = base_.pose();
+        contacts_.record({time(), "base", f->name, Eigen::Vector3d(p.x, p.y, 0)});
+        log::warn("sim: t = {:.2f} s: {} is pushed against the robot at ({:.3f}, {:.3f}, {:.3f}) ({} touches it) "
+                  "and waits",
+                  time(), motion.object, p.x, p.y, p.yaw, f->name);
+      }
+      m.held = true;
+      continue;
+    }
+    if (m.held) log::info("sim: t = {:.2f} s: the push of {} goes on", time(), motion.object);
+    m.held = false;
+    m.travelled += step;
     for (std::size_t k = 0; k < m.fixtures.size(); ++k) {
       const std::size_t i = m.fixtures[k];
-      Eigen::Isometry3d T = m.start[k];
-      T.pretranslate(Eigen::Vector3d(shift.x(), shift.y(), 0));
-      world_.fixtures[i].pose = T;
-      fixture_bodies_[i].shape.pose = T;
-      scene_.scene.set_pose(scene_.first_fixture + static_cast<int>(i), T);
+      fixture_bodies_[i].shape.pose = next[k];
+      scene_.scene.set_pose(scene_.first_fixture + static_cast<int>(i), next[k]);
     }
   }
 }

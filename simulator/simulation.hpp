@@ -117,17 +117,20 @@ class Simulation {
   unsigned collisions() const { return static_cast<unsigned>(contacts_.events().size()); }
 
  private:
-  /// The fixture the robot's body overlaps at `p`, if any.
-  const Fixture* base_collides(const Pose2& p) const;
+  /// The fixture the robot's body overlaps at `p`, if any, of all the
+  /// fixtures or of `only` (indices into world_.fixtures).
+  const Fixture* base_collides(const Pose2& p, const std::vector<std::size_t>* only = nullptr) const;
   void update_scene();
   void update_gripper();
   void step_joints(double dt);
   void count_wheels(const Pose2& from, const Pose2& to);
   void push_objects();
   void detect_contacts();
-  /// Moves the chairs that the world file's `motions:` push, to where they
-  /// are at the current time.
-  void play_motions();
+  /// Moves the chairs that the world file's `motions:` push along their
+  /// paths, by their speed times `dt`. A chair that would overlap the
+  /// robot's body stays where it is, touching it (a contact), until the
+  /// robot has moved out of its way: it does not pass through the robot.
+  void play_motions(double dt);
   Eigen::Isometry3d base_link_in_world() const;
 
   World world_;
@@ -159,6 +162,8 @@ class Simulation {
     std::size_t motion;                    ///< index into world_.motions
     std::vector<std::size_t> fixtures;     ///< the chair's boxes, indices into world_.fixtures
     std::vector<Eigen::Isometry3d> start;  ///< their poses before the push
+    double travelled{0};                   ///< m along the path so far
+    bool held{false};                      ///< the robot is in the way
   };
   std::vector<MovingFixtures> moving_;
   std::vector<bool> gripper_link_;                ///< per link: part of the gripper (may touch the grasped jar)

@@ -447,5 +447,35 @@ TEST(SimulationMotions, AChairIsPushedAlongItsPathAtItsTimeAndStopsTheBase) {
   }));
 }
 
+TEST(SimulationMotions, AChairPushedAtTheRobotStopsTouchingItAndGoesOnOnceTheRobotIsOutOfTheWay) {
+  auto world = load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml");
+  const auto& chair = std::find_if(world.chairs.begin(), world.chairs.end(),
+                                   [](const auto& c) { return c.name == "chair_5"; })->place;
+  world.motions.push_back({"chair_5", 0.5, 0.5, {{chair.x, chair.y}, {chair.x + 1.5, chair.y}}});
+  Simulation sim(world, robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"));
+  // The robot stands 1.1 m east of the chair, facing north, in its path.
+  sim.teleport({chair.x + 1.1, chair.y, M_PI / 2});
+  auto seat = [&] { return sim.world().fixture("chair_5_seat").pose.translation(); };
+  const Eigen::Vector3d before = seat();
+  auto chair_contacts = [&] {
+    return std::count_if(sim.contacts().begin(), sim.contacts().end(), [](const ContactEvent& c) {
+      return c.robot_part == "base" && c.other.rfind("chair_5_", 0) == 0;
+    });
+  };
+  for (int i = 0; i < 400; ++i) sim.step(kDt);  // 4 s: it would be 1.75 m along, through the robot
+  const double held = seat().x() - before.x();
+  EXPECT_GT(held, 0.3) << "pushed until it meets the robot";
+  EXPECT_LT(held, 1.1 - 0.265) << "not through the robot";
+  EXPECT_EQ(chair_contacts(), 1) << "the meeting is a contact, told once";
+  EXPECT_NEAR(sim.base_pose().x, chair.x + 1.1, 1e-9) << "the chair does not push the robot";
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  EXPECT_NEAR(seat().x() - before.x(), held, 1e-12) << "it waits while the robot stays";
+  // With the robot out of its way, the push goes on to the end of its path.
+  sim.teleport({chair.x + 1.1, chair.y + 1.0, M_PI / 2});
+  for (int i = 0; i < 500; ++i) sim.step(kDt);
+  EXPECT_NEAR(seat().x() - before.x(), 1.5, 1e-9);
+  EXPECT_EQ(chair_contacts(), 1);
+}
+
 }  // namespace
 }  // namespace tiago::sim
