@@ -25,6 +25,7 @@
 #include "services/manipulation/arm_scene.hpp"
 #include "services/manipulation/motion_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -196,6 +197,15 @@ class Explore final : public StatefulAction {
   double started_{0}, last_check_{0};
 };
 
+/// Whether `label` is of a jar this run has carried to the table: its
+/// tracks stay where the camera last saw them, where it stood before it was
+/// picked up (level 3, seed 29: the old track of a jar carried away left no
+/// room to grasp the jar beside it). Where it stands now is in m.placed.
+bool carried_away(const MissionContext& m, const std::string& label) {
+  const auto& c = m.targets.carried();
+  return std::find(c.begin(), c.end(), label) != c.end();
+}
+
 /// The detections standing on a surface, which the camera cannot see
 /// through: a cereal box by its half thickness (its yaw is not detected),
 /// a jar by its radius.
@@ -204,6 +214,7 @@ std::vector<SightBlocker> sight_blockers(const MissionContext& m) {
   const auto d = m.settled(m.detections);
   if (!d) return out;
   for (const auto& det : d->detections()) {
+    if (carried_away(m, det.label())) continue;
     const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
     const bool box = det.object_class() == "cereal_box";
     if (m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
@@ -399,7 +410,7 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
       if ((p.head<2>() - target.head<2>()).norm() < kSameObject ||
           !m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
         continue;
-      if (!target_label.empty() && det.label() == target_label) continue;
+      if ((!target_label.empty() && det.label() == target_label) || carried_away(m, det.label())) continue;
       objects.push_back({det.label(), p.head<2>(), box ? kBoxRadius : kJarRadius,
                          p.z() + (box ? kBoxHeight : m.jar_height) / 2});
     }

@@ -8,6 +8,8 @@
 
 #include <fmt/ranges.h>
 
+#include <algorithm>
+
 namespace tiago::manipulation {
 
 namespace Code = tiago_msgs::msg::ErrorCode_Constants;
@@ -166,6 +168,7 @@ void ManipulationNode::finish_locked(std::uint16_t code, const std::string& mess
   if (code == Code::OK) {
     const auto action = active_->goal.action();
     if (action == Action::GRASP) held_label_ = active_->target_label;
+    if (action == Action::PLACE && !held_label_.empty()) carried_away_.push_back(held_label_);
     if (action == Action::PLACE || action == Action::RELEASE) held_label_.clear();
     if (action == Action::PLACE) {
       const auto& t = active_->goal.target();
@@ -208,6 +211,8 @@ ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, 
       // made while a jar was carried stays where it was seen, in mid-air.
       if (!places_.standing_on(p, half)) continue;
       if (!target_label.empty() && d.label() == target_label) continue;
+      // A jar placed before stays tracked where it was picked up (placed_ has it now).
+      if (std::find(carried_away_.begin(), carried_away_.end(), d.label()) != carried_away_.end()) continue;
       if (holding && ((!held_label_.empty() && d.label() == held_label_) || (p - grasp_point).norm() < 0.15)) continue;
       if (action == Action::PLACE && (p.head<2>() - target.head<2>()).norm() < config_.target_match) continue;
       objects.push_back({d.label(), p.head<2>(), box ? config_.box_radius : config_.jar_radius, p.z() + half});

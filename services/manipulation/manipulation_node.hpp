@@ -72,6 +72,7 @@ class ManipulationNode {
   /// Where each place this node made let a jar go (world, the surface
   /// point): an obstacle whether or not the camera has seen it there yet.
   std::vector<Eigen::Vector3d> placed_;
+  std::vector<std::string> carried_away_;  ///< the labels of the jars placed: their old tracks are gone
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::optional<sensor_msgs::msg::JointState> joints_;
