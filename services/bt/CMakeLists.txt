@@ -36,6 +36,7 @@ endif()
 add_library(tiago_bt_choices STATIC
   frontiers.cpp
   place_spots.cpp
+  scene_objects.cpp
   sight.cpp
   stand_points.cpp)
 add_library(tiago::bt_choices ALIAS tiago_bt_choices)
@@ -46,6 +47,7 @@ tiago_warnings(tiago_bt_choices)
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(bt_choices_tests
     SOURCES test/frontiers_test.cpp test/stand_points_test.cpp test/place_spots_test.cpp test/sight_test.cpp
+            test/scene_objects_test.cpp
     LIBS tiago::bt_choices
     LABELS "unit;bt" TIMEOUT 60)
 endif()

@@ -20,6 +20,7 @@
 #include "services/bt/frontiers.hpp"
 #include "services/bt/mission_nodes.hpp"
 #include "services/bt/place_spots.hpp"
+#include "services/bt/scene_objects.hpp"
 #include "services/bt/sight.hpp"
 #include "services/bt/stand_points.hpp"
 #include "services/manipulation/arm_scene.hpp"
@@ -197,13 +198,24 @@ class Explore final : public StatefulAction {
   double started_{0}, last_check_{0};
 };
 
-/// Whether `label` is of a jar this run has carried to the table: its
-/// tracks stay where the camera last saw them, where it stood before it was
-/// picked up (level 3, seed 29: the old track of a jar carried away left no
-/// room to grasp the jar beside it). Where it stands now is in m.placed.
-bool carried_away(const MissionContext& m, const std::string& label) {
-  const auto& c = m.targets.carried();
-  return std::find(c.begin(), c.end(), label) != c.end();
+/// The detections as the choosing nodes read them.
+std::vector<Sighting> sightings(const MissionContext& m) {
+  std::vector<Sighting> out;
+  if (const auto d = m.settled(m.detections))
+    for (const auto& det : d->detections())
+      out.push_back({det.label(), det.object_class() == "cereal_box",
+                     Eigen::Vector3d(det.position().x(), det.position().y(), det.position().z())});
+  return out;
+}
+
+ObjectSizes sizes(const MissionContext& m) {
+  ObjectSizes s;
+  s.jar_radius = kJarRadius;
+  s.jar_height = m.jar_height;
+  s.box_radius = kBoxRadius;
+  s.box_height = kBoxHeight;
+  s.same_object = kSameObject;
+  return s;
 }
 
 /// The detections standing on a surface, which the camera cannot see
@@ -211,14 +223,10 @@ bool carried_away(const MissionContext& m, const std::string& label) {
 /// a jar by its radius.
 std::vector<SightBlocker> sight_blockers(const MissionContext& m) {
   std::vector<SightBlocker> out;
-  const auto d = m.settled(m.detections);
-  if (!d) return out;
-  for (const auto& det : d->detections()) {
-    if (carried_away(m, det.label())) continue;
-    const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
-    const bool box = det.object_class() == "cereal_box";
-    if (m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
-      out.push_back({p.head<2>(), box ? kBoxRadius : kJarRadius});
+  for (const auto& s : sightings(m)) {
+    if (carried_away(m.targets.carried(), s.label)) continue;
+    if (m.places->standing_on(s.position, (s.box ? kBoxHeight : m.jar_height) / 2))
+      out.push_back({s.position.head<2>(), s.box ? kBoxRadius : kJarRadius});
   }
   return out;
 }
@@ -396,29 +404,7 @@ manipulation::ArmScene scene_of(const MissionContext& m, const Eigen::Vector3d& 
     info = g.info;
     cells = std::move(g.data);
   }
-  std::vector<manipulation::SceneObject> objects;
-  if (const auto d = m.settled(m.detections)) {
-    // The target is no obstacle, nor is any other track of its label (a
-    // part of it seen from aside, a ghost): as the manipulation service has it.
-    std::string target_label;
-    for (const auto& det : d->detections())
-      if ((Eigen::Vector2d(det.position().x(), det.position().y()) - target.head<2>()).norm() < kSameObject)
-        target_label = det.label();
-    for (const auto& det : d->detections()) {
-      const Eigen::Vector3d p(det.position().x(), det.position().y(), det.position().z());
-      const bool box = det.object_class() == "cereal_box";
-      if ((p.head<2>() - target.head<2>()).norm() < kSameObject ||
-          !m.places->standing_on(p, (box ? kBoxHeight : m.jar_height) / 2))
-        continue;
-      if ((!target_label.empty() && det.label() == target_label) || carried_away(m, det.label())) continue;
-      objects.push_back({det.label(), p.head<2>(), box ? kBoxRadius : kJarRadius,
-                         p.z() + (box ? kBoxHeight : m.jar_height) / 2});
-    }
-  }
-  // The jars placed in this run, whether or not perception has seen them there yet.
-  for (const auto& at : m.placed)
-    if (const auto* s = m.places->under(at); s && (at - target.head<2>()).norm() >= kSameObject)
-      objects.push_back({"a jar placed before", at, kJarRadius, s->height + m.jar_height});
+  const auto objects = scene_objects(sightings(m), target, *m.places, m.targets.carried(), m.placed, sizes(m));
   // A wider margin round obstacles than the manipulation service's own:
   // the robot stops within a few centimetres and degrees of the pose chosen
   // here, and the arm's plan is made again from where it stops. Not over
