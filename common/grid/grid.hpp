@@ -117,10 +117,16 @@ struct Grid {
 
 /// Occupancy as in nav_msgs/OccupancyGrid: -1 unknown, 0 free .. 100 occupied.
 /// In the configuration space 100 means "the robot's centre may not be
-/// here" and 1..99 is the cost of being close to an obstacle.
+/// here", 99 (kPassOnly) "only on the way through", and 1..98 is the cost
+/// of being close to an obstacle.
 using OccupancyGrid = Grid<std::int8_t>;
 inline constexpr std::int8_t kUnknown = -1;
 inline constexpr std::int8_t kFree = 0;
 inline constexpr std::int8_t kOccupied = 100;
+/// In a configuration space: a cell the robot's centre may cross but not
+/// stop or turn on (its footprint clears the obstacles, by less than its
+/// margin); below it, costs up to kHighestCost.
+inline constexpr std::int8_t kPassOnly = 99;
+inline constexpr std::int8_t kHighestCost = 98;
 
 }  // namespace tiago::grid

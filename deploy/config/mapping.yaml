@@ -5,8 +5,9 @@ max: [2.5, 1.95]
 grow: true                 # extend the grid when a beam ends outside it
 publish_period: 0.25       # s of simulation time between publications on map and cspace
 margin: 0.08               # m added to the footprint radius (robot file) in the cspace; the tucked elbow (arm_4_link) reaches 0.405 m from the base centre, so a turn in place closer than that to a wall can touch it
+pass_margin: 0.03          # m: from here up to margin the cspace is 99, floor the robot only passes through (a gap between chairs); its goals, stand poses and turns keep the whole margin. 3 cm: three times the gps's sigma
 cost_radius: 0.6           # m from an obstacle where the cspace's cost gradient ends
-cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin))
+cost_scaling: 6.0          # 1/m, cost = 99 * exp(-scaling * (clearance - radius - margin)), at most 98
 unknown_is_obstacle: false # unseen cells stay unknown (-1) in the cspace: the planner tells an unseen goal from an occupied one, and blocks unseen floor unless a request explores
 robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 places: ""                 # the room's surfaces, solid in the cspace (the lidar's plane passes under a worktop's overhang and a table's top); empty: deploy/places/kitchen.yaml

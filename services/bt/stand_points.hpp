@@ -62,10 +62,10 @@ struct StandConfig {
   /// that backing off leaves the margin.
   double approach{0.15};
   /// Highest cspace value of the pose such an approach starts from: the
-  /// planner's paths run and turn anywhere below 100, and a jar in the
-  /// corner of two worktops is within reach only from the corner of the
-  /// floor the footprint clears.
-  int approach_cspace{99};
+  /// planner's paths end and turn anywhere outside the pass-only band, and
+  /// a jar in the corner of two worktops is within reach only from the
+  /// corner of that floor.
+  int approach_cspace{grid::kHighestCost};
   /// The passes that run: the candidates outside the configuration space's
   /// margin, then, if none of them passed, those in it.
   bool outside{true};

@@ -36,6 +36,7 @@ grid::Grid<float> obstacle_distance(const grid::OccupancyGrid& map, const Inflat
 grid::OccupancyGrid inflate(const grid::OccupancyGrid& map, const InflationConfig& config) {
   const auto dist = obstacle_distance(map, config);
   const double inscribed = config.robot_radius + config.margin;
+  const double passing = config.robot_radius + std::min(config.pass_margin, config.margin);
   const double half = map.info.resolution / 2;
   grid::OccupancyGrid out(map.info, grid::kFree);
   for (std::size_t i = 0; i < out.data.size(); ++i) {
@@ -44,11 +45,13 @@ grid::OccupancyGrid inflate(const grid::OccupancyGrid& map, const InflationConfi
       continue;
     }
     const double clearance = dist.data[i] - half;
-    if (clearance < inscribed) {
+    if (clearance < passing) {
       out.data[i] = grid::kOccupied;
+    } else if (clearance < inscribed) {
+      out.data[i] = grid::kPassOnly;
     } else if (clearance < config.cost_radius) {
       const double cost = 99.0 * std::exp(-config.cost_scaling * (clearance - inscribed));
-      out.data[i] = static_cast<std::int8_t>(std::clamp(std::lround(cost), 1L, 99L));
+      out.data[i] = static_cast<std::int8_t>(std::clamp(std::lround(cost), 1L, long{grid::kHighestCost}));
     }
   }
   return out;

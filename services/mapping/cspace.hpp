@@ -2,9 +2,11 @@
 /// @file
 /// The configuration space of a round robot on an occupancy grid: a cell is
 /// forbidden (100) when the robot's centre there would bring its footprint
-/// within `margin` of an obstacle; beyond that a cost falls off
-/// exponentially with the distance, like Nav2's inflation layer, so that a
-/// planner that adds cost keeps away from walls. Knows nothing of DDS.
+/// within `pass_margin` of an obstacle; within `margin` it is grid::kPassOnly (the
+/// robot fits through a narrow gap there, with less room than it wants to
+/// stop or turn in); beyond that a cost falls off exponentially with the
+/// distance, like Nav2's inflation layer, so that a planner that adds cost
+/// keeps away from walls. Knows nothing of DDS.
 
 #include "common/config.hpp"
 #include "common/grid/grid.hpp"
@@ -17,6 +19,9 @@ namespace tiago::mapping {
 struct InflationConfig {
   double robot_radius{0.265};    ///< m, the footprint (facts/tiago.md)
   double margin{0.05};           ///< m of clearance added to the radius
+  /// m: from the radius plus this up to the radius plus `margin`, cells are
+  /// grid::kPassOnly. Equal to `margin`: no such band.
+  double pass_margin{0.05};
   double cost_radius{0.6};       ///< m from an obstacle beyond which the cost is 0
   double cost_scaling{6.0};      ///< 1/m: cost = 99 * exp(-scaling * (d - radius - margin))
   int occupied_from{65};         ///< map values from which a cell is an obstacle
@@ -24,7 +29,8 @@ struct InflationConfig {
 };
 
 /// The configuration space of `map`: 100 where the robot's centre may not
-/// be, 1..99 near an obstacle, 0 free. Unknown cells are obstacles when
+/// be, grid::kPassOnly where it only passes, 1..grid::kHighestCost near an obstacle, 0
+/// free. Unknown cells are obstacles when
 /// `unknown_is_obstacle`, else they stay -1 and block nothing. An obstacle
 /// cell is taken to fill its square: the clearance of a cell is the
 /// distance between the centres less half a cell.

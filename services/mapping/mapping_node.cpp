@@ -22,6 +22,7 @@ template <class V> void MappingConfig::visit(V& v) {
   v("grow", grow);
   v("publish_period", publish_period, config::GreaterThan{0});
   v("margin", margin, config::Range{0, 1});
+  v("pass_margin", pass_margin, config::Range{0, 1});
   v("cost_radius", cost_radius, config::Range{0, 5});
   v("cost_scaling", cost_scaling, config::AtLeast{0});
   v("unknown_is_obstacle", unknown_is_obstacle);
@@ -34,7 +35,13 @@ template <class V> void MappingConfig::visit(V& v) {
   v("seen_layer", seen_layer);
 }
 
-MappingConfig load_mapping_config(const std::string& path) { return config::load<MappingConfig>(path); }
+MappingConfig load_mapping_config(const std::string& path) {
+  auto c = config::load<MappingConfig>(path);
+  if (c.pass_margin > c.margin)
+    throw config::ConfigError(path, "pass_margin", fmt::format("must be at most margin ({}), not {}", c.margin,
+                                                               c.pass_margin));
+  return c;
+}
 
 namespace {
 
@@ -74,6 +81,7 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
     : config_(config), lidar_in_base_(lidar_mount(robot)), mapper_(mapper_config(config, robot, lidar_in_base_)) {
   inflation_.robot_radius = robot.base.footprint_radius;
   inflation_.margin = config.margin;
+  inflation_.pass_margin = config.pass_margin;
   inflation_.cost_radius = config.cost_radius;
   inflation_.cost_scaling = config.cost_scaling;
   inflation_.unknown_is_obstacle = config.unknown_is_obstacle;

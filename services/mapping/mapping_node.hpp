@@ -32,6 +32,9 @@ struct MappingConfig {
   bool grow{true};                         ///< extend the grid when a beam ends outside it
   double publish_period{0.25};             ///< s of simulation time between map publications
   double margin{0.08};                     ///< m beyond the footprint radius (the tucked elbow reaches 0.405 m from the centre)
+  /// m beyond the footprint radius within which the robot may still pass
+  /// (the cspace's pass-only band, up to `margin`); at most `margin`
+  double pass_margin{0.03};
   double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
   double cost_scaling{6.0};                ///< 1/m
   bool unknown_is_obstacle{false};  ///< see deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart

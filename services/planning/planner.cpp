@@ -87,7 +87,12 @@ PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req)
   if (std::isnan(req.goal_tolerance) || req.goal_tolerance > 10)
     return fail(PlanError::kInvalid, fmt::format("goal tolerance {} m is not in [0, 10]", req.goal_tolerance));
   const double tolerance = req.goal_tolerance >= 0 ? req.goal_tolerance : config_.goal_tolerance;
-  const auto g = nearest_free(cs, trav, gc, tolerance);
+  // A goal is where the robot stops and maybe turns: outside the pass-only
+  // band if it can be, within the tolerance.
+  Traversability settle = trav;
+  settle.blocked_from = std::min(trav.blocked_from, int{grid::kPassOnly});
+  auto g = nearest_free(cs, settle, gc, tolerance);
+  if (!g) g = nearest_free(cs, trav, gc, tolerance);
   if (!g && cs[gc] < 0)
     return fail(PlanError::kGoalUnknown, fmt::format("the goal ({:.2f}, {:.2f}) is in floor not seen yet, and no free "
                                                      "cell within {} m of it is known",

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace tiago::mapping {
 namespace {
 
@@ -21,6 +24,37 @@ TEST(Cspace, CellsWithinTheRobotRadiusPlusMarginOfAnObstacleAreForbidden) {
   EXPECT_LT(at(0.35), 100);
   EXPECT_GT(at(0.35), 0);
   EXPECT_EQ(at(0.7), 0) << "beyond the cost radius";
+}
+
+TEST(Cspace, AGapTheFootprintClearsByLessThanItsMarginIsPassOnly) {
+  // Two walls 0.65 m apart: the footprint (0.53 m) clears each by 6 cm at
+  // the middle, more than the pass margin (3 cm), less than the margin (8 cm).
+  auto map = free_room();
+  for (int x = 0; x < map.info.width; ++x) {
+    map[{x, 40}] = grid::kOccupied;  // y 1.0 to 1.025
+    map[{x, 67}] = grid::kOccupied;  // y 1.675 to 1.7: 0.65 m of floor between them
+  }
+  InflationConfig c;
+  c.margin = 0.08;
+  c.pass_margin = 0.03;
+  const auto cs = inflate(map, c);
+  std::vector<int> row;
+  for (int y = 41; y < 67; ++y) row.push_back(cs[{60, y}]);
+  EXPECT_EQ(*std::min_element(row.begin(), row.end()), grid::kPassOnly) << "the middle: the robot passes";
+  EXPECT_EQ(cs[grid::Cell({60, 41 + 10})], grid::kOccupied) << "0.2625 m from a wall's face";
+  // Beyond the margin, the costs stay below the band.
+  c.pass_margin = c.margin;
+  const auto without = inflate(map, c);
+  for (int y = 41; y < 67; ++y) EXPECT_EQ(without[grid::Cell({60, y})], grid::kOccupied) << y;
+  const auto open = inflate(free_room(), c);
+  auto one_post = free_room();
+  one_post[grid::Cell({60, 60})] = grid::kOccupied;
+  const auto post = inflate(one_post, c);
+  int highest = 0;
+  for (const auto v : post.data)
+    if (v < grid::kOccupied) highest = std::max<int>(highest, v);
+  EXPECT_EQ(highest, grid::kHighestCost) << "the edge of the margin";
+  EXPECT_EQ(open[grid::Cell({60, 60})], 0);
 }
 
 TEST(Cspace, CostFallsOffWithDistanceFromTheObstacle) {

@@ -41,6 +41,33 @@ TEST(Planner, AnOccupiedGoalMovesToTheNearestFreeCellWithinTheTolerance) {
   EXPECT_NE(out.message.find("0.1 m"), std::string::npos) << out.message;
 }
 
+TEST(Planner, CrossesAPassOnlyGapWhenThereIsNoOtherWayButEndsOutsideIt) {
+  // Two rooms joined by a pass-only cell in the wall between them (x 1.5).
+  grid::OccupancyGrid g(grid::covering({0, 0}, {3, 1}, 0.1), 0);
+  for (int y = 0; y < g.info.height; ++y) g[{15, y}] = grid::kOccupied;
+  g[{15, 5}] = grid::kPassOnly;
+  Planner p;
+  auto out = p.plan(g, {{0.5, 0.55}, {2.5, 0.55}});
+  ASSERT_EQ(out.error, PlanError::kOk) << out.message;
+  EXPECT_EQ(out.path.back(), Eigen::Vector2d(2.5, 0.55));
+  // A goal in the band moves out of it, to the nearest cell it may stop on.
+  g[{24, 5}] = grid::kPassOnly;
+  out = p.plan(g, {{0.5, 0.55}, {2.45, 0.55}});
+  ASSERT_EQ(out.error, PlanError::kOk) << out.message;
+  EXPECT_GT((out.goal - Eigen::Vector2d(2.45, 0.55)).norm(), 0.05);
+  EXPECT_LT((out.goal - Eigen::Vector2d(2.45, 0.55)).norm(), 0.15);
+  // Only the band within the tolerance: it stays there.
+  for (int y = 0; y < g.info.height; ++y)
+    for (int x = 16; x < g.info.width; ++x) g[{x, y}] = grid::kPassOnly;
+  PlanRequest r{{0.5, 0.55}, {2.45, 0.55}};
+  out = p.plan(g, r);
+  ASSERT_EQ(out.error, PlanError::kOk) << out.message;
+  EXPECT_EQ(out.goal, Eigen::Vector2d(2.45, 0.55));
+  // And the wall closed: no path.
+  g[{15, 5}] = grid::kOccupied;
+  EXPECT_EQ(p.plan(g, r).error, PlanError::kNoPath);
+}
+
 TEST(Planner, AnUnseenGoalIsToldFromAnOccupiedOneAndExplorationPlansThroughUnseenFloor) {
   auto g = corridor();
   for (int x = 15; x < g.info.width; ++x)
