@@ -2,11 +2,11 @@
 /// @file
 /// The configuration space of a round robot on an occupancy grid: a cell is
 /// forbidden (100) when the robot's centre there would bring its footprint
-/// within `pass_margin` of an obstacle; within `margin` it is grid::kPassOnly (the
-/// robot fits through a narrow gap there, with less room than it wants to
-/// stop or turn in); beyond that a cost falls off exponentially with the
-/// distance, like Nav2's inflation layer, so that a planner that adds cost
-/// keeps away from walls. Knows nothing of DDS.
+/// within `pass_margin` of an obstacle; within `margin` it is
+/// grid::kPassOnly (the robot fits through a narrow gap there, with less
+/// room than it wants to stop or turn in); beyond that a cost falls off
+/// exponentially with the distance, like Nav2's inflation layer, so that a
+/// planner that adds cost keeps away from walls. Knows nothing of DDS.
 
 #include "common/config.hpp"
 #include "common/grid/grid.hpp"
@@ -29,8 +29,8 @@ struct InflationConfig {
 };
 
 /// The configuration space of `map`: 100 where the robot's centre may not
-/// be, grid::kPassOnly where it only passes, 1..grid::kHighestCost near an obstacle, 0
-/// free. Unknown cells are obstacles when
+/// be, grid::kPassOnly where it only passes, 1..grid::kHighestCost near an
+/// obstacle, 0 free. Unknown cells are obstacles when
 /// `unknown_is_obstacle`, else they stay -1 and block nothing. An obstacle
 /// cell is taken to fill its square: the clearance of a cell is the
 /// distance between the centres less half a cell.
