@@ -52,8 +52,11 @@ class ContactLog {
   template <class Allowed>
   std::vector<ContactEvent> update(double time_s, const std::vector<Body>& robot, const std::vector<Body>& world,
                                    Allowed&& allowed, double margin, double rest_s = 0.5);
-  /// Records a contact found elsewhere (the base, stopped before it overlaps).
-  void record(const ContactEvent& e) { events_.push_back(e); }
+  /// A contact found elsewhere (the base, stopped before it overlaps; a
+  /// pushed chair held against it), counted as update() counts its pairs:
+  /// once while the pair stays in touch or meets again within `rest_s`.
+  /// Returns whether it is a new event.
+  bool touch(const ContactEvent& e, double rest_s = 0.5);
   const std::vector<ContactEvent>& events() const { return events_; }
 
  private:
@@ -94,6 +97,20 @@ std::vector<ContactEvent> ContactLog::update(double time_s, const std::vector<Bo
   std::erase_if(active_, [&](const Active& x) { return time_s - x.last_s > rest_s; });
   events_.insert(events_.end(), started.begin(), started.end());
   return started;
+}
+
+inline bool ContactLog::touch(const ContactEvent& e, double rest_s) {
+  const auto it = std::find_if(active_.begin(), active_.end(), [&](const Active& x) {
+    return x.part == e.robot_part && x.other == e.other;
+  });
+  if (it != active_.end() && e.time_s - it->last_s <= rest_s) {
+    it->last_s = e.time_s;
+    return false;
+  }
+  if (it != active_.end()) it->last_s = e.time_s;
+  else active_.push_back({e.robot_part, e.other, e.time_s});
+  events_.push_back(e);
+  return true;
 }
 
 }  // namespace tiago::sim

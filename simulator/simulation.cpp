@@ -162,14 +162,9 @@ void Simulation::step(double dt) {
   if (const Fixture* f = base_collides(base_.pose())) {
     base_.set_pose(before);
     base_.halt();
-    if (!in_contact_) {
-      contacts_.record({time(), "base", f->name, Eigen::Vector3d(before.x, before.y, 0)});
+    if (contacts_.touch({time(), "base", f->name, Eigen::Vector3d(before.x, before.y, 0)}))
       log::warn("sim: t = {:.2f} s: the base touches {} at ({:.3f}, {:.3f}, {:.3f})", time(), f->name, before.x,
                 before.y, before.yaw);
-    }
-    in_contact_ = true;
-  } else {
-    in_contact_ = false;
   }
   count_wheels(before, base_.pose());
   step_joints(dt);
@@ -346,13 +341,11 @@ void Simulation::play_motions(double dt) {
     if (const Fixture* f = base_collides(base_.pose(), &m.fixtures)) {
       // The robot is in the way: the chair stays touching it.
       place(before);
-      if (!m.held) {
-        const Pose2 p = base_.pose();
-        contacts_.record({time(), "base", f->name, Eigen::Vector3d(p.x, p.y, 0)});
+      const Pose2 p = base_.pose();
+      if (contacts_.touch({time(), "base", f->name, Eigen::Vector3d(p.x, p.y, 0)}))
         log::warn("sim: t = {:.2f} s: {} is pushed against the robot at ({:.3f}, {:.3f}, {:.3f}) ({} touches it) "
                   "and waits",
                   time(), motion.object, p.x, p.y, p.yaw, f->name);
-      }
       m.held = true;
       continue;
     }

@@ -167,7 +167,6 @@ class Simulation {
   };
   std::vector<MovingFixtures> moving_;
   std::vector<bool> gripper_link_;                ///< per link: part of the gripper (may touch the grasped jar)
-  bool in_contact_{false};
   std::vector<Eigen::Vector2d> trail_;
   Nanos trail_time_{-1};
   double gripper_force_limit_{16.0};

@@ -129,5 +129,23 @@ TEST(ContactLog, APairIsReportedWhenItStartsToTouchNotWhileItStays) {
   EXPECT_TRUE(other.update(0.0, arm_at(0.9), world, exempt, 0.002).empty());
 }
 
+// A chair held against the base touches it on and off as the push goes on
+// and the robot edges away: one meeting, not one per touch.
+TEST(ContactLog, ATouchFoundElsewhereCountsOnceWhileItGoesOnAsAPairDoes) {
+  ContactLog log;
+  const auto leg = [](double t) { return ContactEvent{t, "base", "chair_3_leg_1", {0.5, -0.4, 0}}; };
+  EXPECT_TRUE(log.touch(leg(14.1)));
+  EXPECT_FALSE(log.touch(leg(14.2)));
+  EXPECT_FALSE(log.touch(leg(14.6))) << "0.4 s apart";
+  EXPECT_TRUE(log.touch({14.6, "base", "chair_3_leg_2", {0.5, -0.4, 0}})) << "another leg";
+  EXPECT_TRUE(log.touch(leg(15.2))) << "0.6 s apart";
+  ASSERT_EQ(log.events().size(), 3u);
+  EXPECT_DOUBLE_EQ(log.events()[2].time_s, 15.2);
+  // The pairs update() finds and the ones told are one record.
+  const std::vector<ContactLog::Body> chair{{"chair_3_leg_1", box({0.5, -0.4, 0.2}, {0.02, 0.02, 0.2})}};
+  const std::vector<ContactLog::Body> base{{"base", sphere({0.5, -0.4, 0.2}, 0.1)}};
+  EXPECT_TRUE(log.update(15.3, base, chair, [](std::size_t, std::size_t) { return false; }, 0.002).empty());
+}
+
 }  // namespace
 }  // namespace tiago::sim
