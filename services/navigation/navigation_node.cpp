@@ -55,7 +55,7 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
   const auto robot = robot::load_robot(config.robot.empty() ? robot::default_robot_file()
                                                             : std::filesystem::path(config.robot));
   const robot::Kinematics k(robot);
-  lidar_in_base_ = k.pose(robot.lidar.frame, k.neutral()).translation().head<2>();
+  sweeps_ = SweepMemory(k.pose(robot.lidar.frame, k.neutral()).translation().head<2>());
   Port& port = *this;
   navigator_ = std::make_unique<Navigator>(
       config, RobotLimits{robot.base.wheel_radius, robot.base.wheel_separation, robot.base.footprint_radius,
@@ -189,7 +189,7 @@ void NavigationNode::on_tick(Nanos t) {
   // the scan before the pose, and both before the clock.
   if (scan_ && measured_.pose) {
     const Nanos ts = dds::from_msg(scan_->header().stamp());
-    if (ts == pose_stamp_) obstacles_ = scan_points(mapping::to_scan(*scan_), *measured_.pose, lidar_in_base_);
+    if (ts == pose_stamp_) obstacles_ = sweeps_.update(mapping::to_scan(*scan_), *measured_.pose);
     if (ts <= pose_stamp_) scan_.reset();
   }
   // What the camera saw, as every lockstep run had it.
@@ -201,15 +201,16 @@ void NavigationNode::on_tick(Nanos t) {
     for (std::size_t i = 0; i < cells.size(); ++i)
       if (cells[i]) seen_points_.push_back(g.info.centre(g.info.cell(static_cast<int>(i))));
   }
+  const std::vector<Eigen::Vector2d>* in_the_way = obstacles_ ? &*obstacles_ : nullptr;
+  std::vector<Eigen::Vector2d> all;
   if (obstacles_ && measured_.pose && !seen_points_.empty()) {
-    auto all = *obstacles_;
+    all = *obstacles_;
     const Eigen::Vector2d at(measured_.pose->x, measured_.pose->y);
     for (const auto& p : seen_points_)
       if ((p - at).norm() < config_.seen_range) all.push_back(p);
-    navigator_->tick(t, measured_, &all);
-    return;
+    in_the_way = &all;
   }
-  navigator_->tick(t, measured_, obstacles_ ? &*obstacles_ : nullptr);
+  navigator_->tick(t, measured_, in_the_way, &sweeps_.remembered());
 }
 
 }  // namespace tiago::navigation

@@ -12,6 +12,7 @@
 #include "common/dds/node.hpp"
 #include "common/dds/pose_source.hpp"
 #include "services/navigation/navigator.hpp"
+#include "services/navigation/obstacle_guard.hpp"
 
 #include <atomic>
 #include <map>
@@ -40,7 +41,6 @@ class NavigationNode : private Port {
   std::optional<PlanReply> plan_reply(std::uint64_t seq, Nanos t) override;
 
   NavigationConfig config_;
-  Eigen::Vector2d lidar_in_base_{0, 0};
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::unique_ptr<Navigator> navigator_;
@@ -49,7 +49,9 @@ class NavigationNode : private Port {
   Nanos pose_stamp_{-1};
   std::optional<sensor_msgs::msg::LaserScan> scan_;  ///< arrived, not yet placed in the world
   /// The latest sweep's returns in the world frame, placed with the pose
-  /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves on).
+  /// of the sweep's own tick (a sweep comes every 10 ticks; the robot moves
+  /// on); sweeps_ keeps the earlier ones in the scanner's blind patch.
+  SweepMemory sweeps_{Eigen::Vector2d::Zero()};
   std::optional<std::vector<Eigen::Vector2d>> obstacles_;
   std::vector<mapping::Solid> solids_;          ///< the places file's surfaces
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> seen_;  ///< perception's height_map

@@ -198,7 +198,8 @@ void Navigator::start(const Request& g, Nanos now, const Measured& m) {
   log::info("navigation: {} accepted (mode {}, {} waypoints)", a.request.id, g.raw_mode, path.size());
 }
 
-void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector2d>* obstacles) {
+void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector2d>* obstacles,
+                     const std::vector<Eigen::Vector2d>* unseen) {
   using Status = Result::Status;
   if (!active_ || !m.pose) return;
   auto& a = *active_;
@@ -303,16 +304,21 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
     }
   }
   // The guard: forward motion no faster than the robot can brake from
-  // before anything the lidar sees in its way.
-  if (obstacles && w.left + w.right > 0) {
+  // before anything the lidar sees in its way, or saw where it is blind now
+  // (without the margin).
+  if ((obstacles || unseen) && w.left + w.right > 0) {
     GuardConfig g;
     g.footprint_radius = robot_.footprint_radius;
     g.stop_margin = config_.stop_margin;
     g.deceleration = 0.8 * config_.max_wheel_acceleration * robot_.wheel_radius;
-    const auto ahead = in_base_frame(*obstacles, p);
+    GuardConfig g_unseen = g;
+    g_unseen.stop_margin = 0;
+    const auto ahead = obstacles ? in_base_frame(*obstacles, p) : std::vector<Eigen::Vector2d>{};
+    const auto unseen_ahead = unseen ? in_base_frame(*unseen, p) : std::vector<Eigen::Vector2d>{};
     // The arc the command drives: curvature = turn rate / speed.
     const double curvature = 2 * (w.right - w.left) / (robot_.wheel_separation * (w.right + w.left));
-    const double safe = safe_speed(ahead, remaining, g, curvature);
+    const double safe =
+        std::min(safe_speed(ahead, remaining, g, curvature), safe_speed(unseen_ahead, remaining, g_unseen, curvature));
     const double speed = robot_.wheel_radius * (w.left + w.right) / 2;
     if (speed > safe) {
       const double k = safe / speed;
@@ -320,7 +326,10 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
     }
     if (safe < 0.02) {
       // What stops the robot, in the world frame, for the log and the result.
-      const auto first = first_in_the_way(ahead, g, curvature);
+      auto first = first_in_the_way(ahead, g, curvature);
+      if (const auto hidden = first_in_the_way(unseen_ahead, g_unseen, curvature);
+          hidden && (!first || hidden->distance < first->distance))
+        first = hidden;
       const Eigen::Vector2d local = first ? first->point : Eigen::Vector2d::Zero();
       const Eigen::Vector2d where(p.x + std::cos(p.yaw) * local.x() - std::sin(p.yaw) * local.y(),
                                   p.y + std::sin(p.yaw) * local.x() + std::cos(p.yaw) * local.y());

@@ -147,8 +147,11 @@ class Navigator {
   void cancel(const std::string& id, Nanos now, const Measured& m);
   /// One control tick: sends the wheel command (and maybe a plan request,
   /// feedback or the result). `obstacles`: the latest lidar sweep's returns
-  /// in the world frame, if there is one.
-  void tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector2d>* obstacles);
+  /// in the world frame, if there is one; `unseen`: earlier returns where
+  /// the scanner is blind now (SweepMemory), which the guard stops before
+  /// without its margin.
+  void tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector2d>* obstacles,
+            const std::vector<Eigen::Vector2d>* unseen = nullptr);
   /// Ends the active request, if any, with `message` (kCancelled).
   void stop(Nanos now, const Measured& m, const std::string& message);
 

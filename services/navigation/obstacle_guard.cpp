@@ -61,11 +61,14 @@ std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& p
   return out;
 }
 
+Eigen::Vector2d scanner_at(const Pose2& pose, const Eigen::Vector2d& lidar_in_base) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  return {pose.x + c * lidar_in_base.x() - s * lidar_in_base.y(), pose.y + s * lidar_in_base.x() + c * lidar_in_base.y()};
+}
+
 std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2& pose,
                                          const Eigen::Vector2d& lidar_in_base) {
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const Eigen::Vector2d origin(pose.x + c * lidar_in_base.x() - s * lidar_in_base.y(),
-                               pose.y + s * lidar_in_base.x() + c * lidar_in_base.y());
+  const Eigen::Vector2d origin = scanner_at(pose, lidar_in_base);
   std::vector<Eigen::Vector2d> points;
   points.reserve(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -75,6 +78,17 @@ std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2&
     points.push_back(origin + d * Eigen::Vector2d(std::cos(a), std::sin(a)));
   }
   return points;
+}
+
+const std::vector<Eigen::Vector2d>& SweepMemory::update(const mapping::Scan& scan, const Pose2& pose) {
+  const Eigen::Vector2d scanner = scanner_at(pose, lidar_in_base_);
+  std::vector<Eigen::Vector2d> kept;
+  for (const auto* earlier : {&returns_, &remembered_})
+    for (const auto& p : *earlier)
+      if ((p - scanner).norm() < scan.range_min) kept.push_back(p);
+  remembered_ = std::move(kept);
+  returns_ = scan_points(scan, pose, lidar_in_base_);
+  return returns_;
 }
 
 std::optional<PathBlock> path_blocked_at(const std::vector<Eigen::Vector2d>& path, double from, double horizon,

@@ -29,6 +29,32 @@ struct GuardConfig {
 std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2& pose,
                                          const Eigen::Vector2d& lidar_in_base);
 
+/// Where the scanner is in the world for a base at `pose`.
+Eigen::Vector2d scanner_at(const Pose2& pose, const Eigen::Vector2d& lidar_in_base);
+
+/// The sweeps' returns as the guard needs them: each new sweep's, and the
+/// earlier ones that now lie in the scanner's blind patch, nearer to it
+/// than its minimum range. The scanner sits 0.06 m inside the footprint's
+/// front edge and sees nothing within 0.2 m of itself: a chair leg the base
+/// drives up to leaves the sweeps while still 0.14 m ahead of the
+/// footprint, and the guard let the base drive into it (level 3, seed 20).
+/// A remembered return stays while it is in the blind patch (nothing can
+/// clear it there) and is forgotten once a sweep could see it again.
+/// Each is a single noisy return: the guard stops before them without its
+/// margin, so that a stand pose 4 cm from a plinth is still driven to.
+class SweepMemory {
+ public:
+  explicit SweepMemory(const Eigen::Vector2d& lidar_in_base) : lidar_in_base_(lidar_in_base) {}
+  /// A new sweep, taken with the base at `pose`: its returns, in the world frame.
+  const std::vector<Eigen::Vector2d>& update(const mapping::Scan& scan, const Pose2& pose);
+  /// The returns of earlier sweeps in the newest one's blind patch.
+  const std::vector<Eigen::Vector2d>& remembered() const { return remembered_; }
+
+ private:
+  Eigen::Vector2d lidar_in_base_;
+  std::vector<Eigen::Vector2d> returns_, remembered_;
+};
+
 /// World points in the frame of a base at `pose` (x forward).
 std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& points, const Pose2& pose);
 

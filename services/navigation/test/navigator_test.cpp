@@ -44,6 +44,7 @@ struct World : Port {
   grid::OccupancyGrid cspace;
   planning::Planner planner;
   std::vector<Eigen::Vector2d> points;
+  std::vector<Eigen::Vector2d> unseen;  ///< returns the lidar saw and is blind to now
   double closest{INFINITY};  ///< m between the footprint and the nearest point, over the run
 
   explicit World(const grid::OccupancyGrid& map) {
@@ -81,15 +82,16 @@ struct World : Port {
   void run(Navigator& nav, double limit = 60) {
     const std::size_t before = results.size();
     for (const Nanos end = now + from_seconds(limit); results.size() == before && now < end; now += kTick) {
-      nav.tick(now, measured(), points.empty() ? nullptr : &points);
+      nav.tick(now, measured(), points.empty() ? nullptr : &points, unseen.empty() ? nullptr : &unseen);
       const double dt = to_seconds(kTick);
       motors.apply(command, dt);
       const auto [v, omega] = *measured().odometry;
       pose.x += v * std::cos(pose.yaw + omega * dt / 2) * dt;
       pose.y += v * std::sin(pose.yaw + omega * dt / 2) * dt;
       pose.yaw = wrap_angle(pose.yaw + omega * dt);
-      for (const auto& p : points)
-        closest = std::min(closest, (p - Eigen::Vector2d(pose.x, pose.y)).norm() - kTiago.footprint_radius);
+      for (const auto* seen : {&points, &unseen})
+        for (const auto& p : *seen)
+          closest = std::min(closest, (p - Eigen::Vector2d(pose.x, pose.y)).norm() - kTiago.footprint_radius);
     }
   }
 };
@@ -289,6 +291,35 @@ TEST(Navigator, DrivesStraightAndTurnsInPlace) {
   ASSERT_EQ(world.results.size(), 2u);
   EXPECT_EQ(world.results[1].message, "turned");
   EXPECT_NEAR(world.pose.yaw, 1.5, 0.04);
+}
+
+// A chair leg in the scanner's blind patch (level 3, seed 20): the guard
+// stops before it. A plinth return 2 cm beyond a stand pose (one 4 cm from
+// the plinth, kCloseClearance, seen 2 cm near) does not stop the
+// approach.
+TEST(Navigator, DrivingStraightStopsBeforeWhatTheLidarCanNoLongerSeeButNotShortOfAPoseBesideIt) {
+  Request straight;
+  straight.id = "in";
+  straight.mode = Request::Mode::kDriveStraight;
+  straight.distance = 0.5;
+  World leg(room());
+  leg.unseen = {{0.6, 0.05}};
+  Navigator nav({}, kTiago, leg);
+  nav.offer(straight, leg.now, leg.measured());
+  leg.run(nav, 15);
+  ASSERT_EQ(leg.results.size(), 1u);
+  EXPECT_EQ(leg.results[0].status, Result::Status::kBlocked) << leg.results[0].message;
+  EXPECT_GT(leg.closest, 0.0) << "stopped before contact";
+  World plinth(room());
+  for (double y = -0.3; y <= 0.3; y += 0.02) plinth.unseen.emplace_back(0.5 + kTiago.footprint_radius + 0.02, y);
+  Navigator in({}, kTiago, plinth);
+  in.offer(straight, plinth.now, plinth.measured());
+  plinth.run(in, 15);
+  ASSERT_EQ(plinth.results.size(), 1u);
+  EXPECT_EQ(plinth.results[0].message, "drove straight");
+  plinth.run(in, 1.0);  // comes to rest
+  EXPECT_NEAR(plinth.pose.x, 0.5, 0.01);
+  EXPECT_GT(plinth.closest, 0.0);
 }
 
 TEST(Navigator, ACancelOfTheActiveRequestStopsTheWheelsAndOthersAreIgnored) {

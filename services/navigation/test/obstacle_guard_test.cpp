@@ -115,5 +115,47 @@ TEST(ObstacleGuard, SeesASweepFromWhereTheBaseIsNow) {
   EXPECT_NEAR(now[0].y(), -0.9, 1e-9) << "on its right";
 }
 
+// Level 3, seed 20: the base drove up to a chair leg that the scanner,
+// blind within 0.2 m of itself, had stopped seeing 0.14 m before contact.
+TEST(SweepMemory, KeepsWhatTheScannerCanNoLongerSeeUntilItCouldSeeItAgain) {
+  const Eigen::Vector2d lidar(0.202, 0);
+  const Eigen::Vector2d leg(0.7, 0.1);  // world; the base starts at the origin facing +x
+  // A sweep of one beam per 0.01 rad that sees the leg where it is, if
+  // it is far enough from the scanner.
+  const auto sweep = [&](const Pose2& base) {
+    mapping::Scan s;
+    s.angle_min = -2.0;
+    s.angle_increment = 0.01;
+    s.range_min = 0.2;
+    s.range_max = 5.6;
+    s.ranges.assign(401, INFINITY);
+    const Eigen::Vector2d d = leg - scanner_at(base, lidar);
+    const int i = static_cast<int>(std::lround((std::atan2(d.y(), d.x()) - base.yaw - s.angle_min) / 0.01));
+    const double r = d.norm();
+    if (r >= s.range_min) s.ranges[static_cast<std::size_t>(i)] = static_cast<float>(r);
+    return s;
+  };
+  SweepMemory memory(lidar);
+  const GuardConfig c;
+  EXPECT_EQ(memory.update(sweep({0, 0, 0}), {0, 0, 0}).size(), 1u);
+  EXPECT_TRUE(memory.remembered().empty());
+  const Pose2 near{0.35, 0, 0};  // the leg 0.16 m from the scanner
+  EXPECT_TRUE(memory.update(sweep(near), near).empty()) << "the sweep no longer sees it";
+  const auto& kept = memory.remembered();
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_NEAR((kept[0] - leg).norm(), 0.0, 0.01) << "as the beam saw it";
+  EXPECT_LT(clearance_ahead(in_base_frame(kept, near), c), 0.1) << "the guard stops for it";
+  memory.update(sweep(near), near);
+  EXPECT_EQ(memory.remembered().size(), 1u) << "kept while it stays in the blind patch";
+  // Backed off, the scanner could see it again: the sweeps are the truth.
+  const Pose2 back{0.2, 0, 0};
+  EXPECT_EQ(memory.update(sweep(back), back).size(), 1u);
+  EXPECT_TRUE(memory.remembered().empty());
+  mapping::Scan empty = sweep(back);
+  empty.ranges.assign(empty.ranges.size(), INFINITY);
+  EXPECT_TRUE(memory.update(empty, back).empty());
+  EXPECT_TRUE(memory.remembered().empty()) << "gone, once a sweep that could see it does not";
+}
+
 }  // namespace
 }  // namespace tiago::navigation
