@@ -125,57 +125,135 @@ Eigen::VectorXd IkSolver::random_configuration(std::mt19937& rng, Eigen::VectorX
   return base;
 }
 
-IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal) const {
-  const auto t0 = Clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+std::optional<IkResult> IkSolver::refuse(const Eigen::Isometry3d& target, const Eigen::VectorXd& q) const {
   IkResult result;
-  result.q = seed;
+  result.q = q;
   const auto n_q = static_cast<Eigen::Index>(kinematics_.joint_names().size());
-  if (seed.size() != n_q) {
+  if (q.size() != n_q) {
     result.error = IkError::kInvalid;
-    result.message = fmt::format("seed has {} joint positions, the robot {}", seed.size(), n_q);
+    result.message = fmt::format("seed has {} joint positions, the robot {}", q.size(), n_q);
     return result;
   }
-  if (!target.matrix().allFinite() || !seed.allFinite()) {
+  if (!target.matrix().allFinite() || !q.allFinite()) {
     result.error = IkError::kInvalid;
     result.message = "target or seed is not finite";
     return result;
   }
+  Eigen::VectorXd clamped = q;
+  for (const auto& c : chain_) clamped[c.q_index] = std::clamp(clamped[c.q_index], c.lower, c.upper);
+  const auto poses = kinematics_.link_poses(clamped);
+  const double distance = (target.translation() - poses[static_cast<std::size_t>(reach_link_)].translation()).norm();
+  if (distance <= reach_m_) return std::nullopt;
+  result.q = clamped;
+  result.error = IkError::kOutOfReach;
+  result.position_error_m = distance - reach_m_;
+  result.message = fmt::format("target {:.3f} m from {}, which reaches at most {:.3f} m", distance,
+                               kinematics_.link_names()[static_cast<std::size_t>(reach_link_)], reach_m_);
+  return result;
+}
 
+void IkSolver::jacobian(const std::vector<Eigen::Isometry3d>& poses, const Eigen::Vector3d& p,
+                        Eigen::MatrixXd& J) const {
+  const bool pose = J.rows() == 6;
+  const double w = config_.orientation_weight_m;
+  for (int k = 0; k < static_cast<int>(chain_.size()); ++k) {
+    const auto& c = chain_[static_cast<std::size_t>(k)];
+    const Eigen::Isometry3d& link = poses[static_cast<std::size_t>(c.link_index)];
+    const Eigen::Vector3d axis = link.linear().col(2);
+    if (c.prismatic) {
+      J.col(k).head<3>() = axis;
+      if (pose) J.col(k).tail<3>().setZero();
+    } else {
+      J.col(k).head<3>() = axis.cross(p - link.translation());
+      if (pose) J.col(k).tail<3>() = w * axis;
+    }
+  }
+}
+
+const Eigen::VectorXd& IkSolver::step(const Eigen::MatrixXd& J, const Eigen::VectorXd& e, const Eigen::VectorXd& q,
+                                      double lambda, Work& work) const {
+  // Damped least squares with Sugihara's damping (the error itself, so
+  // that steps are Gauss-Newton near a solution and short far from one).
+  // Joints a step would push through a limit are stopped there and the
+  // step is solved again for the others (an active set).
+  const int n = static_cast<int>(chain_.size());
+  auto& [Jf, H, dq, posture] = work;
+  for (int k = 0; k < n; ++k) {
+    const auto& c = chain_[static_cast<std::size_t>(k)];
+    posture[k] = config_.posture_gain * (preferred_[c.q_index] - q[c.q_index]);
+  }
+  Eigen::VectorXd residual = e;
+  std::vector<char> stopped(static_cast<std::size_t>(n), 0);
+  Eigen::VectorXd fixed_step = Eigen::VectorXd::Zero(n);
+  for (int pass = 0; pass <= n; ++pass) {
+    Jf = J;
+    for (int k = 0; k < n; ++k)
+      if (stopped[static_cast<std::size_t>(k)]) Jf.col(k).setZero();
+    H.noalias() = Jf.transpose() * Jf;
+    H.diagonal().array() += lambda;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+    dq = ldlt.solve(Jf.transpose() * residual);
+    // The posture pull, projected off what the (damped) task step controls.
+    Eigen::VectorXd pull = posture;
+    for (int k = 0; k < n; ++k)
+      if (stopped[static_cast<std::size_t>(k)]) pull[k] = 0;
+    pull -= ldlt.solve(Jf.transpose() * (Jf * pull));
+    dq += pull;
+    for (int k = 0; k < n; ++k)
+      if (stopped[static_cast<std::size_t>(k)]) dq[k] = fixed_step[k];
+
+    bool changed = false;
+    for (int k = 0; k < n; ++k) {
+      const auto& c = chain_[static_cast<std::size_t>(k)];
+      if (stopped[static_cast<std::size_t>(k)]) continue;
+      const double v = q[c.q_index] + dq[k];
+      if (v >= c.lower && v <= c.upper) continue;
+      stopped[static_cast<std::size_t>(k)] = 1;
+      fixed_step[k] = std::clamp(v, c.lower, c.upper) - q[c.q_index];
+      residual -= J.col(k) * fixed_step[k];
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  // Shorter steps where the linearisation is poor; scaling keeps every
+  // joint between its start and its target, so within its limits.
+  const double largest = dq.cwiseAbs().maxCoeff();
+  if (largest > config_.max_step_rad) dq *= config_.max_step_rad / largest;
+  return dq;
+}
+
+IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, IkGoal goal) const {
+  const auto t0 = Clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  if (auto refused = refuse(target, seed)) {
+    if (refused->error == IkError::kOutOfReach) refused->seconds = elapsed();
+    return *refused;
+  }
+  IkResult result;
   const int n = static_cast<int>(chain_.size());
   const int m = goal == IkGoal::kPose ? 6 : 3;
   const double w = config_.orientation_weight_m;
   Eigen::VectorXd q = seed;
   for (const auto& c : chain_) q[c.q_index] = std::clamp(q[c.q_index], c.lower, c.upper);
-
-  {
-    const auto poses = kinematics_.link_poses(q);
-    const double distance = (target.translation() - poses[static_cast<std::size_t>(reach_link_)].translation()).norm();
-    if (distance > reach_m_) {
-      result.q = q;
-      result.error = IkError::kOutOfReach;
-      result.position_error_m = distance - reach_m_;
-      result.message = fmt::format("target {:.3f} m from {}, which reaches at most {:.3f} m", distance,
-                                   kinematics_.link_names()[static_cast<std::size_t>(reach_link_)], reach_m_);
-      result.seconds = elapsed();
-      return result;
-    }
-  }
+  result.q = seed;
 
   std::mt19937 rng(config_.seed);
   double best_cost = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd J(m, n), Jf(m, n), H(n, n);
-  Eigen::VectorXd e(m), dq(n), posture(n);
+  Eigen::MatrixXd J(m, n);
+  Eigen::VectorXd e(m);
+  Work work{Eigen::MatrixXd(m, n), Eigen::MatrixXd(n, n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
   std::vector<double> history;
   history.reserve(static_cast<std::size_t>(config_.max_iterations) + 1);
   bool timed_out = false;
 
+  // The seed, then random restarts: each iterates until it converges,
+  // stalls, or spends its iterations.
   for (int attempt = 0; attempt < config_.max_attempts && !timed_out; ++attempt) {
     if (attempt > 0) q = random_configuration(rng, q);
     ++result.attempts;
     history.clear();
     for (int it = 0;; ++it) {
-      // Error and geometric Jacobian at q, in base_link.
+      // Error at q, in base_link.
       const auto poses = kinematics_.link_poses(q);
       const Eigen::Isometry3d tip = poses[static_cast<std::size_t>(tip_link_)] * tip_offset_;
       const Eigen::Vector3d p = tip.translation();
@@ -210,66 +288,8 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd&
         break;
       }
       ++result.iterations;
-
-      for (int k = 0; k < n; ++k) {
-        const auto& c = chain_[static_cast<std::size_t>(k)];
-        const Eigen::Isometry3d& link = poses[static_cast<std::size_t>(c.link_index)];
-        const Eigen::Vector3d axis = link.linear().col(2);
-        if (c.prismatic) {
-          J.col(k).head<3>() = axis;
-          if (m == 6) J.col(k).tail<3>().setZero();
-        } else {
-          J.col(k).head<3>() = axis.cross(p - link.translation());
-          if (m == 6) J.col(k).tail<3>() = w * axis;
-        }
-      }
-
-      // Damped least squares with Sugihara's damping (the error itself, so
-      // that steps are Gauss-Newton near a solution and short far from
-      // one). Joints a step would push through a limit are stopped there
-      // and the step is solved again for the others (an active set).
-      const double lambda = cost + config_.min_damping;
-      for (int k = 0; k < n; ++k) {
-        const auto& c = chain_[static_cast<std::size_t>(k)];
-        posture[k] = config_.posture_gain * (preferred_[c.q_index] - q[c.q_index]);
-      }
-      Eigen::VectorXd residual = e;
-      std::vector<char> stopped(static_cast<std::size_t>(n), 0);
-      Eigen::VectorXd fixed_step = Eigen::VectorXd::Zero(n);
-      for (int pass = 0; pass <= n; ++pass) {
-        Jf = J;
-        for (int k = 0; k < n; ++k)
-          if (stopped[static_cast<std::size_t>(k)]) Jf.col(k).setZero();
-        H.noalias() = Jf.transpose() * Jf;
-        H.diagonal().array() += lambda;
-        const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-        dq = ldlt.solve(Jf.transpose() * residual);
-        // The posture pull, projected off what the (damped) task step controls.
-        Eigen::VectorXd pull = posture;
-        for (int k = 0; k < n; ++k)
-          if (stopped[static_cast<std::size_t>(k)]) pull[k] = 0;
-        pull -= ldlt.solve(Jf.transpose() * (Jf * pull));
-        dq += pull;
-        for (int k = 0; k < n; ++k)
-          if (stopped[static_cast<std::size_t>(k)]) dq[k] = fixed_step[k];
-
-        bool changed = false;
-        for (int k = 0; k < n; ++k) {
-          const auto& c = chain_[static_cast<std::size_t>(k)];
-          if (stopped[static_cast<std::size_t>(k)]) continue;
-          const double v = q[c.q_index] + dq[k];
-          if (v >= c.lower && v <= c.upper) continue;
-          stopped[static_cast<std::size_t>(k)] = 1;
-          fixed_step[k] = std::clamp(v, c.lower, c.upper) - q[c.q_index];
-          residual -= J.col(k) * fixed_step[k];
-          changed = true;
-        }
-        if (!changed) break;
-      }
-      // Shorter steps where the linearisation is poor; scaling keeps every
-      // joint between its start and its target, so within its limits.
-      const double largest = dq.cwiseAbs().maxCoeff();
-      if (largest > config_.max_step_rad) dq *= config_.max_step_rad / largest;
+      jacobian(poses, p, J);
+      const Eigen::VectorXd& dq = step(J, e, q, cost + config_.min_damping, work);
       for (int k = 0; k < n; ++k) {
         const auto& c = chain_[static_cast<std::size_t>(k)];
         q[c.q_index] = std::clamp(q[c.q_index] + dq[k], c.lower, c.upper);

@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -124,6 +125,24 @@ class IkSolver {
   double reach_m() const { return reach_m_; }
 
  private:
+  /// The result of a request that cannot be solved without iterating (a
+  /// seed of the wrong size, a target or seed not finite, a target out of
+  /// reach), or nothing.
+  std::optional<IkResult> refuse(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed) const;
+  /// The geometric Jacobian of the frame, at `p` (base_link) for the link
+  /// poses `poses`, into J: 6 rows (position, weighted orientation) or 3.
+  void jacobian(const std::vector<Eigen::Isometry3d>& poses, const Eigen::Vector3d& p, Eigen::MatrixXd& J) const;
+  /// One step of the chain's joints from q towards error e: damped least
+  /// squares with damping `lambda`, the posture pull in the null space,
+  /// the joints it would push through a limit stopped there, and no joint
+  /// moving more than max_step_rad.
+  struct Work {  ///< step()'s matrices, sized once a solve
+    Eigen::MatrixXd Jf, H;
+    Eigen::VectorXd dq, posture;
+  };
+  const Eigen::VectorXd& step(const Eigen::MatrixXd& J, const Eigen::VectorXd& e, const Eigen::VectorXd& q,
+                              double lambda, Work& work) const;
+
   struct ChainJoint {
     int q_index;     ///< in the Kinematics q vector
     int link_index;  ///< the joint's child link: its z axis is the joint axis
