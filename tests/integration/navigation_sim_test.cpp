@@ -15,6 +15,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -357,6 +358,61 @@ TEST(NavigationInSimulator, AChairPushedAcrossThePathWhileTheRobotDrivesIsNotHit
   ASSERT_FALSE(truth.empty());
   const double east = furthest_east(truth, -1.6, -1.4);
   EXPECT_GT(east - radius, legs_east) << "passed where the chair stopped no further east than " << east;
+  if (!HasFailure()) fs::remove_all(run);
+}
+
+// A path blocked for good: a fence of 4 cm posts, 0.3 m apart, across the
+// whole south part of the kitchen, with no way through it and none round.
+// The robot stops short of it, touches nothing, and the request fails 10 s
+// after it stopped, naming a post. The posts are thin: the scanner, blind
+// within 0.2 m of itself, loses the two in front of the robot 9 cm before
+// the guard has to stop for them, as a chair's leg was lost at level 3
+// (seed 20), and the guard stops for them where it last saw them.
+TEST(NavigationInSimulator, APathBlockedForGoodStopsShortOfItAndFailsWithin10sNamingWhatBlocksIt) {
+  const auto run = run_folder("nav_blocked");
+  fs::create_directories(run);
+  YAML::Node world = YAML::LoadFile(kKitchen);
+  constexpr double kFenceY = -2.75, kPostHalf = 0.02, kRadius = 0.265;
+  std::vector<Eigen::Vector2d> posts;
+  for (int i = 0; i < 12; ++i) {
+    posts.emplace_back(-2.15 + 0.3 * i, kFenceY);
+    YAML::Node post;
+    post["name"] = "post_" + std::to_string(i);
+    post["size"] = YAML::Load("[0.04, 0.04, 0.5]");
+    post["position"] = YAML::Load("[" + std::to_string(posts.back().x()) + ", " + std::to_string(kFenceY) + ", 0.25]");
+    world["fixtures"].push_back(post);
+  }
+  std::ofstream(run / "world.yaml") << world;
+  const std::vector<Eigen::Vector2d> path{{0, 0}, {0.7, 0}, {0.7, -3.2}};  // between the posts at x = 0.55 and 0.85
+
+  Stack stack(test::test_domain(63), run, (run / "world.yaml").string());
+  OneGoal step{follow(path, -M_PI / 2)};
+  Driver driver(test::test_domain(63), std::ref(step));
+  ASSERT_TRUE(driver.wait(120s)) << stack.logs();
+  ASSERT_TRUE(step.result.has_value());
+  EXPECT_EQ(step.result->error_code(), Code::NAV_BLOCKED) << step.result->message();
+  double x = 0, y = 0, seconds = 0;
+  ASSERT_EQ(std::sscanf(step.result->message().c_str(), "blocked by an obstacle at (%lf, %lf) for %lf s", &x, &y,
+                        &seconds),
+            3)
+      << step.result->message();
+  EXPECT_NEAR(y, kFenceY, kPostHalf + 0.01) << "a post";
+  EXPECT_LT(std::abs(x - 0.7), 0.15 + kPostHalf + 0.01) << "one of the two in front of the robot";
+  const auto truth = driver.truth();
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(truth.back().collisions, 0u);
+  // Where the footprint came closest to a post's box, and when the base stopped.
+  double closest = INFINITY, stopped_at = truth.front().t;
+  for (const auto& s : truth) {
+    for (const auto& p : posts) {
+      const Eigen::Vector2d d = (Eigen::Vector2d(s.x, s.y) - p).cwiseAbs() - Eigen::Vector2d::Constant(kPostHalf);
+      closest = std::min(closest, d.cwiseMax(0.0).norm() - kRadius);
+    }
+    if (std::hypot(s.x - truth.back().x, s.y - truth.back().y) > 0.001) stopped_at = s.t;
+  }
+  EXPECT_GT(closest, 0.0) << "the footprint reached into a post";
+  EXPECT_LT(closest, 0.1) << "stopped far short of the fence";
+  EXPECT_LE(step.result_at - stopped_at, 10.5) << "failed " << step.result_at - stopped_at << " s after it stopped";
   if (!HasFailure()) fs::remove_all(run);
 }
 
