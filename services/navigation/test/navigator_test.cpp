@@ -96,6 +96,14 @@ struct World : Port {
   }
 };
 
+Request straight_by(double distance, std::string id = "straight") {
+  Request r;
+  r.id = std::move(id);
+  r.mode = Request::Mode::kDriveStraight;
+  r.distance = distance;
+  return r;
+}
+
 Request go_to(double x, double y, std::string id = "goal") {
   Request r;
   r.id = std::move(id);
@@ -243,11 +251,7 @@ TEST(Navigator, BadRequestsAreRefusedWithTheirReason) {
   Navigator nav({}, kTiago, world);
   Request r = go_to(std::numeric_limits<double>::quiet_NaN(), 0);
   nav.offer(r, world.now, world.measured());
-  Request far;
-  far.id = "far";
-  far.mode = Request::Mode::kDriveStraight;
-  far.distance = 2.5;
-  nav.offer(far, world.now, world.measured());
+  nav.offer(straight_by(2.5, "far"), world.now, world.measured());
   Request odd;
   odd.id = "odd";
   odd.mode = Request::Mode::kUnknown;
@@ -272,11 +276,7 @@ TEST(Navigator, NoPoseYetFailsTheRequestAtOnce) {
 TEST(Navigator, DrivesStraightAndTurnsInPlace) {
   World world(room());
   Navigator nav({}, kTiago, world);
-  Request straight;
-  straight.id = "straight";
-  straight.mode = Request::Mode::kDriveStraight;
-  straight.distance = 0.5;
-  nav.offer(straight, world.now, world.measured());
+  nav.offer(straight_by(0.5), world.now, world.measured());
   world.run(nav, 10);
   ASSERT_EQ(world.results.size(), 1u);
   EXPECT_EQ(world.results[0].message, "drove straight");
@@ -298,10 +298,7 @@ TEST(Navigator, DrivesStraightAndTurnsInPlace) {
 // the plinth, kCloseClearance, seen 2 cm near) does not stop the
 // approach.
 TEST(Navigator, DrivingStraightStopsBeforeWhatTheLidarCanNoLongerSeeButNotShortOfAPoseBesideIt) {
-  Request straight;
-  straight.id = "in";
-  straight.mode = Request::Mode::kDriveStraight;
-  straight.distance = 0.5;
+  const Request straight = straight_by(0.5, "in");
   World leg(room());
   leg.unseen = {{0.6, 0.05}};
   Navigator nav({}, kTiago, leg);
