@@ -173,6 +173,8 @@ void NavigationNode::on_tick(Nanos t) {
     return true;
   });
   if (const auto e = pose_source_->latest()) {
+    if (pose_stamp_ >= Nanos{0} && e->stamp > pose_stamp_)
+      sweeps_.moved(e->linear, e->angular, to_seconds(e->stamp - pose_stamp_));
     measured_.pose = Pose2{e->pose.x, e->pose.y, e->pose.yaw};
     measured_.odometry = {e->linear, e->angular};
     pose_stamp_ = e->stamp;
@@ -210,7 +212,8 @@ void NavigationNode::on_tick(Nanos t) {
       if ((p - at).norm() < config_.seen_range) all.push_back(p);
     in_the_way = &all;
   }
-  navigator_->tick(t, measured_, in_the_way, &sweeps_.remembered());
+  const auto unseen = measured_.pose ? sweeps_.remembered(*measured_.pose) : std::vector<Eigen::Vector2d>{};
+  navigator_->tick(t, measured_, in_the_way, &unseen);
 }
 
 }  // namespace tiago::navigation

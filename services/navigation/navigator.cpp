@@ -319,7 +319,13 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
     const double curvature = 2 * (w.right - w.left) / (robot_.wheel_separation * (w.right + w.left));
     const double safe =
         std::min(safe_speed(ahead, remaining, g, curvature), safe_speed(unseen_ahead, remaining, g_unseen, curvature));
-    const double speed = robot_.wheel_radius * (w.left + w.right) / 2;
+    // The speed of the footprint's edge, not of its centre: on a tight arc
+    // the wheels take longer to stop than the centre's speed tells. In
+    // level 3 seed 20 the base pivoted at 0.09 m/s of its centre; after
+    // the guard's stop it rolled 3.3 cm on and turned 0.16 rad, into a
+    // chair's leg.
+    const double turn = robot_.wheel_radius * (w.right - w.left) / robot_.wheel_separation;
+    const double speed = robot_.wheel_radius * (w.left + w.right) / 2 + std::abs(turn) * robot_.footprint_radius;
     if (speed > safe) {
       const double k = safe / speed;
       w = {w.left * k, w.right * k};

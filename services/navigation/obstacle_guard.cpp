@@ -80,15 +80,32 @@ std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2&
   return points;
 }
 
+void SweepMemory::moved(double v, double omega, double dt) {
+  const double mid = odometry_.yaw + omega * dt / 2;
+  odometry_.x += v * std::cos(mid) * dt;
+  odometry_.y += v * std::sin(mid) * dt;
+  odometry_.yaw = std::remainder(odometry_.yaw + omega * dt, 2 * M_PI);
+}
+
 const std::vector<Eigen::Vector2d>& SweepMemory::update(const mapping::Scan& scan, const Pose2& pose) {
-  const Eigen::Vector2d scanner = scanner_at(pose, lidar_in_base_);
+  const Eigen::Vector2d scanner = scanner_at(odometry_, lidar_in_base_);
   std::vector<Eigen::Vector2d> kept;
-  for (const auto* earlier : {&returns_, &remembered_})
+  for (const auto* earlier : {&returns_odometry_, &remembered_})
     for (const auto& p : *earlier)
       if ((p - scanner).norm() < scan.range_min) kept.push_back(p);
   remembered_ = std::move(kept);
+  returns_odometry_ = scan_points(scan, odometry_, lidar_in_base_);
   returns_ = scan_points(scan, pose, lidar_in_base_);
   return returns_;
+}
+
+std::vector<Eigen::Vector2d> SweepMemory::remembered(const Pose2& pose) const {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  std::vector<Eigen::Vector2d> world;
+  world.reserve(remembered_.size());
+  for (const auto& b : in_base_frame(remembered_, odometry_))
+    world.emplace_back(pose.x + c * b.x() - s * b.y(), pose.y + s * b.x() + c * b.y());
+  return world;
 }
 
 std::optional<PathBlock> path_blocked_at(const std::vector<Eigen::Vector2d>& path, double from, double horizon,

@@ -39,20 +39,29 @@ Eigen::Vector2d scanner_at(const Pose2& pose, const Eigen::Vector2d& lidar_in_ba
 /// drives up to leaves the sweeps while still 0.14 m ahead of the
 /// footprint, and the guard let the base drive into it (level 3, seed 20).
 /// A remembered return stays while it is in the blind patch (nothing can
-/// clear it there) and is forgotten once a sweep could see it again.
-/// Each is a single noisy return: the guard stops before them without its
-/// margin, so that a stand pose 4 cm from a plinth is still driven to.
+/// clear it there) and is forgotten once a sweep could see it again. It is
+/// carried along with the base by the wheel odometry, not by the pose
+/// estimate: the gps's corrections move the estimate by a centimetre or two
+/// against the robot, and moved so, a remembered leg let the base touch it.
 class SweepMemory {
  public:
   explicit SweepMemory(const Eigen::Vector2d& lidar_in_base) : lidar_in_base_(lidar_in_base) {}
-  /// A new sweep, taken with the base at `pose`: its returns, in the world frame.
+  /// The base moved at the wheel odometry's forward speed `v` (m/s) and
+  /// turn rate `omega` (rad/s) for `dt` s.
+  void moved(double v, double omega, double dt);
+  /// A new sweep, taken with the base at `pose` (the pose estimate of its
+  /// tick): its returns, in the world frame.
   const std::vector<Eigen::Vector2d>& update(const mapping::Scan& scan, const Pose2& pose);
-  /// The returns of earlier sweeps in the newest one's blind patch.
-  const std::vector<Eigen::Vector2d>& remembered() const { return remembered_; }
+  /// The returns of earlier sweeps in the newest one's blind patch, in the
+  /// world frame of a base whose pose estimate is `pose` now.
+  std::vector<Eigen::Vector2d> remembered(const Pose2& pose) const;
 
  private:
   Eigen::Vector2d lidar_in_base_;
-  std::vector<Eigen::Vector2d> returns_, remembered_;
+  Pose2 odometry_;  ///< the base, integrated from the wheels since the start
+  std::vector<Eigen::Vector2d> returns_;  ///< the newest sweep's, world frame
+  /// The newest sweep's, and the remembered ones, in the odometry's frame.
+  std::vector<Eigen::Vector2d> returns_odometry_, remembered_;
 };
 
 /// World points in the frame of a base at `pose` (x forward).

@@ -138,23 +138,30 @@ TEST(SweepMemory, KeepsWhatTheScannerCanNoLongerSeeUntilItCouldSeeItAgain) {
   SweepMemory memory(lidar);
   const GuardConfig c;
   EXPECT_EQ(memory.update(sweep({0, 0, 0}), {0, 0, 0}).size(), 1u);
-  EXPECT_TRUE(memory.remembered().empty());
+  EXPECT_TRUE(memory.remembered({0, 0, 0}).empty());
+  memory.moved(0.35, 0, 1.0);
   const Pose2 near{0.35, 0, 0};  // the leg 0.16 m from the scanner
   EXPECT_TRUE(memory.update(sweep(near), near).empty()) << "the sweep no longer sees it";
-  const auto& kept = memory.remembered();
+  const auto kept = memory.remembered(near);
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_NEAR((kept[0] - leg).norm(), 0.0, 0.01) << "as the beam saw it";
   EXPECT_LT(clearance_ahead(in_base_frame(kept, near), c), 0.1) << "the guard stops for it";
+  // The pose estimate jumps 2 cm to the left (the gps) while the wheels
+  // stand still: the leg stays where it was seen from the base.
+  const auto jumped = memory.remembered({0.35, 0.02, 0});
+  ASSERT_EQ(jumped.size(), 1u);
+  EXPECT_NEAR((jumped[0] - kept[0] - Eigen::Vector2d(0, 0.02)).norm(), 0.0, 1e-9);
   memory.update(sweep(near), near);
-  EXPECT_EQ(memory.remembered().size(), 1u) << "kept while it stays in the blind patch";
+  EXPECT_EQ(memory.remembered(near).size(), 1u) << "kept while it stays in the blind patch";
   // Backed off, the scanner could see it again: the sweeps are the truth.
+  memory.moved(-0.15, 0, 1.0);
   const Pose2 back{0.2, 0, 0};
   EXPECT_EQ(memory.update(sweep(back), back).size(), 1u);
-  EXPECT_TRUE(memory.remembered().empty());
+  EXPECT_TRUE(memory.remembered(back).empty());
   mapping::Scan empty = sweep(back);
   empty.ranges.assign(empty.ranges.size(), INFINITY);
   EXPECT_TRUE(memory.update(empty, back).empty());
-  EXPECT_TRUE(memory.remembered().empty()) << "gone, once a sweep that could see it does not";
+  EXPECT_TRUE(memory.remembered(back).empty()) << "gone, once a sweep that could see it does not";
 }
 
 }  // namespace
