@@ -3,6 +3,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 add_library(tiago_mapping_lib STATIC
   cspace.cpp
   map_io.cpp
+  mapping_config.cpp
   occupancy_mapper.cpp)
 add_library(tiago::mapping ALIAS tiago_mapping_lib)
 target_link_libraries(tiago_mapping_lib PUBLIC tiago::common Eigen3::Eigen PRIVATE ${OpenCV_LIBS})
@@ -11,7 +12,7 @@ tiago_warnings(tiago_mapping_lib)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(mapping_unit_tests
-    SOURCES test/occupancy_mapper_test.cpp test/cspace_test.cpp test/map_io_test.cpp
+    SOURCES test/occupancy_mapper_test.cpp test/cspace_test.cpp test/map_io_test.cpp test/mapping_config_test.cpp
     LIBS tiago::mapping
     LABELS "unit;mapping" TIMEOUT 60)
 endif()
