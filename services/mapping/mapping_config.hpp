@@ -16,15 +16,18 @@ struct MappingConfig {
   std::vector<double> max{2.5, 1.95};      ///< m
   bool grow{true};                         ///< extend the grid when a beam ends outside it
   double publish_period{0.25};             ///< s of simulation time between map publications
-  double margin{0.08};                     ///< m beyond the footprint radius (the tucked elbow reaches 0.405 m from the centre)
+  /// m beyond the footprint radius (the tucked elbow reaches 0.405 m from the centre)
+  double margin{0.08};
   /// m beyond the footprint radius within which the robot may still pass
   /// (the cspace's pass-only band, up to `margin`); at most `margin`
   double pass_margin{0.03};
   double cost_radius{0.6};                 ///< m from an obstacle where the cost gradient ends
   double cost_scaling{6.0};                ///< 1/m
-  bool unknown_is_obstacle{false};  ///< see deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart
+  /// See deploy/config/mapping.yaml: unseen cells stay -1 for the planner to tell apart.
+  bool unknown_is_obstacle{false};
   std::string robot;                       ///< robot description; empty: deploy/robots/tiago.yaml
-  std::string places;                      ///< the room's surfaces, solid in the cspace; empty: deploy/places/kitchen.yaml
+  /// The room's surfaces, solid in the cspace; empty: deploy/places/kitchen.yaml.
+  std::string places;
   std::string load;                        ///< map YAML to start from; empty: an empty map
   std::string save;                        ///< map YAML to write (atomically) at each save and on exit
   double save_period{0};                   ///< s of simulation time between saves; 0: only on exit

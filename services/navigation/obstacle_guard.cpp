@@ -63,7 +63,8 @@ std::vector<Eigen::Vector2d> in_base_frame(const std::vector<Eigen::Vector2d>& p
 
 Eigen::Vector2d scanner_at(const Pose2& pose, const Eigen::Vector2d& lidar_in_base) {
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  return {pose.x + c * lidar_in_base.x() - s * lidar_in_base.y(), pose.y + s * lidar_in_base.x() + c * lidar_in_base.y()};
+  return {pose.x + c * lidar_in_base.x() - s * lidar_in_base.y(),
+          pose.y + s * lidar_in_base.x() + c * lidar_in_base.y()};
 }
 
 std::vector<Eigen::Vector2d> scan_points(const mapping::Scan& scan, const Pose2& pose,

@@ -41,8 +41,8 @@ Eigen::Vector2d scanner_at(const Pose2& pose, const Eigen::Vector2d& lidar_in_ba
 /// A remembered return stays while it is in the blind patch (nothing can
 /// clear it there) and is forgotten once a sweep could see it again. It is
 /// carried along with the base by the wheel odometry, not by the pose
-/// estimate: the gps's corrections move the estimate by a centimetre or two
-/// against the robot, and moved so, a remembered leg let the base touch it.
+/// estimate, whose gps corrections would move it a centimetre or two
+/// against the robot.
 class SweepMemory {
  public:
   explicit SweepMemory(const Eigen::Vector2d& lidar_in_base) : lidar_in_base_(lidar_in_base) {}
