@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,10 @@ class ContactLog {
     std::string part, other;
     double last_s;  ///< when they last overlapped
   };
+  std::vector<Active>::iterator active(const std::string& part, const std::string& other) {
+    return std::find_if(active_.begin(), active_.end(),
+                        [&](const Active& x) { return x.part == part && x.other == other; });
+  }
   std::vector<Active> active_;
   std::vector<ContactEvent> events_;
 };
@@ -82,9 +87,7 @@ std::vector<ContactEvent> ContactLog::update(double time_s, const std::vector<Bo
       const Aabb& b = world_bounds[j];
       if ((a.hi.array() < b.lo.array()).any() || (b.hi.array() < a.lo.array()).any()) continue;
       if (allowed(i, j) || !overlap(robot[i].shape, world[j].shape, margin)) continue;
-      const auto it = std::find_if(active_.begin(), active_.end(), [&](const Active& x) {
-        return x.part == robot[i].name && x.other == world[j].name;
-      });
+      const auto it = active(robot[i].name, world[j].name);
       if (it != active_.end()) {
         it->last_s = time_s;
         continue;
@@ -100,9 +103,7 @@ std::vector<ContactEvent> ContactLog::update(double time_s, const std::vector<Bo
 }
 
 inline bool ContactLog::touch(const ContactEvent& e, double rest_s) {
-  const auto it = std::find_if(active_.begin(), active_.end(), [&](const Active& x) {
-    return x.part == e.robot_part && x.other == e.other;
-  });
+  const auto it = active(e.robot_part, e.other);
   if (it != active_.end() && e.time_s - it->last_s <= rest_s) {
     it->last_s = e.time_s;
     return false;
