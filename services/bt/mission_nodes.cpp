@@ -9,10 +9,16 @@ namespace tiago::bt {
 
 std::string stamp(const MissionContext& c) { return fmt::format("t = {:.1f} s", to_seconds(c.now)); }
 
-std::optional<Eigen::Vector2d> MissionContext::position() const {
+std::optional<robot::PlanarPose> MissionContext::robot_pose() const {
   const auto p = pose ? pose->as_of(now - std::chrono::milliseconds(20)) : std::nullopt;
   if (!p) return std::nullopt;
-  return Eigen::Vector2d(p->pose.x, p->pose.y);
+  return p->pose;
+}
+
+std::optional<Eigen::Vector2d> MissionContext::position() const {
+  const auto p = robot_pose();
+  if (!p) return std::nullopt;
+  return Eigen::Vector2d(p->x, p->y);
 }
 
 std::vector<double> jar_centre(const MissionContext& c, double x, double y, double z) {
@@ -46,6 +52,8 @@ class RequestNode : public StatefulAction {
 
  protected:
   virtual Goal goal() = 0;
+  /// What the request's success tells the tree.
+  virtual void on_done() {}
 
   Status on_start() override {
     seq_ = client_->send(goal(), std::chrono::seconds(300), context_.lockstep, dds::Hold::kUntilAccepted);
@@ -57,6 +65,7 @@ class RequestNode : public StatefulAction {
     client_->forget(*seq_);
     seq_.reset();
     if (r->error_code() == Code::OK) {
+      on_done();
       log::info("bt: {}: {} done", stamp(context_), name());
       return Status::kSuccess;
     }
@@ -151,12 +160,22 @@ class ArmPose final : public ManipulateNode {
 class Grasp final : public ManipulateNode {
  public:
   Grasp(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
-  static PortList provided_ports() { return {input_port<Vec>("target", "x;y;z of the jar, world frame")}; }
+  static PortList provided_ports() {
+    return {input_port<Vec>("target", "x;y;z of the jar, world frame"),
+            input_port<std::string>("label", "", "what the hand then holds, for the tree's record")};
+  }
 
  private:
   tiago_msgs::msg::ManipulateGoal goal() override {
-    return manipulate(Action::GRASP, sized(*this, "target", get_input<Vec>("target"), 3, 3));
+    target_ = sized(*this, "target", get_input<Vec>("target"), 3, 3);
+    return manipulate(Action::GRASP, target_);
   }
+  void on_done() override {
+    context_.held = MissionContext::Held{get_input<std::string>("label"),
+                                         {target_[0], target_[1], target_[2] - context_.jar_height / 2},
+                                         context_.robot_pose()};
+  }
+  Vec target_;
 };
 
 class Place final : public ManipulateNode {
@@ -170,6 +189,26 @@ class Place final : public ManipulateNode {
   tiago_msgs::msg::ManipulateGoal goal() override {
     return manipulate(Action::PLACE, sized(*this, "target", get_input<Vec>("target"), 3, 3));
   }
+  void on_done() override { context_.held.reset(); }
+};
+
+class PutBack final : public ManipulateNode {
+ public:
+  PutBack(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
+
+ private:
+  Status on_start() override {
+    if (!context_.held) {
+      log::warn("bt: {}: {} failed: the hand is empty", stamp(context_), name());
+      return Status::kFailure;
+    }
+    const auto& at = context_.held->base;
+    log::info("bt: {}: putting {} back at ({:.2f}, {:.2f}, {:.3f})", stamp(context_), context_.held->label, at[0],
+              at[1], at[2]);
+    return ManipulateNode::on_start();
+  }
+  tiago_msgs::msg::ManipulateGoal goal() override { return manipulate(Action::PLACE, context_.held->base); }
+  void on_done() override { context_.held.reset(); }
 };
 
 class Release final : public ManipulateNode {
@@ -178,6 +217,7 @@ class Release final : public ManipulateNode {
 
  private:
   tiago_msgs::msg::ManipulateGoal goal() override { return manipulate(Action::RELEASE); }
+  void on_done() override { context_.held.reset(); }
 };
 
 class FindJar final : public StatefulAction {
@@ -264,6 +304,16 @@ class MapKnown final : public StatefulAction {
 
 }  // namespace
 
+std::optional<double> grip_stand(const robot::PlanarPose& now, const robot::PlanarPose& gripped,
+                                 const GripStandSlack& slack) {
+  const Eigen::Vector2d heading(std::cos(now.yaw), std::sin(now.yaw));
+  const Eigen::Vector2d to(gripped.x - now.x, gripped.y - now.y);
+  const double along = heading.dot(to), sideways = std::abs(heading.x() * to.y() - heading.y() * to.x());
+  const double turned = std::abs(std::remainder(gripped.yaw - now.yaw, 2 * M_PI));
+  if (sideways > slack.sideways || turned > slack.heading || std::abs(along) > slack.along) return std::nullopt;
+  return along;
+}
+
 double known_fraction(const nav_msgs::msg::OccupancyGrid& map) {
   const auto& cells = map.data();
   if (cells.empty()) return 0.0;
@@ -279,6 +329,28 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<Grasp>("Grasp", std::ref(m));
   f.register_node<Place>("Place", std::ref(m));
   f.register_node<Release>("Release", std::ref(m));
+  f.register_node<PutBack>("PutBack", std::ref(m));
+  f.register_simple_condition(
+      "Holding",
+      [&m](Node& n) {
+        const auto label = n.get_input<std::string>("label");
+        return m.held && (label.empty() || m.held->label == label);
+      },
+      {input_port<std::string>("label", "", "the jar's label; empty: any")});
+  f.register_simple_action(
+      "GripStand",
+      [&m](Node& n) {
+        const auto now = m.robot_pose();
+        if (!m.held || !m.held->robot || !now) return Status::kFailure;
+        const auto back_in = grip_stand(*now, *m.held->robot, GripStandSlack{});
+        if (!back_in) {
+          log::info("bt: {}: not in line with where {} was gripped", stamp(m), m.held->label);
+          return Status::kFailure;
+        }
+        n.set_output("back_in", *back_in);
+        return Status::kSuccess;
+      },
+      {output_port<double>("back_in", "m to drive straight (negative backs up) to the stand of the grip")});
   f.register_node<FindJar>("FindJar", std::ref(m));
   f.register_simple_action(
       "Say",

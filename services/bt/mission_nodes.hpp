@@ -9,8 +9,16 @@
 /// - Navigate [goal: x;y or x;y;yaw] plans to the goal and drives there.
 /// - TurnTo [yaw], DriveStraight [distance: m, negative backs up].
 /// - ArmPose [pose: a named pose of the robot description].
-/// - Grasp [target: x;y;z of the jar], Place [target: x;y;z of the spot on the surface],
+/// - Grasp [target: x;y;z of the jar, label: what the hand then holds], Place [target: x;y;z of the spot on the surface],
 ///   Release (open the gripper where it is).
+/// - Holding [label = any]: a jar (that one) is in the hand, as far as the
+///   tree's own requests tell: a Grasp that succeeded fills the hand with
+///   its label; a Place, a Release or a PutBack that succeeded empties it.
+/// - GripStand [out back_in: m]: how far to drive straight to stand again
+///   where the jar in the hand was gripped; fails if none is held, or the
+///   robot is no longer in line with that stand (see kGripStandSlack).
+///   PutBack: puts the jar in the hand back where it stood when it was
+///   gripped, from where the robot stands; fails if the hand is empty.
 /// - FindJar [label, min_sightings=3, timeout=5 s; out jar: x;y;z]: waits for a
 ///   detection of that label seen often enough.
 /// - Explore, SearchJar, StandPoint, PlaceSpot: the choosing nodes, in
@@ -64,6 +72,24 @@ struct MissionContext {
   manipulation::TaskConfig task;              ///< the manipulation service's defaults
   double jar_height{0.115};                   ///< m
   std::vector<Eigen::Vector2d> placed;        ///< spots jars were placed on in this run
+  /// The jar in the hand, if one is.
+  struct Held {
+    std::string label;
+    std::vector<double> base;               ///< x;y;z where its base stood, world frame
+    std::optional<robot::PlanarPose> robot;  ///< where the robot stood when it gripped it
+  };
+  std::optional<Held> held;
+  /// The robot's pose two control periods before this tick, if known (see position()).
+  std::optional<robot::PlanarPose> robot_pose() const;
+};
+
+/// How far off the line of its heading through the stand it gripped from
+/// the robot may be for GripStand to drive it back (a back-up that was
+/// stopped keeps to its line).
+struct GripStandSlack {
+  double sideways{0.03};  ///< m
+  double heading{0.09};   ///< rad
+  double along{0.3};      ///< m
 };
 
 /// "t = 12.3 s" of the context's tick, for progress lines.
@@ -78,6 +104,12 @@ std::vector<double> jar_centre(const MissionContext& c, double x, double y, doub
 /// The ports' "x;y[;z]" lists, checked for their size.
 std::vector<double> sized(const Node& n, const std::string& port, const std::vector<double>& v, std::size_t lo,
                           std::size_t hi);
+
+/// The distance to drive straight from `now` (negative backs up) to stand
+/// where the robot `gripped` a jar, or none if `now` is not in line with it
+/// within `slack`.
+std::optional<double> grip_stand(const robot::PlanarPose& now, const robot::PlanarPose& gripped,
+                                 const GripStandSlack& slack);
 
 /// The fraction of the map's cells that are known (free or occupied).
 double known_fraction(const nav_msgs::msg::OccupancyGrid& map);

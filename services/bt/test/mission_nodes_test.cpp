@@ -1,6 +1,6 @@
 // Mission nodes against real DDS peers (shared memory, in this process): a
 // tree that halts a Navigate node cancels its request; MapKnown tells a
-// saved map from a fresh one.
+// saved map from a fresh one; a gripped jar is put back where it was.
 #include "services/bt/mission_nodes.hpp"
 
 #include "tests/support/process.hpp"
@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <thread>
 
 namespace tiago::bt {
@@ -104,6 +105,108 @@ TEST(MissionNodes, MapKnownSucceedsOnASavedMapAndFailsOnAFreshOneOrNone) {
   EXPECT_EQ(map_known_on(domain), Status::kSuccess) << "90 % known: a saved map";
   ASSERT_TRUE(pub->publish(map_with(0.4)));
   EXPECT_EQ(map_known_on(domain), Status::kFailure) << "40 % known: the first scans";
+}
+
+/// A manipulation service that does every request at once, and what it was asked.
+struct ManipulationStandIn {
+  explicit ManipulationStandIn(int domain)
+      : node("manipulation_stand_in", dds::NodeOptions{"shm", domain}),
+        server(node, "manipulate", [this](dds::ManipulateServer& s, const tiago_msgs::msg::ManipulateGoal& g) {
+          {
+            std::lock_guard lock(mutex);
+            goals.push_back(g);
+          }
+          tiago_msgs::msg::ManipulateResult r;
+          r.goal_id(g.goal_id());
+          r.error_code(tiago_msgs::msg::ErrorCode_Constants::OK);
+          s.send_result(r);
+        }) {}
+  std::vector<tiago_msgs::msg::ManipulateGoal> asked() {
+    std::lock_guard lock(mutex);
+    return goals;
+  }
+  dds::Node node;
+  dds::ManipulateServer server;
+  std::mutex mutex;
+  std::vector<tiago_msgs::msg::ManipulateGoal> goals;
+};
+
+/// Ticks `xml` (a tree beside the shipped ones, so that it can include
+/// carry.xml) every 10 ms of a manual clock until it ends.
+Status run_tree(MissionContext& context, ManualClock& clock, const std::string& xml) {
+  Factory factory;
+  register_mission_nodes(factory, context);
+  TreeOptions options;
+  options.clock = [&] { return to_seconds(clock.now()); };
+  auto tree = factory.load_text(xml, options, TIAGO_SOURCE_DIR "/services/bt/trees/test.xml");
+  Status s = Status::kRunning;
+  for (int i = 0; i < 500 && s == Status::kRunning; ++i) {
+    clock.advance(10ms);
+    context.now = clock.now();
+    s = tree.tick_once();
+    std::this_thread::sleep_for(5ms);
+  }
+  return s;
+}
+
+// Seed 32 of level 3: a chair pushed behind the robot blocked the back-up
+// after a grasp; the tree put the carry off with the jar in the hand, and
+// the next grasp opened the hand over another jar.
+TEST(MissionNodes, AJarInTheHandIsPutBackWhereItStoodAndTheHandIsThenFree) {
+  const int domain = test::test_domain(86);
+  ManipulationStandIn manipulation(domain);
+  dds::Node node("bt_test", dds::NodeOptions{"shm", domain});
+  ManualClock clock;
+  dds::ManipulateClient client(node, "manipulate", clock);
+  ASSERT_TRUE(test::eventually([&] { return client.servers() > 0; }, 5s));
+  MissionContext context;
+  context.manipulate = &client;
+  EXPECT_EQ(run_tree(context, clock, R"(<root BTCPP_format="4" main_tree_to_execute="T">
+  <BehaviorTree ID="T"><PutBack/></BehaviorTree>
+</root>)"),
+            Status::kFailure)
+      << "nothing to put back";
+  EXPECT_TRUE(manipulation.asked().empty());
+  EXPECT_EQ(run_tree(context, clock, R"(<root BTCPP_format="4" main_tree_to_execute="T">
+  <include path="carry.xml"/>
+  <BehaviorTree ID="T">
+    <Sequence>
+      <Grasp target="1.5;-0.2;0.9575" label="honey"/>
+      <Holding/>
+      <Holding label="honey"/>
+      <Inverter><Holding label="jam_red"/></Inverter>
+      <SubTree ID="EmptyTheHand" label="jam_red"/>
+      <PutBack/>
+      <Inverter><Holding/></Inverter>
+      <SubTree ID="EmptyTheHand" label="honey"/>
+    </Sequence>
+  </BehaviorTree>
+</root>)"),
+            Status::kSuccess);
+  const auto asked = manipulation.asked();
+  ASSERT_EQ(asked.size(), 2u) << "a grasp and one place: a hand free of that jar is left as it is";
+  EXPECT_EQ(asked[1].action(), tiago_msgs::msg::ManipulateGoal_Constants::PLACE);
+  EXPECT_DOUBLE_EQ(asked[1].target().x(), 1.5);
+  EXPECT_DOUBLE_EQ(asked[1].target().y(), -0.2);
+  EXPECT_NEAR(asked[1].target().z(), 0.9575 - context.jar_height / 2, 1e-12) << "the base where it stood";
+}
+
+TEST(MissionNodes, TheGripStandIsDrivenBackToOnlyAlongTheLineOfTheBackUp) {
+  const robot::PlanarPose gripped{1.0, -0.9, 0.8};
+  const GripStandSlack slack;
+  const Eigen::Vector2d heading(std::cos(gripped.yaw), std::sin(gripped.yaw));
+  const auto backed = [&](double d, double sideways, double turned) {
+    return robot::PlanarPose{gripped.x - d * heading.x() - sideways * heading.y(),
+                             gripped.y - d * heading.y() + sideways * heading.x(), gripped.yaw + turned};
+  };
+  EXPECT_NEAR(grip_stand(backed(0.06, 0, 0), gripped, slack).value(), 0.06, 1e-12);
+  EXPECT_NEAR(grip_stand(backed(0.0, 0, 0), gripped, slack).value(), 0.0, 1e-12);
+  EXPECT_NEAR(grip_stand(backed(-0.02, 0.01, 0.05), gripped, slack).value(), -0.02, 1e-3) << "rolled on a little";
+  EXPECT_FALSE(grip_stand(backed(0.06, 0.05, 0), gripped, slack)) << "pushed sideways";
+  EXPECT_FALSE(grip_stand(backed(0.06, 0, 0.2), gripped, slack)) << "turned";
+  EXPECT_FALSE(grip_stand(backed(0.5, 0, 0), gripped, slack)) << "driven away";
+  EXPECT_FALSE(grip_stand(backed(0.06, 0, 2 * M_PI - 0.2), gripped, slack)) << "turned, the other way round";
+  EXPECT_TRUE(grip_stand(backed(0.06, 0, 2 * M_PI), gripped, slack)) << "a whole turn is no turn";
 }
 
 }  // namespace

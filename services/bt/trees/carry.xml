@@ -23,8 +23,14 @@
     <Fallback name="carry it or put it off">
       <SubTree ID="CarryJar" label="{label}"/>
       <Sequence name="put off">
-        <Say message="put off until the others are carried:" what="{label}"/>
-        <ForceSuccess><ArmPose name="tuck" pose="tucked"/></ForceSuccess>
+        <ForceSuccess><SubTree ID="EmptyTheHand" label="{label}"/></ForceSuccess>
+        <Fallback name="unless it was carried after all">
+          <TargetIsCarried target="{label}"/>
+          <Sequence name="put off">
+            <Say message="put off until the others are carried:" what="{label}"/>
+            <ForceSuccess><ArmPose name="tuck" pose="tucked"/></ForceSuccess>
+          </Sequence>
+        </Fallback>
       </Sequence>
     </Fallback>
   </BehaviorTree>
@@ -34,13 +40,38 @@
     <Fallback name="carry it or give up">
       <TargetIsCarried target="{label}"/>
       <SubTree ID="CarryJar" label="{label}"/>
-      <SubTree ID="GiveUp" label="{label}"/>
+      <Sequence name="give up">
+        <ForceSuccess><SubTree ID="EmptyTheHand" label="{label}"/></ForceSuccess>
+        <Fallback name="unless it was carried after all">
+          <TargetIsCarried target="{label}"/>
+          <SubTree ID="GiveUp" label="{label}"/>
+        </Fallback>
+      </Sequence>
+    </Fallback>
+  </BehaviorTree>
+
+  <!-- After a carry failed with this jar in the hand (the back-up blocked,
+       say): put it back where it was gripped, or else take it to the table
+       after all. Fails while the jar is still held: let go in mid-air, it
+       would fall, and the next grasp would open the hand. -->
+  <BehaviorTree ID="EmptyTheHand">
+    <Fallback name="empty the hand">
+      <Inverter><Holding label="{label}"/></Inverter>
+      <Sequence name="put it back">
+        <GripStand back_in="{back_in}"/>
+        <DriveStraight name="back in" distance="{back_in}"/>
+        <PutBack/>
+        <Say message="put back where it was gripped:" what="{label}"/>
+      </Sequence>
+      <Sequence name="take it to the table after all">
+        <ArmPose name="carry" pose="tucked"/>
+        <SubTree ID="PutDown" label="{label}"/>
+      </Sequence>
     </Fallback>
   </BehaviorTree>
 
   <!-- After a jar failed for good: say so, and get ready for the next one.
-       TargetGivenUp tells tiago_bt, which then exits non-zero. A jar still
-       held stays in the hand: let go in mid-air, it would fall. -->
+       TargetGivenUp tells tiago_bt, which then exits non-zero. -->
   <BehaviorTree ID="GiveUp">
     <Sequence name="give up">
       <Say message="gave up on" what="{label}"/>
@@ -53,6 +84,7 @@
        Each instance's TargetCarried is one of the mission's targets. -->
   <BehaviorTree ID="CarryJar">
     <Sequence name="carry a jar">
+      <Inverter name="the hand is free"><Holding/></Inverter>
       <SearchJar label="{label}" jar="{jar}"/>
       <!-- A stand pose in the margin the planner keeps from things is
            reached straight from one outside it, without turning. -->
@@ -65,7 +97,7 @@
         <Sequence name="pick up">
           <Say message="pick up attempted:" what="{label}"/>
           <FindJar label="{label}" jar="{jar}" timeout="3"/>
-          <Grasp target="{jar}"/>
+          <Grasp target="{jar}" label="{label}"/>
           <Say message="gripped" what="{label}"/>
         </Sequence>
       </RetryUntilSuccessful>
@@ -73,8 +105,15 @@
            it lifts the jar clear of what the back-up would drag it through. -->
       <DriveStraight name="back up" distance="-0.2"/>
       <ArmPose name="carry" pose="tucked"/>
-      <!-- A spot that turns out not to do (the arm's plan from where the
-           robot stopped fails) is not offered again. -->
+      <SubTree ID="PutDown" label="{label}"/>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- The jar in the hand, with the arm in its carry pose, to a free spot
+       on the placement surface. A spot that turns out not to do (the arm's
+       plan from where the robot stopped fails) is not offered again. -->
+  <BehaviorTree ID="PutDown">
+    <Sequence name="put it down">
       <RetryUntilSuccessful num_attempts="3">
         <Sequence name="put it down">
           <PlaceSpot spot="{spot}" approach="{approach}" closer="{closer}"/>
@@ -84,9 +123,9 @@
         </Sequence>
       </RetryUntilSuccessful>
       <Say message="released" what="{label}"/>
+      <TargetCarried target="{label}"/>
       <ArmPose name="tuck" pose="tucked"/>
       <DriveStraight name="back off" distance="-0.2"/>
-      <TargetCarried target="{label}"/>
     </Sequence>
   </BehaviorTree>
 </root>
