@@ -42,16 +42,93 @@ if(TIAGO_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# The compile definitions a target of the project may ask for by name:
+# SOURCE_DIR and BUILD_DIR (the trees, for data files and the built
+# programs), DEFINES (the path of each program a test or bench starts,
+# say) and DEPENDS (those programs, built first).
+set(tiago_target_flags SOURCE_DIR BUILD_DIR)
+set(tiago_target_lists DEFINES DEPENDS)
+function(tiago_target_options target)
+  cmake_parse_arguments(ARG "${tiago_target_flags}" "" "${tiago_target_lists}" ${ARGN})
+  if(ARG_SOURCE_DIR)
+    target_compile_definitions(${target} PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+  if(ARG_BUILD_DIR)
+    target_compile_definitions(${target} PRIVATE TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  endif()
+  if(ARG_DEFINES)
+    target_compile_definitions(${target} PRIVATE ${ARG_DEFINES})
+  endif()
+  if(ARG_DEPENDS)
+    add_dependencies(${target} ${ARG_DEPENDS})
+  endif()
+  tiago_warnings(${target})
+endfunction()
+
+# The arguments of tiago_target_options among a call's parsed ones (the
+# variables ARG_<keyword>), in `out`.
+macro(tiago_forward_options out)
+  set(${out} "")
+  foreach(flag IN LISTS tiago_target_flags)
+    if(ARG_${flag})
+      list(APPEND ${out} ${flag})
+    endif()
+  endforeach()
+  foreach(key IN LISTS tiago_target_lists)
+    if(ARG_${key})
+      list(APPEND ${out} ${key} ${ARG_${key}})
+    endif()
+  endforeach()
+endmacro()
+
+# A static library of the project with its alias tiago::ALIAS:
+#   tiago_library(target ALIAS name SOURCES ... [PUBLIC ...] [PRIVATE ...]
+#                 [SYSTEM_INCLUDES ...] [tiago_target_options' arguments])
+# The project's root is on its include path (#include "common/...").
+function(tiago_library target)
+  set(lists SOURCES PUBLIC PRIVATE SYSTEM_INCLUDES ${tiago_target_lists})
+  cmake_parse_arguments(ARG "${tiago_target_flags}" "ALIAS" "${lists}" ${ARGN})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(tiago::${ARG_ALIAS} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  if(ARG_SYSTEM_INCLUDES)
+    target_include_directories(${target} SYSTEM PRIVATE ${ARG_SYSTEM_INCLUDES})
+  endif()
+  tiago_forward_options(options)
+  tiago_target_options(${target} ${options})
+endfunction()
+
+# A program of the project (a tool, a bench):
+#   tiago_executable(target SOURCES ... LIBS ... [tiago_target_options' arguments])
+function(tiago_executable target)
+  cmake_parse_arguments(ARG "${tiago_target_flags}" "" "SOURCES;LIBS;${tiago_target_lists}" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS})
+  tiago_forward_options(options)
+  tiago_target_options(${target} ${options})
+endfunction()
+
+# A service's DDS adapter, tiago::NAME_node (SOURCES, linking LIBS), and
+# its executable tiago_NAME from the folder's main.cpp.
+function(tiago_service name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  tiago_library(tiago_${name}_node ALIAS ${name}_node SOURCES ${ARG_SOURCES} PUBLIC ${ARG_LIBS})
+  tiago_executable(tiago_${name} SOURCES main.cpp LIBS tiago::${name}_node)
+endfunction()
+
 # Registers a GoogleTest executable with ctest: every test gets the labels
 # (kind: unit or integration, plus its module) and a timeout.
+#   tiago_add_gtest(target SOURCES ... LIBS ... LABELS ... [TIMEOUT s]
+#                   [tiago_target_options' arguments])
 function(tiago_add_gtest target)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "${tiago_target_flags}" "TIMEOUT" "SOURCES;LIBS;LABELS;${tiago_target_lists}" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
-  add_executable(${target} ${ARG_SOURCES})
-  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  tiago_warnings(${target})
+  tiago_forward_options(options)
+  tiago_executable(${target} SOURCES ${ARG_SOURCES} LIBS ${ARG_LIBS} GTest::gtest_main ${options})
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30)
   # gtest_discover_tests flattens a list given in PROPERTIES, so labels
   # (a list) are set by a script that ctest runs after discovery.

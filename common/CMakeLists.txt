@@ -1,49 +1,25 @@
 # tiago::common — config, logging, clock, shutdown, request book-keeping, text.
 # Knows nothing of DDS.
-add_library(tiago_common STATIC
-  config.cpp
-  logging.cpp
-  main.cpp
-  request_tracker.cpp
-  shutdown.cpp
-  text.cpp)
-add_library(tiago::common ALIAS tiago_common)
-target_include_directories(tiago_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(tiago_common PUBLIC yaml-cpp spdlog::spdlog fmt::fmt CLI11::CLI11 Threads::Threads)
-target_compile_features(tiago_common PUBLIC cxx_std_20)
-tiago_warnings(tiago_common)
+tiago_library(tiago_common ALIAS common
+  SOURCES config.cpp logging.cpp main.cpp request_tracker.cpp shutdown.cpp text.cpp
+  PUBLIC yaml-cpp spdlog::spdlog fmt::fmt CLI11::CLI11 Threads::Threads)
 
 # tiago::dds — the typed DDS layer over Fast DDS.
-add_library(tiago_dds STATIC
-  dds/action.cpp
-  dds/conversions.cpp
-  dds/lockstep.cpp
-  dds/node.cpp
-  dds/pose_source.cpp
-  dds/qos.cpp
-  dds/sim_clock.cpp)
-add_library(tiago::dds ALIAS tiago_dds)
-target_link_libraries(tiago_dds PUBLIC tiago::common tiago::robot tiago::msgs fastrtps fastcdr Eigen3::Eigen)
+tiago_library(tiago_dds ALIAS dds
+  SOURCES dds/action.cpp dds/conversions.cpp dds/lockstep.cpp dds/node.cpp dds/pose_source.cpp dds/qos.cpp
+          dds/sim_clock.cpp
+  PUBLIC tiago::common tiago::robot tiago::msgs fastrtps fastcdr Eigen3::Eigen)
 target_compile_definitions(tiago_dds PRIVATE
   TIAGO_DDS_PROFILES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/deploy/dds")
-tiago_warnings(tiago_dds)
 
 # tiago::robot — the robot description and its forward kinematics.
-add_library(tiago_robot STATIC
-  robot/kinematics.cpp
-  robot/pose_filter.cpp
-  robot/robot_description.cpp)
-add_library(tiago::robot ALIAS tiago_robot)
-target_link_libraries(tiago_robot PUBLIC tiago::common Eigen3::Eigen)
-target_compile_definitions(tiago_robot PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-tiago_warnings(tiago_robot)
+tiago_library(tiago_robot ALIAS robot
+  SOURCES robot/kinematics.cpp robot/pose_filter.cpp robot/robot_description.cpp
+  PUBLIC tiago::common Eigen3::Eigen
+  SOURCE_DIR)
 
 # tiago::places — the room's surfaces a deployment names (deploy/places).
-add_library(tiago_places STATIC places/places.cpp)
-add_library(tiago::places ALIAS tiago_places)
-target_link_libraries(tiago_places PUBLIC tiago::common Eigen3::Eigen)
-target_compile_definitions(tiago_places PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-tiago_warnings(tiago_places)
+tiago_library(tiago_places ALIAS places SOURCES places/places.cpp PUBLIC tiago::common Eigen3::Eigen SOURCE_DIR)
 
 add_subdirectory(topic)
 

@@ -1,21 +1,14 @@
 # Support code for tests that start processes.
-add_library(tiago_test_support STATIC support/process.cpp)
-add_library(tiago::test_support ALIAS tiago_test_support)
-target_link_libraries(tiago_test_support PUBLIC tiago::common)
-tiago_warnings(tiago_test_support)
+tiago_library(tiago_test_support ALIAS test_support SOURCES support/process.cpp PUBLIC tiago::common)
 
 # The remote side of the DDS integration tests.
-add_executable(tiago_dds_peer integration/dds_peer.cpp)
-target_link_libraries(tiago_dds_peer PRIVATE tiago::dds)
-tiago_warnings(tiago_dds_peer)
+tiago_executable(tiago_dds_peer SOURCES integration/dds_peer.cpp LIBS tiago::dds)
 
 tiago_add_gtest(dds_integration_tests
   SOURCES integration/dds_process_test.cpp
   LIBS tiago::dds tiago::test_support
-  LABELS "integration;common" TIMEOUT 60)
-target_compile_definitions(dds_integration_tests PRIVATE TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>"
-  TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(dds_integration_tests tiago_dds_peer)
+  LABELS "integration;common" TIMEOUT 60 SOURCE_DIR
+  DEFINES TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" DEPENDS tiago_dds_peer)
 
 add_subdirectory(eval)
 add_subdirectory(bench)
@@ -24,74 +17,65 @@ add_subdirectory(bench)
 tiago_add_gtest(topic_tool_tests
   SOURCES integration/topic_tool_test.cpp
   LIBS tiago::topic tiago::dds tiago::test_support
-  LABELS "integration;common" TIMEOUT 60)
-target_compile_definitions(topic_tool_tests PRIVATE
-  TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>")
-add_dependencies(topic_tool_tests tiago_dds_peer tiago_topic)
+  LABELS "integration;common" TIMEOUT 60
+  DEFINES TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>"
+  DEPENDS tiago_dds_peer tiago_topic)
 
 # The simulator as a process, driven through DDS in lockstep.
 tiago_add_gtest(sim_integration_tests
   SOURCES integration/sim_process_test.cpp
   LIBS tiago::dds tiago::test_support
-  LABELS "integration;simulator" TIMEOUT 120)
-target_compile_definitions(sim_integration_tests PRIVATE TIAGO_SIM="$<TARGET_FILE:tiago_sim>")
-add_dependencies(sim_integration_tests tiago_sim)
+  LABELS "integration;simulator" TIMEOUT 120
+  DEFINES TIAGO_SIM="$<TARGET_FILE:tiago_sim>" DEPENDS tiago_sim)
 
 # tiago_planning as a process, on a configuration space the test publishes.
 tiago_add_gtest(planning_integration_tests
   SOURCES integration/planning_process_test.cpp
   LIBS tiago::dds tiago::test_support tiago::eval tiago::mapping
-  LABELS "integration;planning" TIMEOUT 120)
-target_compile_definitions(planning_integration_tests PRIVATE TIAGO_PLANNING="$<TARGET_FILE:tiago_planning>"
-  TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(planning_integration_tests tiago_planning)
+  LABELS "integration;planning" TIMEOUT 120 SOURCE_DIR
+  DEFINES TIAGO_PLANNING="$<TARGET_FILE:tiago_planning>" DEPENDS tiago_planning)
+
+# The services and tools a test of the whole stack starts.
+set(tiago_stack tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception tiago_manipulation tiago_bt
+  tiago_evaluate)
 
 # tiago_navigation driving the simulated robot, with mapping and planning,
 # each a process; the test is the client.
 tiago_add_gtest(navigation_integration_tests
   SOURCES integration/navigation_sim_test.cpp
   LIBS tiago::dds tiago::test_support tiago::eval tiago::mapping yaml-cpp
-  LABELS "integration;navigation" TIMEOUT 400)
-target_compile_definitions(navigation_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(navigation_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation)
+  LABELS "integration;navigation" TIMEOUT 400 SOURCE_DIR BUILD_DIR
+  DEPENDS tiago_sim tiago_mapping tiago_planning tiago_navigation)
 
 # tiago_perception on the simulator's camera, both processes.
 tiago_add_gtest(perception_integration_tests
   SOURCES integration/perception_sim_test.cpp
   LIBS tiago::dds tiago::test_support tiago::robot tiago::sim_world yaml-cpp
-  LABELS "integration;perception" TIMEOUT 120)
-target_compile_definitions(perception_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_PERCEPTION="$<TARGET_FILE:tiago_perception>")
-add_dependencies(perception_integration_tests tiago_sim tiago_perception)
+  LABELS "integration;perception" TIMEOUT 120 SOURCE_DIR
+  DEFINES TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_PERCEPTION="$<TARGET_FILE:tiago_perception>"
+  DEPENDS tiago_sim tiago_perception)
 
 # tiago_manipulation with tiago_perception and tiago_sim, all processes.
 tiago_add_gtest(manipulation_integration_tests
   SOURCES integration/manipulation_sim_test.cpp
   LIBS tiago::dds tiago::test_support tiago::sim_world yaml-cpp
-  LABELS "integration;manipulation;perception" TIMEOUT 180)
-target_compile_definitions(manipulation_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(manipulation_integration_tests tiago_sim tiago_perception tiago_manipulation)
+  LABELS "integration;manipulation;perception" TIMEOUT 180 SOURCE_DIR BUILD_DIR
+  DEPENDS tiago_sim tiago_perception tiago_manipulation)
 
 # deploy/compose.sh up and down.
 tiago_add_gtest(compose_integration_tests
   SOURCES integration/compose_test.cpp
   LIBS tiago::dds tiago::test_support
-  LABELS "integration;common" TIMEOUT 120)
-target_compile_definitions(compose_integration_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(compose_integration_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
-  tiago_manipulation tiago_bt tiago_evaluate)
+  LABELS "integration;common" TIMEOUT 120 SOURCE_DIR BUILD_DIR
+  DEPENDS ${tiago_stack})
 
 # End to end: the mapping phase through deploy/compose.sh and tiago_route.
 tiago_add_gtest(exploration_e2e_tests
   SOURCES e2e/exploration_test.cpp
   LIBS tiago::test_support tiago::eval tiago::mapping
-  LABELS "e2e;mapping;planning;navigation" TIMEOUT 600)
-target_compile_definitions(exploration_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}" TIAGO_ROUTE="$<TARGET_FILE:tiago_route>")
-add_dependencies(exploration_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_route)
+  LABELS "e2e;mapping;planning;navigation" TIMEOUT 600 SOURCE_DIR BUILD_DIR
+  DEFINES TIAGO_ROUTE="$<TARGET_FILE:tiago_route>"
+  DEPENDS tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_route)
 
 # End to end: the whole mission through deploy/compose.sh mission, judged
 # from ground truth by tiago_evaluate.
@@ -99,19 +83,13 @@ find_package(nlohmann_json 3 REQUIRED)
 tiago_add_gtest(mission_e2e_tests
   SOURCES e2e/mission_test.cpp
   LIBS tiago::test_support tiago::eval tiago::mapping yaml-cpp nlohmann_json::nlohmann_json
-  LABELS "e2e;mission" TIMEOUT 600)
-target_compile_definitions(mission_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(mission_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
-  tiago_manipulation tiago_bt tiago_evaluate)
+  LABELS "e2e;mission" TIMEOUT 600 SOURCE_DIR BUILD_DIR
+  DEPENDS ${tiago_stack})
 
 # End to end: deploy/evaluate.sh on two seeds of level 1, two jobs at once,
 # and the summary of its runs.
 tiago_add_gtest(evaluate_e2e_tests
   SOURCES e2e/evaluate_test.cpp
   LIBS tiago::test_support nlohmann_json::nlohmann_json
-  LABELS "e2e;mission" TIMEOUT 900)
-target_compile_definitions(evaluate_e2e_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TIAGO_BUILD_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(evaluate_e2e_tests tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception
-  tiago_manipulation tiago_bt tiago_evaluate tiago_variants tiago_batch_summary)
+  LABELS "e2e;mission" TIMEOUT 900 SOURCE_DIR BUILD_DIR
+  DEPENDS ${tiago_stack} tiago_variants tiago_batch_summary)

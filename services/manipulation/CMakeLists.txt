@@ -2,18 +2,11 @@
 # targets, the scene the arm knows and the checks and plans of its motions
 # against it, and the steps of each request, on the robot description. No DDS.
 find_package(ompl REQUIRED)
-add_library(tiago_manipulation_lib STATIC
-  arm_scene.cpp
-  ik.cpp
-  joint_planner.cpp
-  motion_check.cpp
-  task.cpp)
-add_library(tiago::manipulation ALIAS tiago_manipulation_lib)
-target_link_libraries(tiago_manipulation_lib PUBLIC tiago::robot tiago::places tiago::common Eigen3::Eigen
-  PRIVATE ${OMPL_LIBRARIES})
-target_include_directories(tiago_manipulation_lib SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_compile_features(tiago_manipulation_lib PUBLIC cxx_std_20)
-tiago_warnings(tiago_manipulation_lib)
+tiago_library(tiago_manipulation_lib ALIAS manipulation
+  SOURCES arm_scene.cpp ik.cpp joint_planner.cpp motion_check.cpp task.cpp
+  PUBLIC tiago::robot tiago::places tiago::common Eigen3::Eigen
+  PRIVATE ${OMPL_LIBRARIES}
+  SYSTEM_INCLUDES ${OMPL_INCLUDE_DIRS})
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(manipulation_unit_tests
@@ -24,16 +17,8 @@ if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(manipulation_sim_tests
     SOURCES test/task_test.cpp
     LIBS tiago::manipulation tiago::sim_core
-    LABELS "unit;manipulation" TIMEOUT 120)
-  target_compile_definitions(manipulation_sim_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    LABELS "unit;manipulation" TIMEOUT 120 SOURCE_DIR)
 endif()
 
 # tiago::manipulation_node — the DDS adapter, and the tiago_manipulation executable.
-add_library(tiago_manipulation_node STATIC manipulation_node.cpp)
-add_library(tiago::manipulation_node ALIAS tiago_manipulation_node)
-target_link_libraries(tiago_manipulation_node PUBLIC tiago::manipulation tiago::dds)
-tiago_warnings(tiago_manipulation_node)
-
-add_executable(tiago_manipulation main.cpp)
-target_link_libraries(tiago_manipulation PRIVATE tiago::manipulation_node)
-tiago_warnings(tiago_manipulation)
+tiago_service(manipulation SOURCES manipulation_node.cpp LIBS tiago::manipulation tiago::dds)

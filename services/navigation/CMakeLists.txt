@@ -1,9 +1,8 @@
 # tiago::navigation — the seed's proportional controller, the path follower,
 # the guard and the Navigator that decides each tick. No DDS.
-add_library(tiago_navigation_lib STATIC controller.cpp navigator.cpp obstacle_guard.cpp)
-add_library(tiago::navigation ALIAS tiago_navigation_lib)
-target_link_libraries(tiago_navigation_lib PUBLIC tiago::common tiago::mapping Eigen3::Eigen)
-tiago_warnings(tiago_navigation_lib)
+tiago_library(tiago_navigation_lib ALIAS navigation
+  SOURCES controller.cpp navigator.cpp obstacle_guard.cpp
+  PUBLIC tiago::common tiago::mapping Eigen3::Eigen)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(navigation_unit_tests
@@ -12,24 +11,15 @@ if(TIAGO_BUILD_TESTS)
     LABELS "unit;navigation" TIMEOUT 60)
 endif()
 
-# tiago::navigation_node — the DDS adapter, and the tiago_navigation executable.
-add_library(tiago_navigation_node STATIC navigation_node.cpp route.cpp)
-add_library(tiago::navigation_node ALIAS tiago_navigation_node)
-target_link_libraries(tiago_navigation_node PUBLIC tiago::navigation tiago::dds tiago::robot tiago::places)
-tiago_warnings(tiago_navigation_node)
-
-add_executable(tiago_navigation main.cpp)
-target_link_libraries(tiago_navigation PRIVATE tiago::navigation_node)
-tiago_warnings(tiago_navigation)
-
-add_executable(tiago_route route_main.cpp)
-target_link_libraries(tiago_route PRIVATE tiago::navigation_node)
-tiago_warnings(tiago_route)
+# tiago::navigation_node — the DDS adapter, and the tiago_navigation
+# executable; tiago_route, the exploration route's tool, beside it.
+tiago_service(navigation SOURCES navigation_node.cpp route.cpp
+  LIBS tiago::navigation tiago::dds tiago::robot tiago::places)
+tiago_executable(tiago_route SOURCES route_main.cpp LIBS tiago::navigation_node)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(navigation_route_tests
     SOURCES test/route_test.cpp
     LIBS tiago::navigation_node tiago::planning tiago::eval
-    LABELS "unit;navigation" TIMEOUT 60)
-  target_compile_definitions(navigation_route_tests PRIVATE TIAGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    LABELS "unit;navigation" TIMEOUT 60 SOURCE_DIR)
 endif()
