@@ -27,10 +27,6 @@
 #include <string>
 #include <vector>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR must name the source tree"
-#endif
-
 namespace {
 
 using namespace tiago;

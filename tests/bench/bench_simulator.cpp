@@ -12,10 +12,6 @@
 #include <cstdio>
 #include <regex>
 
-#ifndef TIAGO_SIM
-#error "TIAGO_SIM must name the simulator executable"
-#endif
-
 using namespace tiago;
 
 int main(int argc, char** argv) {

@@ -16,10 +16,6 @@
 #include <map>
 #include <set>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
-#endif
-
 namespace tiago {
 namespace {
 

@@ -11,10 +11,6 @@
 
 #include <filesystem>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR, TIAGO_BUILD_DIR and TIAGO_ROUTE must be defined"
-#endif
-
 namespace tiago {
 namespace {
 

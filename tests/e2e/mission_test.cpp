@@ -19,10 +19,6 @@
 #include <memory>
 #include <set>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
-#endif
-
 namespace tiago {
 namespace {
 

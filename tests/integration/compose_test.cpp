@@ -13,10 +13,6 @@
 #include <functional>
 #include <sstream>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR and TIAGO_BUILD_DIR must be defined"
-#endif
-
 namespace tiago {
 namespace {
 

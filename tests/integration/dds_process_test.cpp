@@ -11,10 +11,6 @@
 #include <fstream>
 #include <set>
 
-#ifndef TIAGO_DDS_PEER
-#error "TIAGO_DDS_PEER must name the peer executable"
-#endif
-
 namespace tiago::dds {
 namespace {
 

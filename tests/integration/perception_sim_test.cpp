@@ -15,10 +15,6 @@
 #include <fstream>
 #include <map>
 
-#ifndef TIAGO_SOURCE_DIR
-#error "TIAGO_SOURCE_DIR, TIAGO_SIM and TIAGO_PERCEPTION must be defined"
-#endif
-
 namespace tiago {
 namespace {
 

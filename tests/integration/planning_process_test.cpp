@@ -10,10 +10,6 @@
 
 #include <signal.h>
 
-#ifndef TIAGO_PLANNING
-#error "TIAGO_PLANNING must name the planning executable"
-#endif
-
 namespace tiago::dds {
 namespace {
 

@@ -14,10 +14,6 @@
 #include <fstream>
 #include <functional>
 
-#ifndef TIAGO_SIM
-#error "TIAGO_SIM must name the simulator executable"
-#endif
-
 namespace tiago::dds {
 namespace {
 

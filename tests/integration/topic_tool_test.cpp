@@ -24,13 +24,6 @@
 #include <regex>
 #include <sstream>
 
-#ifndef TIAGO_DDS_PEER
-#error "TIAGO_DDS_PEER must name the peer executable"
-#endif
-#ifndef TIAGO_TOPIC
-#error "TIAGO_TOPIC must name the tiago_topic executable"
-#endif
-
 namespace tiago::dds {
 namespace {
 

@@ -7,13 +7,7 @@
 namespace tiago::bt {
 namespace {
 
-using testing::make_factory;
-using testing::Probes;
-using testing::xml_tree;
-
-constexpr Status kRunning = Status::kRunning;
-constexpr Status kSuccess = Status::kSuccess;
-constexpr Status kFailure = Status::kFailure;
+using namespace testing;  // the scripted leaves and the statuses
 
 class ControlNodes : public ::testing::Test {
  protected:

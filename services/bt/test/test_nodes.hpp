@@ -11,6 +11,10 @@
 
 namespace tiago::bt::testing {
 
+constexpr Status kRunning = Status::kRunning;
+constexpr Status kSuccess = Status::kSuccess;
+constexpr Status kFailure = Status::kFailure;
+
 struct Probe {
   std::deque<Status> script;          ///< the next answers, first first
   Status then{Status::kSuccess};      ///< the answer once the script is used up
