@@ -433,6 +433,59 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionServer {
   std::unique_ptr<Subscriber<GoalCancel>> receipt_sub_;
 };
 
+/// An ActionServer for a service in lockstep: it queues the goals and
+/// cancels that arrive, and hands each to the service on the first tick
+/// after the one it was sent in (sent_before), however early it arrived, so
+/// that what a request makes the robot do repeats run after run. Results
+/// hold the participant until the client has them (hold_results_in).
+template <class GoalT, class FeedbackT, class ResultT> class LockstepServer {
+ public:
+  using Server = ActionServer<GoalT, FeedbackT, ResultT>;
+
+  LockstepServer(Node& node, const std::string& action, LockstepParticipant& lockstep)
+      : server_(
+            node, action,
+            [this](Server&, const GoalT& g) {
+              std::lock_guard lock(mutex_);
+              goals_.push_back(g);
+            },
+            [this](Server&, const GoalId& id) {
+              std::lock_guard lock(mutex_);
+              cancels_.push_back(id);
+            }) {
+    server_.hold_results_in(&lockstep);
+  }
+
+  /// Calls `cancel(goal_id)` for each cancel sent before the tick `now`, in
+  /// the order they arrived, and forgets it.
+  template <class F> void cancels_due(Nanos now, F&& cancel) {
+    std::lock_guard lock(mutex_);
+    std::erase_if(cancels_, [&](const GoalId& id) {
+      if (!sent_before(id, now)) return false;
+      cancel(id);
+      return true;
+    });
+  }
+  /// Calls `start(goal)` for each goal sent before the tick `now`, in the
+  /// order they arrived; a goal for which it returns false is offered
+  /// again on the next tick.
+  template <class F> void goals_due(Nanos now, F&& start) {
+    std::lock_guard lock(mutex_);
+    std::erase_if(goals_, [&](const GoalT& g) { return sent_before(g.goal_id(), now) && start(g); });
+  }
+
+  void send_result(ResultT r) { server_.send_result(std::move(r)); }
+  void publish_feedback(const FeedbackT& f) { server_.publish_feedback(f); }
+  int clients() const { return server_.clients(); }
+
+ private:
+  // Before the server: its callbacks use them from its constructor on.
+  std::mutex mutex_;
+  std::vector<GoalT> goals_;
+  std::vector<GoalId> cancels_;
+  Server server_;
+};
+
 using PlanClient = ActionClient<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;
 using PlanServer = ActionServer<tiago_msgs::msg::PlanGoal, tiago_msgs::msg::PlanFeedback, tiago_msgs::msg::PlanResult>;
 using NavigateClient =
@@ -443,5 +496,9 @@ using ManipulateClient = ActionClient<tiago_msgs::msg::ManipulateGoal, tiago_msg
                                       tiago_msgs::msg::ManipulateResult>;
 using ManipulateServer = ActionServer<tiago_msgs::msg::ManipulateGoal, tiago_msgs::msg::ManipulateFeedback,
                                       tiago_msgs::msg::ManipulateResult>;
+using NavigateLockstepServer = LockstepServer<tiago_msgs::msg::NavigateGoal, tiago_msgs::msg::NavigateFeedback,
+                                              tiago_msgs::msg::NavigateResult>;
+using ManipulateLockstepServer = LockstepServer<tiago_msgs::msg::ManipulateGoal, tiago_msgs::msg::ManipulateFeedback,
+                                                tiago_msgs::msg::ManipulateResult>;
 
 }  // namespace tiago::dds

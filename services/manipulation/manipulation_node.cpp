@@ -115,17 +115,7 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
         return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
                pose_source_->matched();
       });
-  server_ = std::make_unique<dds::ManipulateServer>(
-      node, "manipulate",
-      [this](dds::ManipulateServer&, const auto& g) {
-        std::lock_guard lock(mutex_);
-        goals_.push_back(g);
-      },
-      [this](dds::ManipulateServer&, const auto& id) {
-        std::lock_guard lock(mutex_);
-        cancels_.push_back(id);
-      });
-  server_->hold_results_in(lockstep_.get());
+  server_ = std::make_unique<dds::ManipulateLockstepServer>(node, "manipulate", *lockstep_);
   ready_ = true;
 }
 
@@ -295,8 +285,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
 void ManipulationNode::on_tick(Nanos t) {
   if (!ready_) return;
   std::lock_guard lock(mutex_);
-  std::erase_if(cancels_, [&](const tiago_msgs::msg::GoalId& id) {
-    if (!dds::sent_before(id, t)) return false;
+  server_->cancels_due(t, [&](const tiago_msgs::msg::GoalId& id) {
     if (active_ && active_->id == dds::to_string(id)) {
       // Stop where the arm is: its targets become its positions.
       if (const auto s = state_locked()) {
@@ -310,10 +299,8 @@ void ManipulationNode::on_tick(Nanos t) {
       }
       finish_locked(Code::CANCELLED, "cancelled");
     }
-    return true;
   });
-  std::erase_if(goals_, [&](const tiago_msgs::msg::ManipulateGoal& g) {
-    if (!dds::sent_before(g.goal_id(), t)) return false;
+  server_->goals_due(t, [&](const tiago_msgs::msg::ManipulateGoal& g) {
     start_locked(g, t);
     return true;
   });

@@ -77,8 +77,6 @@ class ManipulationNode {
   mutable std::mutex mutex_;
   std::optional<sensor_msgs::msg::JointState> joints_;
   std::optional<tiago_msgs::msg::GripperState> gripper_;
-  std::vector<tiago_msgs::msg::ManipulateGoal> goals_;
-  std::vector<tiago_msgs::msg::GoalId> cancels_;
   std::unique_ptr<Active> active_;
   std::uint64_t served_{0};
   std::unique_ptr<dds::LockstepParticipant> lockstep_;
@@ -90,7 +88,7 @@ class ManipulationNode {
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> map_;
   std::unique_ptr<dds::History<tiago_msgs::msg::Detections>> detections_;
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> height_map_;
-  std::unique_ptr<dds::ManipulateServer> server_;
+  std::unique_ptr<dds::ManipulateLockstepServer> server_;
 };
 
 }  // namespace tiago::manipulation

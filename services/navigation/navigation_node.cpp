@@ -80,17 +80,7 @@ NavigationNode::NavigationNode(dds::Node& node, const NavigationConfig& config) 
     scan_ = m;
   });
   planner_ = std::make_unique<dds::PlanClient>(node, "plan", *lockstep_);
-  server_ = std::make_unique<dds::NavigateServer>(
-      node, "navigate",
-      [this](dds::NavigateServer&, const auto& g) {
-        std::lock_guard lock(mutex_);
-        goals_.push_back(g);
-      },
-      [this](dds::NavigateServer&, const auto& id) {
-        std::lock_guard lock(mutex_);
-        cancels_.push_back(id);
-      });
-  server_->hold_results_in(lockstep_.get());
+  server_ = std::make_unique<dds::NavigateLockstepServer>(node, "navigate", *lockstep_);
   ready_ = true;
 }
 
@@ -165,13 +155,7 @@ std::optional<PlanReply> NavigationNode::plan_reply(std::uint64_t seq, Nanos t) 
 void NavigationNode::on_tick(Nanos t) {
   if (!ready_) return;
   std::lock_guard lock(mutex_);
-  // Requests take effect on the tick after they arrive, whatever the
-  // machine's speed: what the robot does repeats run after run.
-  std::erase_if(cancels_, [&](const tiago_msgs::msg::GoalId& id) {
-    if (!dds::sent_before(id, t)) return false;
-    navigator_->cancel(dds::to_string(id), t, measured_);
-    return true;
-  });
+  server_->cancels_due(t, [&](const dds::GoalId& id) { navigator_->cancel(dds::to_string(id), t, measured_); });
   if (const auto e = pose_source_->latest()) {
     if (pose_stamp_ >= Nanos{0} && e->stamp > pose_stamp_)
       sweeps_.moved(e->linear, e->angular, to_seconds(e->stamp - pose_stamp_));
@@ -179,8 +163,7 @@ void NavigationNode::on_tick(Nanos t) {
     measured_.odometry = {e->linear, e->angular};
     pose_stamp_ = e->stamp;
   }
-  std::erase_if(goals_, [&](const tiago_msgs::msg::NavigateGoal& g) {
-    if (!dds::sent_before(g.goal_id(), t)) return false;
+  server_->goals_due(t, [&](const tiago_msgs::msg::NavigateGoal& g) {
     const Request r = to_request(g);
     started_[r.id] = g.goal_id();
     if (navigator_->offer(r, t, measured_)) return true;

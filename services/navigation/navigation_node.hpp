@@ -57,14 +57,12 @@ class NavigationNode : private Port {
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> seen_;  ///< perception's height_map
   Nanos seen_stamp_{-1};                        ///< of the height map seen_points_ come from
   std::vector<Eigen::Vector2d> seen_points_;    ///< its cells that are in the way, world
-  std::vector<tiago_msgs::msg::NavigateGoal> goals_;  ///< arrived, to start on the tick after they were sent
-  std::vector<tiago_msgs::msg::GoalId> cancels_;     ///< arrived, to apply on the next tick
   std::unique_ptr<dds::LockstepParticipant> lockstep_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::WheelSpeeds>> wheels_pub_;
   std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::Subscriber<sensor_msgs::msg::LaserScan>> scan_sub_;
   std::unique_ptr<dds::PlanClient> planner_;
-  std::unique_ptr<dds::NavigateServer> server_;
+  std::unique_ptr<dds::NavigateLockstepServer> server_;
 };
 
 }  // namespace tiago::navigation

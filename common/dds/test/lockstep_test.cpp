@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <mutex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace tiago::dds {
 namespace {
@@ -128,6 +131,57 @@ TEST(LockstepParticipant, ACancelHoldsTheSendersTickUntilTheServerHasIt) {
   EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 1s)) << "the cancel's receipt released the tick";
   EXPECT_TRUE(has_cancel.load());
   canceller.join();
+}
+
+// Navigation and manipulation take their requests through a LockstepServer:
+// a goal that arrived early waits for the tick after the one it was sent
+// in, so that what it makes the robot do does not hang on DDS's timing.
+TEST(LockstepServer, HandsAGoalOnTheTickAfterItWasSentAndACancelOnTheTickAfterItCame) {
+  const int domain = test::test_domain(87);
+  StandInSimulator sim(domain);
+  Node server_node("service", NodeOptions{"shm", domain});
+  std::mutex m;
+  std::vector<std::pair<Nanos, std::string>> handed;  // the tick, what
+  std::atomic<NavigateLockstepServer*> server{nullptr};
+  LockstepParticipant p(server_node, "service", [&](Nanos t) {
+    if (!server) return;
+    std::lock_guard lock(m);
+    server.load()->cancels_due(t, [&](const GoalId&) { handed.emplace_back(t, "cancel"); });
+    server.load()->goals_due(t, [&](const auto&) {
+      handed.emplace_back(t, "goal");
+      return true;
+    });
+  });
+  NavigateLockstepServer lockstep_server(server_node, "navigate", p);
+  server = &lockstep_server;
+  Node client_node("client", NodeOptions{"shm", domain});
+  ManualClock clock(30ms);  // the client sends in the tick of 30 ms
+  NavigateClient client(client_node, "navigate", clock);
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  const auto tick = [&](Nanos t) {
+    ASSERT_TRUE(eventually([&] {
+      sim.tick(t);
+      return sim.acked() == t;
+    }, 5s));
+  };
+  const auto seen = [&] {
+    std::lock_guard lock(m);
+    return handed;
+  };
+  tick(20ms);
+  const auto seq = client.send({}, 10s);
+  ASSERT_TRUE(eventually([&] { return client.state(seq) == GoalState::kActive; }, 5s)) << "the server has it";
+  tick(30ms);
+  EXPECT_TRUE(seen().empty()) << "a goal sent in this tick is not for this tick";
+  tick(40ms);
+  ASSERT_EQ(seen().size(), 1u);
+  EXPECT_EQ(seen()[0], std::make_pair(Nanos{40ms}, std::string("goal")));
+  clock.advance(15ms);
+  client.cancel(seq);
+  std::this_thread::sleep_for(200ms);  // the cancel arrives between two ticks
+  tick(50ms);
+  ASSERT_EQ(seen().size(), 2u);
+  EXPECT_EQ(seen()[1], std::make_pair(Nanos{50ms}, std::string("cancel")));
 }
 
 }  // namespace
