@@ -97,14 +97,8 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
       arm_model_(kinematics_) {
   joints_pub_ = node.publisher<tiago_msgs::msg::JointCommand>("cmd/joints", Qos::reliable());
   gripper_pub_ = node.publisher<tiago_msgs::msg::GripperCommand>("cmd/gripper", Qos::reliable());
-  auto keep = [this](auto& slot) {
-    return [this, &slot](const auto& m) {
-      std::lock_guard lock(mutex_);
-      slot = m;
-    };
-  };
-  joints_sub_ = node.subscribe<sensor_msgs::msg::JointState>("joint_states", Qos::sensor(), keep(joints_));
-  gripper_sub_ = node.subscribe<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5), keep(gripper_));
+  joints_ = node.latest<sensor_msgs::msg::JointState>("joint_states", Qos::sensor());
+  gripper_ = node.latest<tiago_msgs::msg::GripperState>("gripper/state", Qos::reliable(5));
   pose_source_ = std::make_unique<dds::PoseSource>(node, kinematics_.description());
   // Eight stamps span dds::kSettled and a period (0.25 s, 0.5 s) of each.
   map_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "map", Qos::latched(), 8);
@@ -112,8 +106,8 @@ ManipulationNode::ManipulationNode(dds::Node& node, const ManipulationConfig& co
   height_map_ = std::make_unique<dds::History<nav_msgs::msg::OccupancyGrid>>(node, "height_map", Qos::latched(), 8);
   lockstep_ = std::make_unique<dds::LockstepParticipant>(
       node, node.name(), [this](Nanos t) { on_tick(t); }, config.lockstep, [this] {
-        return ready_ && joints_pub_->matched() > 0 && joints_sub_->matched() > 0 && gripper_sub_->matched() > 0 &&
-               pose_source_->matched();
+        return ready_ && joints_pub_->matched() > 0 && joints_->subscriber().matched() > 0 &&
+               gripper_->subscriber().matched() > 0 && pose_source_->matched();
       });
   server_ = std::make_unique<dds::ManipulateLockstepServer>(node, "manipulate", *lockstep_);
   ready_ = true;
@@ -136,13 +130,15 @@ std::uint64_t ManipulationNode::goals_served() const {
 }
 
 std::optional<ArmState> ManipulationNode::state_locked() const {
-  if (!joints_ || !gripper_) return std::nullopt;
+  const auto joints = joints_->get();
+  const auto gripper = gripper_->get();
+  if (!joints || !gripper) return std::nullopt;
   ArmState s;
-  s.q = kinematics_.with_positions(joints_->name(), joints_->position(), kinematics_.neutral());
-  s.left_finger = gripper_->left_position();
-  s.right_finger = gripper_->right_position();
-  s.left_force = gripper_->left_force();
-  s.right_force = gripper_->right_force();
+  s.q = kinematics_.with_positions(joints->name(), joints->position(), kinematics_.neutral());
+  s.left_finger = gripper->left_position();
+  s.right_finger = gripper->right_position();
+  s.left_force = gripper->left_force();
+  s.right_force = gripper->right_force();
   return s;
 }
 
@@ -151,9 +147,9 @@ void ManipulationNode::finish_locked(std::uint16_t code, const std::string& mess
   r.goal_id(active_->goal.goal_id());
   r.error_code(code);
   r.message(message);
-  if (gripper_) {
-    r.left_force(gripper_->left_force());
-    r.right_force(gripper_->right_force());
+  if (const auto gripper = gripper_->get()) {
+    r.left_force(gripper->left_force());
+    r.right_force(gripper->right_force());
   }
   if (code == Code::OK) {
     const auto action = active_->goal.action();

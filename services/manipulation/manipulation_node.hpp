@@ -75,15 +75,13 @@ class ManipulationNode {
   std::vector<std::string> carried_away_;  ///< the labels of the jars placed: their old tracks are gone
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
-  std::optional<sensor_msgs::msg::JointState> joints_;
-  std::optional<tiago_msgs::msg::GripperState> gripper_;
   std::unique_ptr<Active> active_;
   std::uint64_t served_{0};
   std::unique_ptr<dds::LockstepParticipant> lockstep_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::JointCommand>> joints_pub_;
   std::unique_ptr<dds::Publisher<tiago_msgs::msg::GripperCommand>> gripper_pub_;
-  std::unique_ptr<dds::Subscriber<sensor_msgs::msg::JointState>> joints_sub_;
-  std::unique_ptr<dds::Subscriber<tiago_msgs::msg::GripperState>> gripper_sub_;
+  std::unique_ptr<dds::Latest<sensor_msgs::msg::JointState>> joints_;
+  std::unique_ptr<dds::Latest<tiago_msgs::msg::GripperState>> gripper_;
   std::unique_ptr<dds::PoseSource> pose_source_;
   std::unique_ptr<dds::History<nav_msgs::msg::OccupancyGrid>> map_;
   std::unique_ptr<dds::History<tiago_msgs::msg::Detections>> detections_;
