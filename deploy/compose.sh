@@ -79,17 +79,24 @@ sim_fixed_args=()
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-42}
 current=$top/runs/compose-current  # the last `up`'s run folder
 
+# interrupt NAME PID SECONDS: SIGINT, SECONDS to stop, then SIGKILL, said
+# so; nothing if PID is gone.
+interrupt() {
+  local name=$1 p=$2 seconds=$3
+  kill -0 "$p" 2>/dev/null || return 0
+  kill -INT "$p" 2>/dev/null || true
+  for _ in $(seq $((seconds * 10))); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in $seconds s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
+  return 0
+}
 if [[ $command == down ]]; then
   [[ -n "$run_given" ]] || run=$(readlink -f "$current" 2>/dev/null || true)
   [[ -n "$run" && -f "$run/pids" ]] || { echo "compose: nothing to stop (no $current/pids; give --run DIR)" >&2; exit 1; }
   # The reverse order of starting: the simulator last.
   tac "$run/pids" | while read -r name p; do
-    if kill -0 "$p" 2>/dev/null; then
-      kill -INT "$p" 2>/dev/null || true
-      for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-      kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in 5 s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
-      echo "compose: stopped $name (pid $p)"
-    fi
+    kill -0 "$p" 2>/dev/null || continue
+    interrupt "$name" "$p" 5
+    echo "compose: stopped $name (pid $p)"
   done
   rm -f "$run/pids"
   [[ "$(readlink -f "$current" 2>/dev/null)" == "$run" ]] && rm -f "$current"
@@ -160,11 +167,7 @@ reap() {
 # One SIGINT, 5 s to stop, then SIGKILL; says so unless it stopped cleanly.
 stop_one() {
   local name=$1 p=$2 code=0
-  if kill -0 "$p" 2>/dev/null; then
-    kill -INT "$p" 2>/dev/null || true
-    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in 5 s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
-  fi
+  interrupt "$name" "$p" 5
   reap "$p"; code=$reaped
   # The driver may fail when stopped early; a service must stop cleanly.
   [[ $code -eq 0 || $name == driver ]] || echo "compose: $name ended with code $code while stopping (log $run/$name.log)" >&2
@@ -179,9 +182,7 @@ stop_all() {
   # The judge last: it writes the result once the simulator has stopped; one
   # that hangs must not hang the run.
   if [[ -n "${judge_pid:-}" ]]; then
-    kill -INT "$judge_pid" 2>/dev/null || true
-    for _ in $(seq 300); do kill -0 "$judge_pid" 2>/dev/null || break; sleep 0.1; done
-    kill -0 "$judge_pid" 2>/dev/null && { echo "compose: the judge did not stop in 30 s: killed" >&2; kill -KILL "$judge_pid" 2>/dev/null || true; }
+    interrupt "the judge" "$judge_pid" 30
     reap "$judge_pid"; judge_rc=$reaped
     judge_pid=
   fi
