@@ -21,10 +21,13 @@
 #   simulator reached --time-limit first), wall_timeout (--timeout), interrupted (Ctrl-C, SIGTERM).
 # `up` starts the services (default: all six, the simulator in real time)
 # and returns, for working by hand; `down` stops them (the last `up`'s by default).
+# Each service is started with --config DIR/<service>.yaml where that file exists, DIR being
+#   $TIAGO_CONFIG_DIR (default deploy/config): edit those files, or point it at a copy.
 set -euo pipefail
-usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
+configs=${TIAGO_CONFIG_DIR:-$top/deploy/config}
 run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
 services="sim mapping planning navigation"
 timeout=
@@ -127,15 +130,28 @@ for s in $services; do
   [[ "$s" == sim ]] || participants=$((participants + 1))
 done
 
+# The arguments of service $1, into the array `args`: its config file, and
+# what this run gives it (`up` runs the simulator free, with no driver).
+service_args() {
+  local s=$1
+  args=()
+  [[ -f "$configs/$s.yaml" ]] && args+=(--config "$configs/$s.yaml")
+  case "$s" in
+    sim) [[ $command == up ]] || args+=(--wait-for "$participants" --stop-on-leave --snapshots "$run")
+         args+=("${sim_args[@]}" "${sim_fixed_args[@]}") ;;
+    mapping) args+=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
+    perception) [[ $command == up ]] || args+=(--snapshots "$run/detections") ;;
+  esac
+  return 0
+}
+
 if [[ $command == up ]]; then
   [[ -f "$current/pids" ]] && { echo "compose: services of $(readlink -f "$current") are up: deploy/compose.sh down first" >&2; exit 1; }
   : > "$run/pids"
   mkdir -p "$(dirname "$current")"
   ln -sfn "$run" "$current"
   for s in $services; do
-    args=()
-    [[ "$s" == sim ]] && args=("${sim_args[@]}" "${sim_fixed_args[@]}")
-    [[ "$s" == mapping ]] && args=(--save "$run/map.yaml" ${map:+--load "$map"})
+    service_args "$s"
     setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
     echo "$s $!" >> "$run/pids"
     echo "compose: started $s (pid $!, log $run/$s.log)"
@@ -249,12 +265,7 @@ if [[ $command == mission ]]; then
   echo "compose: started the judge tiago_evaluate (pid $judge_pid, log $run/evaluate.log)"
 fi
 for s in $services; do
-  args=()
-  case "$s" in
-    sim) args=(--wait-for "$participants" --stop-on-leave --snapshots "$run" "${sim_args[@]}" "${sim_fixed_args[@]}") ;;
-    mapping) args=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
-    perception) args=(--snapshots "$run/detections") ;;
-  esac
+  service_args "$s"
   setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
   pid[$s]=$!
   order+=("$s")

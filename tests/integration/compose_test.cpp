@@ -98,5 +98,34 @@ TEST(Compose, CtrlCDuringAMissionStopsEveryProcessAndLeavesNoSharedMemory) {
   if (!HasFailure()) std::filesystem::remove_all(run);
 }
 
+// deploy/config holds each service's settings: compose starts every service
+// with its file from there, or from $TIAGO_CONFIG_DIR, so that an edit of
+// one is what the run uses.
+TEST(Compose, EachServiceIsStartedWithItsFileFromTheConfigFolder) {
+  const int domain = test::test_domain(64);
+  const auto run = std::filesystem::temp_directory_path() / ("compose_config_" + std::to_string(::getpid()));
+  const auto configs = run.string() + "_configs";
+  std::filesystem::remove_all(run);
+  std::filesystem::create_directories(configs);
+  std::ofstream(configs + "/planning.yaml") << "cost_weight: 2.0\nbogus_key: 1\n";
+  auto env = test::dds_env(domain, "info");
+  env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
+  env["TIAGO_CONFIG_DIR"] = configs;
+  const auto log = test::temp_log("compose_config");
+  test::ChildProcess compose({"/bin/bash", TIAGO_SOURCE_DIR "/deploy/compose.sh", "--services", "sim planning",
+                              "--run", run.string(), "--", "/bin/sleep", "60"},
+                             env, log);
+  EXPECT_EQ(compose.wait(60s), std::optional<int>(1)) << test::read_file(log);
+  const auto planning = test::read_file((run / "planning.log").string());
+  EXPECT_NE(planning.find(configs + "/planning.yaml: bogus_key: unknown key"), std::string::npos) << planning;
+  const auto ended = test::read_file((run / "compose.json").string());
+  EXPECT_NE(ended.find("\"crash\""), std::string::npos) << ended;
+  EXPECT_NE(ended.find("\"planning\""), std::string::npos) << ended;
+  if (!HasFailure()) {
+    std::filesystem::remove_all(run);
+    std::filesystem::remove_all(configs);
+  }
+}
+
 }  // namespace
 }  // namespace tiago
