@@ -476,7 +476,6 @@ template <class GoalT, class FeedbackT, class ResultT> class LockstepServer {
 
   void send_result(ResultT r) { server_.send_result(std::move(r)); }
   void publish_feedback(const FeedbackT& f) { server_.publish_feedback(f); }
-  int clients() const { return server_.clients(); }
 
  private:
   // Before the server: its callbacks use them from its constructor on.
