@@ -43,7 +43,7 @@ SimulationOptions options_of(const SimNodeConfig& config) {
   // "world": as the world file says (the variants turn it on from level 2).
   const bool noise = config.sensor_noise == "on" ||
                      (config.sensor_noise == "world" && load_world_of(config).sensor_noise);
-  return SimulationOptions{noise, config.lidar_noise, config.seed};
+  return SimulationOptions{noise, config.lidar_noise, config.seed, config.command_timeout};
 }
 
 template <class V> void SimNodeConfig::visit(V& v) {
@@ -60,6 +60,7 @@ template <class V> void SimNodeConfig::visit(V& v) {
   v("sensor_noise", sensor_noise, config::OneOf{{"world", "on", "off"}});
   v("lidar_noise", lidar_noise, config::Range{0, 1});
   v("seed", seed);
+  v("command_timeout", command_timeout, config::Range{0, 60});
   v("snapshot_dir", snapshot_dir);
   v("stop_on_leave", stop_on_leave);
 }

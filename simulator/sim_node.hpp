@@ -43,6 +43,7 @@ struct SimNodeConfig {
   std::string sensor_noise{"world"};  ///< world | on | off: seeded sensor noise (the robot file's figures)
   double lidar_noise{0.0};           ///< m, Gaussian; when > 0 the lidar's noise, whatever sensor_noise says
   unsigned seed{1};
+  double command_timeout{0.25};      ///< s of simulation time: an older wheel command stops the base; 0: never
   std::string snapshot_dir;          ///< write spectator and camera PNGs at start and end here
   bool stop_on_leave{false};         ///< lockstep: stop as soon as a participant leaves (the run's driver
                                      ///< is done); with it holding its last tick, the end is repeatable

@@ -155,8 +155,25 @@ std::optional<std::string> Simulation::command_gripper(double position, double m
   return error;
 }
 
+std::optional<std::string> Simulation::command_wheels(double left, double right) {
+  auto error = base_.command(left, right);
+  if (!error) wheels_moving_since_ = left == 0 && right == 0 ? std::nullopt : std::optional<Nanos>(time_);
+  return error;
+}
+
+void Simulation::expire_wheel_command() {
+  if (!wheels_moving_since_ || options_.command_timeout <= 0) return;
+  const Nanos age = time_ - *wheels_moving_since_;
+  if (age <= from_seconds(options_.command_timeout)) return;
+  log::warn("sim: t = {:.2f} s: the last wheel command is {:.2f} s old, more than the {} s timeout: the base stops",
+            time(), to_seconds(age), options_.command_timeout);
+  base_.command(0, 0);
+  wheels_moving_since_.reset();
+}
+
 void Simulation::step(double dt) {
   if (!(dt > 0)) throw std::invalid_argument("Simulation::step: dt must be positive");
+  expire_wheel_command();
   const Pose2 before = base_.pose();
   base_.step(dt);
   if (const Fixture* f = base_collides(base_.pose())) {

@@ -36,6 +36,10 @@ struct SimulationOptions {
   bool sensor_noise{false};
   double lidar_noise_sigma{0.0};  ///< m; when > 0, the lidar's noise, whether or not sensor_noise is on
   unsigned seed{1};               ///< for every random generator of the simulation
+  /// s of simulation time: a wheel command older than this stops the base,
+  /// as a real base controller's command timeout does; 0: commands never
+  /// expire (tests that command once and step on).
+  double command_timeout{0.25};
 };
 
 struct ObjectState {
@@ -55,7 +59,9 @@ class Simulation {
   Nanos time_ns() const { return time_; }
   double time() const { return to_seconds(time_); }
 
-  std::optional<std::string> command_wheels(double left, double right) { return base_.command(left, right); }
+  /// Target wheel speeds (rad/s) until the next command, or until the
+  /// command is older than options().command_timeout.
+  std::optional<std::string> command_wheels(double left, double right);
   std::optional<std::string> command_joints(const std::vector<std::string>& names,
                                             const std::vector<double>& positions,
                                             const std::vector<double>& max_velocity) {
@@ -124,6 +130,8 @@ class Simulation {
   void update_gripper();
   void step_joints(double dt);
   void count_wheels(const Pose2& from, const Pose2& to);
+  /// Stops the base when its last non-zero command is older than the timeout.
+  void expire_wheel_command();
   void push_objects();
   void detect_contacts();
   /// Moves the chairs that the world file's `motions:` push along their
@@ -156,6 +164,7 @@ class Simulation {
   Pose2 odometry_{};
   double wheel_scale_[2]{1, 1};  ///< left, right: the odometry's radius over the true one
   Nanos time_{0};
+  std::optional<Nanos> wheels_moving_since_;  ///< when the last non-zero wheel command came
   ContactLog contacts_;
   std::vector<ContactLog::Body> fixture_bodies_;  ///< the fixtures as contact shapes
   struct MovingFixtures {

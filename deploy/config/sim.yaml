@@ -14,5 +14,7 @@ sensor_noise: world       # world | on | off: seeded noise on gps, compass, lida
                           # the robot file's figures; world: as the world file's `sensor_noise` says (off by default)
 lidar_noise: 0.0          # m, Gaussian; > 0: the lidar's noise whatever sensor_noise says
 seed: 1                   # seeds every random generator of the simulation
+command_timeout: 0.25     # s of simulation time: a wheel command older than this stops the base (a base
+                          # controller's command timeout; clients repeat theirs every tick); 0: never
 snapshot_dir: ""          # write top-down and head-camera PNGs at start and end here
 stop_on_leave: false      # lockstep: stop when a synchronous participant leaves (the run's driver is done)

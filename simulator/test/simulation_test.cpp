@@ -13,9 +13,16 @@ namespace {
 
 constexpr double kDt = 0.01;
 
-Simulation kitchen_sim() {
+/// These tests command the wheels once and step on: commands that never
+/// expire (the timeout's own tests below set it).
+SimulationOptions once(SimulationOptions o = {}) {
+  o.command_timeout = 0;
+  return o;
+}
+
+Simulation kitchen_sim(const SimulationOptions& options = once()) {
   return Simulation(load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"),
-                    robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"));
+                    robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"), options);
 }
 
 /// Drives the wheels at +-speed until the remaining distance (or angle)
@@ -108,7 +115,7 @@ TEST(Simulation, FurnitureStopsTheBase) {
 
 TEST(Simulation, TheOdometryCountsTheWheelsExactlyWithoutNoiseAndDriftsWithIt) {
   auto exact = kitchen_sim();
-  SimulationOptions noisy_options;
+  SimulationOptions noisy_options = once();
   noisy_options.sensor_noise = true;
   noisy_options.seed = 3;
   Simulation noisy(load_world(TIAGO_SOURCE_DIR "/deploy/worlds/kitchen.yaml"),
@@ -133,7 +140,7 @@ TEST(Simulation, TheOdometryCountsTheWheelsExactlyWithoutNoiseAndDriftsWithIt) {
 }
 
 TEST(Simulation, ThePoseFilterOnTheNoisySensorsStaysNearerTheTruthThanTheGps) {
-  SimulationOptions options;
+  SimulationOptions options = once();
   options.sensor_noise = true;
   options.seed = 5;
   const auto robot = robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml");
@@ -168,6 +175,40 @@ TEST(Simulation, ThePoseFilterOnTheNoisySensorsStaysNearerTheTruthThanTheGps) {
   EXPECT_LT(filtered, raw / 3);
   EXPECT_LT(worst, 0.01);
   EXPECT_LT(std::sqrt(heading_sq / n), robot.localisation.compass_sigma / 2);
+}
+
+TEST(Simulation, AWheelCommandOlderThanTheTimeoutStopsTheBase) {
+  // A 0.2 s burst at full speed, then silence: a client that died.
+  auto sim = kitchen_sim(SimulationOptions{});
+  ASSERT_EQ(sim.options().command_timeout, 0.25);
+  const auto& b = sim.description().base;
+  ASSERT_FALSE(sim.command_wheels(b.max_wheel_speed, b.max_wheel_speed));
+  for (int i = 0; i < 20; ++i) sim.step(kDt);
+  for (int i = 0; i < 300; ++i) sim.step(kDt);
+  EXPECT_EQ(sim.base().left_speed(), 0.0);
+  EXPECT_EQ(sim.base().right_speed(), 0.0);
+  // Up to full speed within the timeout, then braking: the wheels' own
+  // figures bound the way, far short of the 2 m a stale command drove.
+  const double v = b.max_wheel_acceleration * 0.26 * b.wheel_radius;
+  const double bound = v * 0.26 + v * v / (2 * b.max_wheel_acceleration * b.wheel_radius);
+  EXPECT_LT(sim.base_pose().x, bound + 1e-3);
+  EXPECT_GT(sim.base_pose().x, 0.5 * bound);
+  EXPECT_EQ(sim.collisions(), 0u);
+}
+
+TEST(Simulation, AWheelCommandRepeatedWithinTheTimeoutKeepsTheBaseGoing) {
+  auto sim = kitchen_sim(SimulationOptions{});
+  for (int i = 0; i < 100; ++i) {
+    if (i % 20 == 0) {
+      ASSERT_FALSE(sim.command_wheels(2.0, 2.0));  // every 0.2 s
+    }
+    sim.step(kDt);
+  }
+  EXPECT_NEAR(sim.base().left_speed(), 2.0, 1e-9) << "never expired";
+  // A stop needs no repeating: zero commands do not expire into anything.
+  ASSERT_FALSE(sim.command_wheels(0, 0));
+  for (int i = 0; i < 100; ++i) sim.step(kDt);
+  EXPECT_EQ(sim.base().left_speed(), 0.0);
 }
 
 TEST(Simulation, BadCommandsAreRejectedAndChangeNothing) {
@@ -426,7 +467,7 @@ TEST(SimulationMotions, AChairIsPushedAlongItsPathAtItsTimeAndStopsTheBase) {
                                    [](const auto& c) { return c.name == "chair_5"; })->place;
   // From its place 1 m east along open floor at 0.5 m/s, from t = 1 s.
   world.motions.push_back({"chair_5", 1.0, 0.5, {{chair.x, chair.y}, {chair.x + 1.0, chair.y}}});
-  Simulation sim(world, robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"));
+  Simulation sim(world, robot::load_robot(TIAGO_SOURCE_DIR "/deploy/robots/tiago.yaml"), once());
   auto seat = [&] { return sim.world().fixture("chair_5_seat").pose.translation(); };
   const Eigen::Vector3d before = seat();
   for (int i = 0; i < 100; ++i) sim.step(kDt);

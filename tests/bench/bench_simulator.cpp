@@ -28,16 +28,16 @@ int main(int argc, char** argv) {
     if (!camera) args.push_back("--no-camera");
     test::ChildProcess sim(args, test::dds_env(domain, "info"), log);
     test::LockstepClient client(domain, "bench_client");
-    // Drive a slow circle so that every sensor reading changes.
+    // Drive a slow circle so that every sensor reading changes, commanded
+    // every tick as navigation does (a command expires after 0.25 s).
     bool started = false;
     auto t0 = std::chrono::steady_clock::now();
-    const bool ok = client.run(duration, [&](double t) {
+    const bool ok = client.run(duration, [&](double) {
       if (!started) {
         started = true;
         t0 = std::chrono::steady_clock::now();
-        client.wheels(2.0, 3.0);
       }
-      (void)t;
+      client.wheels(2.0, 3.0);
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     client.leave();

@@ -74,6 +74,28 @@ TEST(SimProcess, BadCommandIsRejectedWithAReasonAndTheSimulatorKeepsRunning) {
   EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
 }
 
+TEST(SimProcess, AWheelBurstIsNotDrivenOnOnceItsCommandIsOlderThanTheTimeout) {
+  // A client that commands full speed for 0.2 s and then falls silent, as
+  // one that crashed would: the base stops after sim.yaml's 0.25 s, where
+  // before it drove on into the counter, 1.2 m away.
+  const int domain = test::test_domain(35);
+  const auto log = test::temp_log("expire");
+  ChildProcess sim = start_sim(domain, log, 60);
+  LockstepClient client(domain);
+  ASSERT_TRUE(client.run(3.0, [&](double t) {
+    if (t < 0.2) client.wheels(10.15, 10.15);
+  })) << test::read_file(log);
+  ASSERT_TRUE(eventually([&] { return client.truth().has_value(); }, 2s));
+  const auto truth = *client.truth();
+  EXPECT_GT(truth.robot().position().x(), 0.05) << "the burst drove";
+  EXPECT_LT(truth.robot().position().x(), 0.3) << test::read_file(log);
+  EXPECT_EQ(truth.collisions(), 0u);
+  const auto text = test::read_file(log);
+  EXPECT_NE(text.find("more than the 0.25 s timeout: the base stops"), std::string::npos) << text;
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
+}
+
 TEST(SimProcess, AParticipantThatFallsSilentIsDroppedAndTimeGoesOn) {
   const int domain = test::test_domain(33);
   const auto log = test::temp_log("silent");
@@ -136,9 +158,10 @@ std::vector<double> scripted_run(int domain, const std::string& name) {
   int tick = 0;
   client.run(4.0, [&](double) {
     ++tick;
-    if (tick == 1) client.wheels(6, 6);
-    if (tick == 80) client.wheels(2, 5);
-    if (tick == 200) client.wheels(-3, 3);
+    // Every tick, as navigation commands: a command expires after 0.25 s.
+    if (tick < 80) client.wheels(6, 6);
+    else if (tick < 200) client.wheels(2, 5);
+    else client.wheels(-3, 3);
     if (tick == 300) client.joints({"torso_lift_joint", "arm_1_joint"}, {0.2, 1.0});
   });
   std::vector<double> out;
