@@ -16,11 +16,14 @@
 ///     auto cfg = tiago::config::load<ControllerConfig>("nav.yaml");
 ///
 /// Loading rejects, naming the file, the key and what was expected: a key
-/// the struct does not know, a value of the wrong type and a value out of
-/// range. Keys that are absent keep their defaults.
+/// the struct does not know, a value of the wrong type, a number that is
+/// not finite (.inf and .nan: no key takes them) and a value out of range.
+/// Keys that are absent keep their defaults. An error inside a list's item
+/// names the item too, by its `name` or `object` key.
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -144,6 +147,13 @@ class Reader {
       : file_(std::move(file)), node_(std::move(node)), prefix_(std::move(prefix)) {
     if (node_ && !node_.IsNull() && !node_.IsMap())
       throw ConfigError(file_, prefix_, "expected a mapping of keys to values");
+    const bool list_item = !prefix_.empty() && prefix_.back() == ']';
+    if (list_item && node_ && node_.IsMap())
+      for (const char* k : {"name", "object"})
+        if (node_[k] && node_[k].IsScalar()) {
+          item_ = fmt::format(" (in '{}')", node_[k].Scalar());
+          break;
+        }
   }
 
   template <class T, class Check = Any>
@@ -153,7 +163,7 @@ class Reader {
     YAML::Node child = node_[key];
     if (!child) return;
     read(child, key_path(key), value);
-    if (auto problem = check_value(check, value)) throw ConfigError(file_, key_path(key), *problem);
+    if (auto problem = check_value(check, value)) fail(key_path(key), *problem);
   }
 
   /// Throws on keys present in the YAML that visit() did not name.
@@ -164,13 +174,16 @@ class Reader {
       if (!seen_.count(k)) {
         std::string known;
         for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
-        throw ConfigError(file_, key_path(k), fmt::format("unknown key (known keys: {})", known));
+        fail(key_path(k), fmt::format("unknown key (known keys: {})", known));
       }
     }
   }
 
  private:
   std::string key_path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ConfigError(file_, path, what + item_);
+  }
 
   template <class Check, class T>
   static std::optional<std::string> check_value(const Check& check, const T& value) {
@@ -184,7 +197,7 @@ class Reader {
       out.visit(sub);
       sub.reject_unknown_keys();
     } else if constexpr (detail::is_map<T>::value) {
-      if (!n.IsMap()) throw ConfigError(file_, path, "expected a mapping");
+      if (!n.IsMap()) fail(path, "expected a mapping");
       T result;
       for (const auto& kv : n) {
         const auto key = kv.first.as<std::string>();
@@ -194,7 +207,7 @@ class Reader {
       }
       out = std::move(result);
     } else if constexpr (detail::is_vector<T>::value) {
-      if (!n.IsSequence()) throw ConfigError(file_, path, "expected a list");
+      if (!n.IsSequence()) fail(path, "expected a list");
       T result;
       for (std::size_t i = 0; i < n.size(); ++i) {
         typename T::value_type item{};
@@ -203,7 +216,7 @@ class Reader {
       }
       out = std::move(result);
     } else {
-      if (!n.IsScalar()) throw ConfigError(file_, path, "expected " + detail::type_name<T>());
+      if (!n.IsScalar()) fail(path, "expected " + detail::type_name<T>());
       try {
         if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
           // yaml-cpp accepts 2.5 as an int by truncation on some paths: refuse it.
@@ -213,14 +226,17 @@ class Reader {
         }
         out = n.as<T>();
       } catch (const YAML::BadConversion&) {
-        throw ConfigError(file_, path, fmt::format("expected {}, got '{}'", detail::type_name<T>(), n.Scalar()));
+        fail(path, fmt::format("expected {}, got '{}'", detail::type_name<T>(), n.Scalar()));
       }
+      if constexpr (std::is_floating_point_v<T>)
+        if (!std::isfinite(out)) fail(path, fmt::format("expected a finite number, got '{}'", n.Scalar()));
     }
   }
 
   std::string file_;
   YAML::Node node_;
   std::string prefix_;
+  std::string item_;  ///< " (in 'honey_jar')": the list item this mapping is, for messages
   std::set<std::string> seen_;
 };
 

@@ -15,16 +15,6 @@ namespace {
 using config::GreaterThan;
 using config::Numbers;
 
-/// A list of exactly `n` numbers. Their finiteness is checked by build(),
-/// which can name the object.
-struct Count {
-  std::size_t n;
-  std::optional<std::string> check(const std::vector<double>& v) const {
-    if (v.size() == n) return std::nullopt;
-    return fmt::format("expected a list of {} numbers, got {}", n, v.size());
-  }
-};
-
 /// How far the bottom of a jar or box may sink into what it stands on, m.
 constexpr double kBaseTolerance = 0.002;
 /// How far above or below a surface a jar's or box's base may be and still
@@ -38,8 +28,8 @@ constexpr double kMaxMotionSpeed = 2.0;
 struct Vec2Config {
   std::vector<double> min{-5, -5}, max{5, 5};
   template <class V> void visit(V& v) {
-    v("min", min, Count{2});
-    v("max", max, Count{2});
+    v("min", min, Numbers{2});
+    v("max", max, Numbers{2});
   }
 };
 
@@ -60,7 +50,7 @@ struct FixtureConfig {
   template <class V> void visit(V& v) {
     v("name", name);
     v("size", size, Numbers{3, 1e-4, 100});
-    v("position", position, Count{3});
+    v("position", position, Numbers{3});
     v("yaw", yaw);
     v("colour", colour, Numbers{3, 0, 1});
   }
@@ -110,7 +100,7 @@ struct JarConfig {
     v("mass", mass, GreaterThan{0});
     v("colour", colour, Numbers{3, 0, 1});
     v("lid_colour", lid_colour, Numbers{3, 0, 1});
-    v("position", position, Count{3});
+    v("position", position, Numbers{3});
     v("yaw", yaw);
   }
 };
@@ -124,7 +114,7 @@ struct BoxConfig {
     v("size", size, Numbers{3, 1e-3, 10});
     v("mass", mass, GreaterThan{0});
     v("colour", colour, Numbers{3, 0, 1});
-    v("position", position, Count{3});
+    v("position", position, Numbers{3});
     v("yaw", yaw);
   }
 };
@@ -176,20 +166,6 @@ Eigen::Isometry3d pose_of(const Eigen::Vector3d& p, double yaw) {
   T.translate(p);
   T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
   return T;
-}
-
-/// Throws unless every value is finite; `what` names the object.
-void require_finite(const std::string& file, const std::string& key, const std::string& what,
-                    std::initializer_list<double> values) {
-  for (double x : values)
-    if (!std::isfinite(x))
-      throw config::ConfigError(file, key, fmt::format("{}: expected finite numbers, got {}", what, x));
-}
-void require_finite(const std::string& file, const std::string& key, const std::string& what,
-                    const std::vector<double>& values) {
-  for (double x : values)
-    if (!std::isfinite(x))
-      throw config::ConfigError(file, key, fmt::format("{}: expected finite numbers, got {}", what, x));
 }
 
 double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
@@ -257,7 +233,6 @@ std::vector<Motion> build_motions(const WorldConfig& c, const World& w, const st
       throw config::ConfigError(file, key + ".object",
                                 fmt::format("no chair named '{}' (a motion pushes a chair of chairs.places)", m.object));
     const auto what = fmt::format("the motion of '{}'", m.object);
-    require_finite(file, key + ".start", what, {m.start});
     if (m.start < 0) throw config::ConfigError(file, key + ".start", fmt::format("{}: expected a time of at least 0 s, got {}", what, m.start));
     if (!(m.speed > 0 && m.speed <= kMaxMotionSpeed))
       throw config::ConfigError(file, key + ".speed",
@@ -270,7 +245,6 @@ std::vector<Motion> build_motions(const WorldConfig& c, const World& w, const st
       const auto pkey = fmt::format("{}.path[{}]", key, k);
       if (m.path[k].size() != 2)
         throw config::ConfigError(file, pkey, fmt::format("{}: expected a point [x, y], got {} numbers", what, m.path[k].size()));
-      require_finite(file, pkey, what, m.path[k]);
       motion.path.emplace_back(m.path[k][0], m.path[k][1]);
     }
     const Eigen::Vector2d at(chair->place.x, chair->place.y);
@@ -288,13 +262,10 @@ World build(const WorldConfig& c, const std::string& file) {
   World w;
   w.name = c.name;
   w.file = file;
-  require_finite(file, "bounds.min", "the bounds", c.bounds.min);
-  require_finite(file, "bounds.max", "the bounds", c.bounds.max);
   w.min = {c.bounds.min[0], c.bounds.min[1]};
   w.max = {c.bounds.max[0], c.bounds.max[1]};
   if (!(w.min.array() < w.max.array()).all())
     throw config::ConfigError(file, "bounds", "expected min < max in both x and y");
-  require_finite(file, "robot_start", "the robot's start", {c.robot_start.x, c.robot_start.y});
   w.robot_start = {c.robot_start.x, c.robot_start.y, c.robot_start.yaw};
   for (std::size_t i = 0; i < c.fixtures.size(); ++i) {
     const auto& f = c.fixtures[i];
@@ -302,8 +273,6 @@ World build(const WorldConfig& c, const std::string& file) {
     if (f.name.empty()) throw config::ConfigError(file, key + ".name", "every fixture needs a name");
     if (f.size.empty() || f.position.empty())
       throw config::ConfigError(file, key, fmt::format("fixture '{}': expected `size` and `position`", f.name));
-    require_finite(file, key + ".position", fmt::format("fixture '{}'", f.name), f.position);
-    require_finite(file, key + ".yaw", fmt::format("fixture '{}'", f.name), {f.yaw});
     w.fixtures.push_back(Fixture{f.name, vec3(f.size), pose_of(vec3(f.position), f.yaw), rgb(f.colour)});
   }
   w.chair_shape = ChairShape{vec3(c.chairs.seat_size), c.chairs.seat_height, c.chairs.leg_size, c.chairs.back_height,
@@ -313,7 +282,6 @@ World build(const WorldConfig& c, const std::string& file) {
       const auto& p = c.chairs.places[i];
       const auto key = fmt::format("chairs.places[{}]", i);
       if (p.name.empty()) throw config::ConfigError(file, key + ".name", "every chair needs a name");
-      require_finite(file, key, fmt::format("chair '{}'", p.name), {p.x, p.y, p.yaw});
       w.chairs.push_back(Chair{p.name, {p.x, p.y, p.yaw}});
       for (auto& part : chair_parts(w.chair_shape, w.chairs.back())) w.fixtures.push_back(std::move(part));
     }
@@ -324,9 +292,6 @@ World build(const WorldConfig& c, const std::string& file) {
       throw config::ConfigError(file, key, "expected at least `name` and `position`");
     if (j.grasp_radius > j.radius) throw config::ConfigError(file, key + ".grasp_radius", "expected <= radius");
     const auto what = fmt::format("jar '{}'", j.name);
-    require_finite(file, key + ".position", what, j.position);
-    require_finite(file, key + ".yaw", what, {j.yaw});
-    require_finite(file, key + ".mass", what, {j.mass});
     w.jars.push_back(Jar{j.name, j.label.empty() ? j.name : j.label, j.radius, j.grasp_radius, j.height, j.mass,
                          rgb(j.colour), rgb(j.lid_colour), vec3(j.position), j.yaw});
   }
@@ -336,9 +301,6 @@ World build(const WorldConfig& c, const std::string& file) {
     if (b.name.empty() || b.size.empty() || b.position.empty())
       throw config::ConfigError(file, key, "expected `name`, `size` and `position`");
     const auto what = fmt::format("box '{}'", b.name);
-    require_finite(file, key + ".position", what, b.position);
-    require_finite(file, key + ".yaw", what, {b.yaw});
-    require_finite(file, key + ".mass", what, {b.mass});
     w.boxes.push_back(Box{b.name, vec3(b.size), b.mass, rgb(b.colour), vec3(b.position), b.yaw});
   }
   w.placement_surface = c.placement_surface;

@@ -62,6 +62,15 @@ tiago_add_gtest(manipulation_integration_tests
   LABELS "integration;manipulation;perception" TIMEOUT 180 SOURCE_DIR BUILD_DIR
   DEPENDS tiago_sim tiago_perception tiago_manipulation)
 
+# Each service started with bad input: exit 2, naming the file and the key.
+tiago_add_gtest(bad_input_integration_tests
+  SOURCES integration/bad_input_test.cpp
+  LIBS tiago::test_support tiago::mapping
+  LABELS "integration;common" TIMEOUT 120
+  DEFINES TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_NAVIGATION="$<TARGET_FILE:tiago_navigation>"
+  TIAGO_MAPPING="$<TARGET_FILE:tiago_mapping>"
+  DEPENDS tiago_sim tiago_navigation tiago_mapping)
+
 # deploy/compose.sh up and down.
 tiago_add_gtest(compose_integration_tests
   SOURCES integration/compose_test.cpp

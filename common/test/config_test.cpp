@@ -17,18 +17,29 @@ struct Gains {
   }
 };
 
+struct Stop {
+  std::string name;
+  double dwell{0};
+  template <class V> void visit(V& v) {
+    v("name", name);
+    v("dwell", dwell, AtLeast{0.0});
+  }
+};
+
 struct ServiceConfig {
   int rate_hz{10};
   bool verbose{false};
   std::string planner{"astar"};
   std::vector<double> waypoint{1.0, 2.0};
   Gains gains;
+  std::vector<Stop> stops;
   template <class V> void visit(V& v) {
     v("rate_hz", rate_hz, Range{1, 1000});
     v("verbose", verbose);
     v("planner", planner, OneOf{{"astar", "rrtconnect"}});
     v("waypoint", waypoint);
     v("gains", gains);
+    v("stops", stops);
   }
 };
 
@@ -94,6 +105,24 @@ TEST(Config, OutOfRangeSaysTheRange) {
 TEST(Config, ListElementErrorsNameTheIndex) {
   auto e = error_of("waypoint: [1, x]\n");
   EXPECT_NE(e.find("waypoint[1]"), std::string::npos) << e;
+}
+
+TEST(Config, NumbersThatAreNotFiniteAreRefusedWhateverTheCheck) {
+  // .inf is "at least 0" and NaN passes a key without a check: neither is
+  // a value any key takes.
+  auto e = error_of("gains: {p1: .inf}\n");
+  EXPECT_NE(e.find("svc.yaml: gains.p1: expected a finite number, got '.inf'"), std::string::npos) << e;
+  e = error_of("waypoint: [1, .nan]\n");
+  EXPECT_NE(e.find("waypoint[1]: expected a finite number, got '.nan'"), std::string::npos) << e;
+  e = error_of("gains: {p2: -.Inf}\n");
+  EXPECT_NE(e.find("gains.p2: expected a finite number"), std::string::npos) << e;
+  EXPECT_EQ(from_string<ServiceConfig>("gains: {p1: 1e300}\n").gains.p1, 1e300) << "large but finite";
+}
+
+TEST(Config, AnErrorInAListItemNamesTheItem) {
+  const auto e = error_of("stops: [{name: a, dwell: 1}, {name: counter, dwell: -1}]\n");
+  EXPECT_NE(e.find("stops[1].dwell: expected a value of at least 0, got -1 (in 'counter')"), std::string::npos) << e;
+  EXPECT_EQ(error_of("gains: {p1: -1}\n").find("(in"), std::string::npos) << "a mapping that is no list item";
 }
 
 TEST(Config, MalformedYamlAndMissingFileAreErrors) {

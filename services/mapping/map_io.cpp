@@ -185,10 +185,9 @@ struct MapYaml {
   std::string mode{"trinary"};
 
   template <class V> void visit(V& v) {
-    constexpr double kMax = std::numeric_limits<double>::max();
     v("image", image);
     v("resolution", resolution, config::GreaterThan{0.0});
-    v("origin", origin, config::Numbers{3, -kMax, kMax});
+    v("origin", origin, config::Numbers{3});
     v("negate", negate, config::Range{0, 1});
     v("occupied_thresh", occupied_thresh, config::Range{0, 1});
     v("free_thresh", free_thresh, config::Range{0, 1});
@@ -209,8 +208,6 @@ MapYaml read_map_yaml(const fs::path& yaml_path) {
   // Unknown keys are not rejected: other tools add their own, and map_server ignores them.
   y.visit(reader);
   if (y.image.empty()) throw config::ConfigError(file, "image", "expected the image's file name, got ''");
-  if (!std::isfinite(y.resolution))
-    throw config::ConfigError(file, "resolution", fmt::format("expected a finite number, got {}", y.resolution));
   if (y.origin[2] != 0.0)
     throw config::ConfigError(
         file, "origin", fmt::format("yaw {} rad is not supported: the map must be aligned with the world (yaw 0)",

@@ -62,7 +62,16 @@ MappingNode::MappingNode(dds::Node& node, const MappingConfig& config, const rob
                            .surfaces)
     solids_.push_back({s.lo(), s.hi()});
   if (!config.load.empty()) {
-    mapper_.seed(load_map(config.load));
+    const auto map = load_map(config.load);
+    // A map of another resolution would be read cell for cell at this one:
+    // a room of another size (a saved map's IoU fell from 0.94 to 0.33).
+    if (std::abs(map.info.resolution - config.resolution) > 1e-9 * config.resolution)
+      throw config::ConfigError(config.load, "resolution",
+                                fmt::format("{} m per cell, but mapping is configured for {} m per cell (its "
+                                            "`resolution`): save the map again at that resolution, or configure "
+                                            "mapping for the map's",
+                                            map.info.resolution, config.resolution));
+    mapper_.seed(map);
     log::info("mapping: starting from {} ({} x {} cells)", config.load, mapper_.info().width, mapper_.info().height);
   }
   using dds::Qos;
