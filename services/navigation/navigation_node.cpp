@@ -33,6 +33,7 @@ Request to_request(const tiago_msgs::msg::NavigateGoal& g) {
   r.position_tolerance = g.position_tolerance();
   r.heading_tolerance = g.heading_tolerance();
   r.distance = g.distance();
+  r.max_speed = g.max_speed();
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include "services/navigation/obstacle_guard.hpp"
 
 #include <cmath>
+#include <tuple>
 
 namespace tiago::navigation {
 
@@ -69,9 +70,14 @@ Navigator::Navigator(const NavigationConfig& config, const RobotLimits& robot, P
 
 Navigator::~Navigator() = default;
 
+double Navigator::wheel_limit() const {
+  if (!active_ || active_->request.max_speed <= 0) return config_.max_wheel_speed;
+  return std::min(config_.max_wheel_speed, active_->request.max_speed / robot_.wheel_radius);
+}
+
 FollowerConfig Navigator::follower() const {
   FollowerConfig f;
-  f.controller = {config_.p1, config_.p2, config_.max_wheel_speed, 0.03};
+  f.controller = {config_.p1, config_.p2, wheel_limit(), 0.03};
   f.lookahead = config_.lookahead;
   f.max_wheel_acceleration = config_.max_wheel_acceleration;
   f.wheel_radius = robot_.wheel_radius;
@@ -161,7 +167,6 @@ void Navigator::start(const Request& g, Nanos now, const Measured& m) {
   a.started = now;
   if (!m.pose) return finish(Status::kNoPose, "no pose yet on odom, gps and compass", now, m);
   a.start = a.last_pose = *m.pose;
-  a.ramp = WheelRamp(config_.max_wheel_acceleration, config_.max_wheel_speed, wheels_now(m));
   const auto& path = g.path;
   double length = 0;
   for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
@@ -169,6 +174,13 @@ void Navigator::start(const Request& g, Nanos now, const Measured& m) {
                 std::isfinite(g.distance);
   for (const auto& p : path) finite = finite && p.allFinite();
   if (!finite) return finish(Status::kInvalidGoal, "a goal value is not finite", now, m);
+  for (const auto& [name, value, unit] : {std::tuple{"position_tolerance", g.position_tolerance, "m"},
+                                          std::tuple{"heading_tolerance", g.heading_tolerance, "rad"},
+                                          std::tuple{"max_speed", g.max_speed, "m/s"}})
+    if (!(std::isfinite(value) && value >= 0))
+      return finish(Status::kInvalidGoal,
+                    fmt::format("{} {} {}: expected 0 (the configured one) or more", name, value, unit), now, m);
+  a.ramp = WheelRamp(config_.max_wheel_acceleration, wheel_limit(), wheels_now(m));
   switch (g.mode) {
     case Request::Mode::kStop:
       return finish(Status::kOk, "stopped", now, m);
@@ -296,7 +308,7 @@ void Navigator::tick(Nanos t, const Measured& m, const std::vector<Eigen::Vector
       if (remaining - roll_out <= std::min(a.tolerance, kStraightLanding))
         return finish(Status::kOk, "drove straight", t, m);
       // The seed's distance law, and its heading law holding the start's heading.
-      const double v = std::clamp(config_.p2 * remaining, 1.0, config_.max_wheel_speed / 2);
+      const double v = std::min(std::clamp(config_.p2 * remaining, 1.0, config_.max_wheel_speed / 2), wheel_limit());
       const double turn = config_.p1 * wrap_angle(a.start.yaw - p.yaw);
       w = a.ramp.apply(d > 0 ? WheelSpeeds{v - turn, v + turn} : WheelSpeeds{-v - turn, -v + turn}, dt);
       if (d < 0) remaining = 0;  // the lidar cannot see behind: no guard

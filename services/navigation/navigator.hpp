@@ -80,6 +80,7 @@ struct Request {
   double position_tolerance{0};      ///< m, 0: the configured one
   double heading_tolerance{0};       ///< rad, 0: the configured one
   double distance{0};                ///< m, kDriveStraight (negative: backward)
+  double max_speed{0};               ///< m/s of each wheel's rim (so of the base too), 0: the configured limit
 };
 
 /// How a request ended.
@@ -161,6 +162,8 @@ class Navigator {
  private:
   struct Active;
   FollowerConfig follower() const;
+  /// rad/s: the configured limit, or the active request's lower one.
+  double wheel_limit() const;
   /// The wheels' speeds now (rad/s), from the odometry's velocity.
   WheelSpeeds wheels_now(const Measured& m) const;
   void start(const Request& r, Nanos now, const Measured& m);

@@ -84,9 +84,9 @@ PlanOutcome Planner::plan(const grid::OccupancyGrid& cs, const PlanRequest& req)
   const auto s = nearest_free(cs, trav, sc, config_.start_search_radius);
   if (!s) return fail(PlanError::kStartOccupied,
                       fmt::format("no free cell within {} m of the start", config_.start_search_radius));
-  if (std::isnan(req.goal_tolerance) || req.goal_tolerance > 10)
-    return fail(PlanError::kInvalid, fmt::format("goal tolerance {} m is not in [0, 10]", req.goal_tolerance));
-  const double tolerance = req.goal_tolerance >= 0 ? req.goal_tolerance : config_.goal_tolerance;
+  if (req.goal_tolerance && !(*req.goal_tolerance >= 0 && *req.goal_tolerance <= 10))
+    return fail(PlanError::kInvalid, fmt::format("goal tolerance {} m is not in [0, 10]", *req.goal_tolerance));
+  const double tolerance = req.goal_tolerance.value_or(config_.goal_tolerance);
   // A goal is where the robot stops and maybe turns: outside the pass-only
   // band if it can be, within the tolerance.
   Traversability settle = trav;

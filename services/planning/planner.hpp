@@ -7,6 +7,7 @@
 #include "services/planning/astar.hpp"
 #include "services/planning/path_shortening.hpp"
 
+#include <optional>
 #include <string>
 
 namespace tiago::planning {
@@ -29,7 +30,7 @@ struct PlanRequest {
   Eigen::Vector2d goal{0, 0};   ///< m, world
   std::string planner{"astar"};  ///< "astar" or one of ompl_planner_names()
   double time_limit{0};         ///< s; 0: the configured default
-  double goal_tolerance{-1};    ///< m an occupied goal may move; < 0: the configured default
+  std::optional<double> goal_tolerance{};  ///< m an occupied goal may move, in [0, 10]; none: the configured one
   bool through_unknown{false};  ///< unseen cells are traversable (exploration), whatever the configuration says
 };
 

@@ -162,7 +162,7 @@ tiago_msgs::msg::PlanResult PlanningNode::answer(const tiago_msgs::msg::PlanGoal
   req.goal = {g.goal().x(), g.goal().y()};
   req.planner = g.planner().empty() ? "astar" : g.planner();
   req.time_limit = g.time_limit();
-  req.goal_tolerance = g.goal_tolerance() > 0 ? g.goal_tolerance() : -1;
+  if (g.goal_tolerance() != 0) req.goal_tolerance = g.goal_tolerance();  // 0: the configured one; -1 is refused
   req.through_unknown = g.through_unknown();
   PlanOutcome out;
   if (!std::isfinite(req.time_limit) || req.time_limit < 0 || req.time_limit > config_.max_time_limit) {

@@ -23,7 +23,7 @@ struct PlanningConfig {
   double cost_weight{2.0};          ///< A*: extra cost per metre at cspace value 99
   bool unknown_blocks{true};        ///< unknown cells are not traversable
   double start_search_radius{0.5};  ///< m
-  double goal_tolerance{0.3};       ///< m, when a request gives none (negative)
+  double goal_tolerance{0.3};       ///< m, when a request gives none (0)
   double default_time_limit{1.0};   ///< s, OMPL planners
   double max_time_limit{10.0};      ///< s: longer requests are refused
   unsigned seed{1};                 ///< OMPL's random generators

@@ -46,13 +46,17 @@ struct World : Port {
   std::vector<Eigen::Vector2d> points;
   std::vector<Eigen::Vector2d> unseen;  ///< returns the lidar saw and is blind to now
   double closest{INFINITY};  ///< m between the footprint and the nearest point, over the run
+  double fastest{0};         ///< rad/s, the fastest wheel command so far
 
   explicit World(const grid::OccupancyGrid& map) {
     mapping::InflationConfig inflation;
     inflation.margin = 0.08;
     cspace = mapping::inflate(map, inflation);
   }
-  void wheels(const WheelSpeeds& w) override { command = w; }
+  void wheels(const WheelSpeeds& w) override {
+    command = w;
+    fastest = std::max({fastest, std::abs(w.left), std::abs(w.right)});
+  }
   void result(const Result& r) override { results.push_back(r); }
   void feedback(const Feedback&) override { ++feedbacks; }
   std::uint64_t plan(const PlanRequest& r) override {
@@ -257,12 +261,64 @@ TEST(Navigator, BadRequestsAreRefusedWithTheirReason) {
   odd.mode = Request::Mode::kUnknown;
   odd.raw_mode = 9;
   nav.offer(odd, world.now, world.measured());
-  ASSERT_EQ(world.results.size(), 3u);
+  // A tolerance or a speed that would mean something else than asked
+  // (NaN and negative values fell back to the configured ones).
+  Request loose = go_to(1, 0, "loose");
+  loose.position_tolerance = std::numeric_limits<double>::quiet_NaN();
+  nav.offer(loose, world.now, world.measured());
+  Request turn = go_to(1, 0, "turn");
+  turn.heading_tolerance = -0.1;
+  nav.offer(turn, world.now, world.measured());
+  Request fast = go_to(1, 0, "fast");
+  fast.max_speed = std::numeric_limits<double>::infinity();
+  nav.offer(fast, world.now, world.measured());
+  ASSERT_EQ(world.results.size(), 6u);
   EXPECT_EQ(world.results[0].message, "a goal value is not finite");
   EXPECT_EQ(world.results[1].message, "drive straight: at most 2 m");
   EXPECT_EQ(world.results[2].message, "unknown mode 9");
+  EXPECT_EQ(world.results[3].message, "position_tolerance nan m: expected 0 (the configured one) or more");
+  EXPECT_EQ(world.results[4].message, "heading_tolerance -0.1 rad: expected 0 (the configured one) or more");
+  EXPECT_EQ(world.results[5].message, "max_speed inf m/s: expected 0 (the configured one) or more");
   for (const auto& res : world.results) EXPECT_EQ(res.status, Result::Status::kInvalidGoal);
   EXPECT_TRUE(world.plans.empty());
+}
+
+TEST(Navigator, ARequestsMaxSpeedBoundsEveryWheelCommand) {
+  for (const double max_speed : {0.0, 0.2}) {
+    World world(room());
+    Navigator nav({}, kTiago, world);
+    Request r = go_to(2.5, 0.8);
+    r.max_speed = max_speed;
+    nav.offer(r, world.now, world.measured());
+    world.run(nav);
+    ASSERT_EQ(world.results.size(), 1u);
+    EXPECT_EQ(world.results[0].status, Result::Status::kOk) << world.results[0].message;
+    if (max_speed == 0) {
+      EXPECT_GT(world.fastest * kTiago.wheel_radius, 0.4) << "the configured limit is well above 0.2 m/s";
+    } else {
+      EXPECT_LE(world.fastest * kTiago.wheel_radius, max_speed + 1e-9);
+    }
+    // Driving straight and turning on the spot keep to their request's limit too.
+    Request straight = straight_by(-0.5, "straight");
+    Request turn;
+    turn.id = "turn";
+    turn.mode = Request::Mode::kTurnTo;
+    turn.goal.yaw = -1.5;
+    for (Request* q : {&straight, &turn}) {
+      q->max_speed = max_speed;
+      world.run(nav, 1.0);  // comes to rest
+      world.fastest = 0;
+      ASSERT_TRUE(nav.offer(*q, world.now, world.measured()));
+      world.run(nav, 10);
+      EXPECT_EQ(world.results.back().status, Result::Status::kOk) << world.results.back().message;
+      if (max_speed > 0) {
+        EXPECT_LE(world.fastest * kTiago.wheel_radius, max_speed + 1e-9) << q->id;
+      } else {
+        EXPECT_GT(world.fastest * kTiago.wheel_radius, 0.2) << q->id;
+      }
+    }
+    EXPECT_EQ(world.results.size(), 3u);
+  }
 }
 
 TEST(Navigator, NoPoseYetFailsTheRequestAtOnce) {

@@ -104,8 +104,14 @@ TEST(Planner, SaysWhyItCannotPlan) {
   EXPECT_EQ(out.error, PlanError::kInvalid);
   EXPECT_NE(out.message.find("dijkstra"), std::string::npos);
   PlanRequest far{{0.5, 0.5}, {2.5, 0.5}};
-  far.goal_tolerance = INFINITY;
-  EXPECT_EQ(p.plan(corridor(), far).error, PlanError::kInvalid);
+  for (const double t : {double(INFINITY), double(NAN), -0.1}) {
+    far.goal_tolerance = t;
+    const auto refused = p.plan(corridor(), far);
+    EXPECT_EQ(refused.error, PlanError::kInvalid) << t;
+    EXPECT_NE(refused.message.find("is not in [0, 10]"), std::string::npos) << refused.message;
+  }
+  far.goal_tolerance = 0;
+  EXPECT_EQ(p.plan(corridor(), far).error, PlanError::kOk) << "a free goal needs no tolerance";
   auto blocked = corridor();
   for (int y = 0; y < 10; ++y) blocked[{15, y}] = 100;
   EXPECT_EQ(p.plan(blocked, {{0.5, 0.5}, {2.5, 0.5}}).error, PlanError::kNoPath);
