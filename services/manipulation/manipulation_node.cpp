@@ -237,9 +237,16 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const auto base = kinematics_.base_link_in_world(base_pose.x, base_pose.y, base_pose.yaw);
   const Eigen::Vector3d world(g.target().x(), g.target().y(), g.target().z());
   if (!world.allFinite()) return finish_locked(Code::INVALID_GOAL, "the target is not finite");
+  const auto& robot = kinematics_.description();
+  const double finger_limit =
+      robot.gripper.finger_joints.empty() ? 0.0 : robot.joint(robot.gripper.finger_joints.front()).effort;
+  if (!(g.max_force() >= 0 && g.max_force() <= finger_limit))
+    return finish_locked(Code::INVALID_GOAL,
+                         fmt::format("max_force {} N: expected 0 (the configured one) up to the fingers' limit, {} N",
+                                     g.max_force(), finger_limit));
   const Eigen::Vector3d target = base.inverse() * world;
   TaskConfig c = config_.task;
-  if (g.max_force() > 0) c.grasp_force = std::min(16.0, g.max_force());
+  if (g.max_force() > 0) c.grasp_force = g.max_force();
   // What the arm's moves are checked against: the scene now, from where the
   // base stands, carrying a jar if the fingers hold one.
   const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&

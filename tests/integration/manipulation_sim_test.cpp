@@ -14,6 +14,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -121,6 +122,15 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
           // elbow cannot clear the counter's edge from this pose: checked,
           // that grasp is unreachable.)
           case 4: send(request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.15, 0.12))); break;
+          // Requests that cannot be honoured as sent are refused, not read
+          // as something else: a NaN target, a force beyond the fingers'.
+          case 5: send(request(Action::GRASP, "", {jar->x(), NAN, jar->z()})); break;
+          case 6: {
+            auto g = request(Action::GRASP, "", *jar);
+            g.max_force(40);
+            send(g);
+            break;
+          }
           default:
             lockstep->hold();
             done = true;
@@ -131,9 +141,13 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   ready = true;
   ASSERT_TRUE(test::eventually([&] { return done.load(); }, 120s)) << logs();
   ASSERT_TRUE(jar.has_value()) << "no honey jar in the detections\n" << logs();
-  ASSERT_EQ(results.size(), 5u) << logs();
+  ASSERT_EQ(results.size(), 7u) << logs();
   for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i].second.error_code(), Code::OK) << i << ": " << results[i].second.message();
   EXPECT_EQ(results[4].second.error_code(), Code::MANIP_GRASP_FAILED) << results[4].second.message();
+  EXPECT_EQ(results[5].second.error_code(), Code::INVALID_GOAL) << results[5].second.message();
+  EXPECT_EQ(results[5].second.message(), "the target is not finite");
+  EXPECT_EQ(results[6].second.error_code(), Code::INVALID_GOAL) << results[6].second.message();
+  EXPECT_EQ(results[6].second.message(), "max_force 40 N: expected 0 (the configured one) up to the fingers' limit, 16 N");
   {
     std::lock_guard lock(contacts_mutex);
     for (const auto& t : touched) ADD_FAILURE() << t;
