@@ -174,12 +174,9 @@ template <class T> class Publisher {
 template <class T> class Subscriber {
  public:
   using Callback = std::function<void(const T&)>;
-  /// Called with the number of live publishers when it changes.
-  using LivelinessCallback = std::function<void(int alive)>;
 
-  Subscriber(std::shared_ptr<detail::Participant> p, const std::string& topic, const Qos& qos, Callback cb,
-             LivelinessCallback on_liveliness = {})
-      : participant_(std::move(p)), topic_(topic), listener_(std::move(cb), std::move(on_liveliness)) {
+  Subscriber(std::shared_ptr<detail::Participant> p, const std::string& topic, const Qos& qos, Callback cb)
+      : participant_(std::move(p)), topic_(topic), listener_(std::move(cb)) {
     fdds::TypeSupport type(new typename TypeSupport<T>::type());
     auto* t = participant_->topic(ros_topic(topic), type);
     auto rqos = participant_->subscriber()->get_default_datareader_qos();
@@ -194,10 +191,9 @@ template <class T> class Subscriber {
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
 
-  /// Publishers matched right now.
+  /// Publishers matched right now. A publisher whose process died stops
+  /// counting when its participant's lease (1.5 s) runs out.
   int matched() const { return listener_.matched.load(); }
-  /// Matched publishers whose liveliness is asserted.
-  int alive() const { return listener_.alive.load(); }
   /// Messages received so far.
   std::uint64_t received() const { return listener_.received.load(); }
 
@@ -215,7 +211,7 @@ template <class T> class Subscriber {
 
  private:
   struct Listener : fdds::DataReaderListener {
-    Listener(Callback c, LivelinessCallback l) : cb(std::move(c)), on_liveliness(std::move(l)) {}
+    explicit Listener(Callback c) : cb(std::move(c)) {}
     void on_data_available(fdds::DataReader* reader) override {
       fdds::SampleInfo info;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
@@ -227,15 +223,9 @@ template <class T> class Subscriber {
     void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
       matched = s.current_count;
     }
-    void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-      alive = s.alive_count;
-      if (on_liveliness) on_liveliness(s.alive_count);
-    }
     Callback cb;
-    LivelinessCallback on_liveliness;
     T sample;  // reused: large messages keep their buffers between takes
     std::atomic<int> matched{0};
-    std::atomic<int> alive{0};
     std::atomic<std::uint64_t> received{0};
   };
   std::shared_ptr<detail::Participant> participant_;
@@ -295,9 +285,8 @@ class Node {
   }
   template <class T>
   std::unique_ptr<Subscriber<T>> subscribe(const std::string& topic, const Qos& qos,
-                                           typename Subscriber<T>::Callback cb,
-                                           typename Subscriber<T>::LivelinessCallback on_liveliness = {}) {
-    return std::make_unique<Subscriber<T>>(participant_, topic, qos, std::move(cb), std::move(on_liveliness));
+                                           typename Subscriber<T>::Callback cb) {
+    return std::make_unique<Subscriber<T>>(participant_, topic, qos, std::move(cb));
   }
   template <class T> std::unique_ptr<Latest<T>> latest(const std::string& topic, const Qos& qos) {
     return std::make_unique<Latest<T>>(participant_, topic, qos);

@@ -9,10 +9,6 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-eprosima::fastrtps::Duration_t to_duration(std::chrono::milliseconds ms) {
-  return eprosima::fastrtps::Duration_t(static_cast<double>(ms.count()) / 1000.0);
-}
-
 template <class DdsQos> void apply_common(const Qos& preset, DdsQos& qos) {
   if (preset.depth < 1) throw std::invalid_argument(fmt::format("QoS depth must be >= 1, got {}", preset.depth));
   qos.reliability().kind = preset.reliability == Qos::Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
@@ -25,8 +21,6 @@ template <class DdsQos> void apply_common(const Qos& preset, DdsQos& qos) {
   // must not be smaller or the endpoint is refused.
   if (qos.resource_limits().max_samples_per_instance > 0 && qos.resource_limits().max_samples_per_instance < preset.depth)
     qos.resource_limits().max_samples_per_instance = preset.depth;
-  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  qos.liveliness().lease_duration = to_duration(kLivelinessLease);
   // Fast DDS delivers samples of bounded types (rosgraph_msgs/Clock) by
   // data sharing, on a thread of its own, and the rest through the
   // shared-memory transport: then a tick's clock can overtake that tick's
@@ -44,20 +38,12 @@ std::string Qos::describe() const {
 
 void apply(const Qos& preset, fdds::DataWriterQos& qos) {
   apply_common(preset, qos);
-  // Announce well inside the lease (Fast DDS advises < 0.7 x lease).
-  qos.liveliness().announcement_period = to_duration(kLivelinessLease / 4);
   if (preset.reliability == Qos::Reliability::kReliable) {
     // Fast heartbeats: a lost fragment of a large sample is repaired quickly.
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   }
 }
 
-void apply(const Qos& preset, fdds::DataReaderQos& qos) {
-  // The reader's lease stays finite: with an infinite one Fast DDS 2.9
-  // reports no liveliness changes at all. A writer must then offer a lease
-  // of at most kLivelinessLease to match (ROS 2's default, infinite, does
-  // not): docs/dds.md.
-  apply_common(preset, qos);
-}
+void apply(const Qos& preset, fdds::DataReaderQos& qos) { apply_common(preset, qos); }
 
 }  // namespace tiago::dds

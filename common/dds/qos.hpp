@@ -8,7 +8,6 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
-#include <chrono>
 #include <string>
 
 namespace tiago::dds {
@@ -33,12 +32,12 @@ struct Qos {
   std::string describe() const;
 };
 
-/// How long a publisher may stay silent at the liveliness level before its
-/// readers consider it gone: a dead service is noticed within about this.
-inline constexpr std::chrono::milliseconds kLivelinessLease{1000};
-
-/// Sets reliability, durability, history and liveliness of `qos` from the
-/// preset, leaving every other policy as the XML profile set it.
+/// Sets reliability, durability and history of `qos` from the preset,
+/// leaving every other policy as the XML profile set it. Liveliness keeps
+/// DDS's default, as ROS 2 does (automatic, infinite lease), so that a
+/// writer with ROS 2's default QoS matches our readers; a dead publisher is
+/// noticed by its participant's lease instead (1.5 s, deploy/dds): its
+/// endpoints unmatch.
 /// @throws std::invalid_argument if preset.depth < 1.
 void apply(const Qos& preset, eprosima::fastdds::dds::DataWriterQos& qos);
 void apply(const Qos& preset, eprosima::fastdds::dds::DataReaderQos& qos);

@@ -646,8 +646,6 @@ class Reader {
     auto* topic = participant_->topic(dds_topic, type);
     auto rqos = participant_->subscriber()->get_default_datareader_qos();
     dds::apply(qos, rqos);
-    // Request no liveliness lease: writers offering any lease match.
-    rqos.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
     reader_ = participant_->subscriber()->create_datareader(topic, rqos, listener);
     if (!reader_) throw dds::DdsError("cannot create a reader on '" + dds_topic + "' (" + qos.describe() + ")");
     log::debug("reading {} as {} ({})", dds_topic, type.get_type_name(), qos.describe());

@@ -158,21 +158,19 @@ TEST(DdsProcesses, RequestToAServiceThatIsNotRunningTimesOutClearly) {
   EXPECT_LT(waited, 5s);
 }
 
-TEST(DdsProcesses, KilledPublisherIsNoticedThroughLiveliness) {
+TEST(DdsProcesses, KilledPublisherIsNoticedThroughItsParticipantsLease) {
   const int domain = test::test_domain(14);
   std::set<std::string> theirs;
   {
     Node node("watcher", shm(domain));
-    std::atomic<int> alive{0};
-    auto sub = node.subscribe<tiago_msgs::msg::Blob>(
-        "test/heartbeat", Qos::sensor(), [](const auto&) {}, [&](int n) { alive = n; });
+    auto sub = node.subscribe<tiago_msgs::msg::Blob>("test/heartbeat", Qos::sensor(), [](const auto&) {});
     const auto before = test::shm_files();
     ChildProcess peer({kPeer, "heartbeat"}, test::dds_env(domain), test::temp_log("heartbeat"));
-    ASSERT_TRUE(eventually([&] { return alive.load() == 1 && sub->received() > 3; }, 10s));
+    ASSERT_TRUE(eventually([&] { return sub->matched() == 1 && sub->received() > 3; }, 10s));
     theirs = test::shm_files_made_by(peer.pid(), before);
     const auto killed = std::chrono::steady_clock::now();
     peer.signal(SIGKILL);
-    ASSERT_TRUE(eventually([&] { return alive.load() == 0; }, 5s)) << "a dead publisher stayed alive";
+    ASSERT_TRUE(eventually([&] { return sub->matched() == 0; }, 5s)) << "a dead publisher stayed matched";
     const auto noticed = std::chrono::steady_clock::now() - killed;
     EXPECT_LT(noticed, 2500ms) << "noticed after " << std::chrono::duration<double>(noticed).count() << " s";
     peer.wait(5s);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <thread>
 
 namespace tiago::dds {
 namespace {
@@ -92,6 +93,50 @@ TEST(SimProcess, AWheelBurstIsNotDrivenOnOnceItsCommandIsOlderThanTheTimeout) {
   EXPECT_EQ(truth.collisions(), 0u);
   const auto text = test::read_file(log);
   EXPECT_NE(text.find("more than the 0.25 s timeout: the base stops"), std::string::npos) << text;
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
+}
+
+TEST(SimProcess, AWriterWithRos2sDefaultQosDrivesTheBase) {
+  // What a ROS 2 node's publisher offers by default: reliable, volatile,
+  // keep last 10, automatic liveliness with an infinite lease. Our readers
+  // once demanded a 1 s lease, and such a writer never matched.
+  const int domain = test::test_domain(36);
+  const auto log = test::temp_log("ros2_qos");
+  ChildProcess sim({TIAGO_SIM, "--mode", "realtime", "--no-camera", "--duration", "60"}, test::dds_env(domain), log);
+  Node node("ros2_like", NodeOptions{"shm", domain});
+  auto truth = node.latest<tiago_msgs::msg::GroundTruth>("sim/ground_truth", Qos::reliable(5));
+  namespace fdds = eprosima::fastdds::dds;
+  auto& p = *node.shared();
+  auto* topic = p.topic("rt/cmd/wheels", fdds::TypeSupport(new TypeSupport<tiago_msgs::msg::WheelSpeeds>::type()));
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 10;
+  q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+  fdds::DataWriter* writer = p.publisher()->create_datawriter(topic, q);
+  ASSERT_NE(writer, nullptr);
+  ASSERT_TRUE(eventually(
+      [&] {
+        fdds::PublicationMatchedStatus status;
+        writer->get_publication_matched_status(status);
+        return status.current_count > 0;
+      },
+      10s))
+      << "the simulator's reader does not match a writer with ROS 2's default QoS\n"
+      << test::read_file(log);
+  tiago_msgs::msg::WheelSpeeds w;
+  w.left(5.0);
+  w.right(5.0);
+  for (int i = 0; i < 20; ++i) {  // 1 s at 20 Hz
+    writer->write(&w);
+    std::this_thread::sleep_for(50ms);
+  }
+  p.publisher()->delete_datawriter(writer);
+  ASSERT_TRUE(eventually([&] { return truth->get() && truth->get()->robot().position().x() > 0.2; }, 5s))
+      << test::read_file(log);
   sim.signal(SIGTERM);
   EXPECT_EQ(sim.wait(10s), std::optional<int>(0));
 }

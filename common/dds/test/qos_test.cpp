@@ -33,16 +33,15 @@ TEST(Qos, LatchedIsReliableTransientLocalKeepLastOne) {
   EXPECT_EQ(w.history().depth, 1);
 }
 
-TEST(Qos, LivelinessLetsReadersNoticeADeadWriterWithinTheLease) {
-  fdds::DataWriterQos w;
+TEST(Qos, LivelinessIsRos2sDefaultSoThatItsWritersMatchOurReaders) {
+  // A ROS 2 publisher offers automatic liveliness with an infinite lease;
+  // a reader matches only a writer whose lease is at most its own.
   fdds::DataReaderQos r;
-  apply(Qos::sensor(), w);
-  apply(Qos::sensor(), r);
-  EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
-  EXPECT_DOUBLE_EQ(w.liveliness().lease_duration.to_ns() * 1e-9, 1.0);
-  EXPECT_LT(w.liveliness().announcement_period.to_ns(), 0.7 * w.liveliness().lease_duration.to_ns());
-  // DDS matches only if the reader's lease is at least the writer's.
-  EXPECT_GE(r.liveliness().lease_duration.to_ns(), w.liveliness().lease_duration.to_ns());
+  for (const Qos& preset : {Qos::sensor(), Qos::reliable(), Qos::latched()}) {
+    apply(preset, r);
+    EXPECT_EQ(r.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS) << preset.describe();
+    EXPECT_EQ(r.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite) << preset.describe();
+  }
 }
 
 TEST(Qos, KeepsPoliciesItDoesNotOwn) {
