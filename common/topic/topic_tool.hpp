@@ -11,80 +11,19 @@
 /// of a sequence, and a camera image took a minute.) Topic names are given
 /// and shown without ROS 2's "rt/" prefix.
 
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/rtps/common/Guid.h>
-#include <fastrtps/types/DynamicTypePtr.h>
+#include "common/topic/cdr.hpp"
+#include "common/topic/discovery.hpp"
 
-#include <chrono>
-#include <condition_variable>
 #include <cstddef>
-#include <cstdint>
 #include <iosfwd>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace tiago::topic {
 
-namespace fdds = eprosima::fastdds::dds;
-namespace ftypes = eprosima::fastrtps::types;
-
-/// A failure to report to the user as it is (unknown topic, foreign type).
-class TopicError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 /// "rt/scan" -> "scan"; other DDS topic names ("rq/planRequest") unchanged.
 std::string user_topic(const std::string& dds_topic);
-
-/// The name the generated type objects are registered under for a DDS type
-/// name: "sensor_msgs::msg::dds_::LaserScan_" -> "sensor_msgs::msg::LaserScan".
-/// Names not in the ROS 2 form are returned unchanged.
-std::string type_object_name(const std::string& dds_type);
-
-/// The DynamicType of a project type given its DDS type name, built from
-/// the compiled complete type objects; null if it is not a project type.
-ftypes::DynamicType_ptr project_type(const std::string& dds_type);
-
-/// Renders serialized samples of one type as YAML-like text: one
-/// `key: value` line per member, nested structs indented by two spaces,
-/// sequences and arrays of more than `max_items` elements summarised as
-/// `[N items] v0, v1, ..., ...`, enums by name, strings quoted where YAML
-/// would read them as something else.
-///
-/// The bytes are decoded directly, guided by the type's layout (compiled
-/// once, at construction): only the values shown are read, and the rest of
-/// a sequence of primitives is stepped over by arithmetic, so a camera image
-/// costs no more than a small message. The encoding is that of Fast DDS 2.9:
-/// the 4-byte encapsulation header, then classic CDR (XCDR1).
-class SampleFormatter {
- public:
-  /// @throws TopicError if `type` is not a struct.
-  explicit SampleFormatter(const ftypes::DynamicType_ptr& type);
-  ~SampleFormatter();
-  SampleFormatter(SampleFormatter&&) noexcept;
-  SampleFormatter& operator=(SampleFormatter&&) noexcept;
-
-  /// The text of the sample serialized in `cdr[0, size)`, encapsulation
-  /// header included (a SerializedPayload_t's data and length).
-  /// @throws TopicError if the bytes end before the type does or are not
-  /// plain CDR.
-  std::string format(const std::uint8_t* cdr, std::size_t size, std::size_t max_items) const;
-
- private:
-  struct Layouts;
-  std::unique_ptr<const Layouts> layouts_;
-};
-
-/// SampleFormatter(type).format(cdr) for a one-off; "<not a struct>\n" if
-/// `type` is not a struct.
-/// @throws TopicError as SampleFormatter::format.
-std::string format_sample(const std::vector<std::uint8_t>& cdr, const ftypes::DynamicType_ptr& type,
-                          std::size_t max_items);
 
 /// One window of `hz`: the rate and the spread of the intervals between
 /// messages.
@@ -100,57 +39,6 @@ struct RateStats {
 /// `previous`, the arrival just before the window, closes the first
 /// interval. Nullopt when there is no interval at all.
 std::optional<RateStats> rate_stats(const std::vector<double>& arrivals, std::optional<double> previous);
-
-/// One endpoint that discovery reported.
-struct Endpoint {
-  std::string topic;  ///< DDS topic name, "rt/scan"
-  std::string type;   ///< DDS type name
-  bool writer{false};
-  bool reliable{false};
-  bool transient_local{false};  ///< transient local or stronger durability
-  eprosima::fastrtps::rtps::GuidPrefix_t participant;
-};
-
-/// What discovery saw of one (topic, type) pair.
-struct TopicSummary {
-  std::string topic;  ///< DDS topic name
-  std::string type;   ///< DDS type name
-  int publishers{0};
-  int subscribers{0};
-};
-
-/// Collects the readers and writers discovery reports; give it to
-/// tiago::dds::NodeOptions::listener. Endpoints of the participant named by
-/// ignore() (the tool's own) are left out of every answer.
-class Discovery : public fdds::DomainParticipantListener {
- public:
-  void on_publisher_discovery(fdds::DomainParticipant* participant,
-                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
-  void on_subscriber_discovery(fdds::DomainParticipant* participant,
-                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
-
-  /// Leaves out the endpoints of this participant.
-  void ignore(const eprosima::fastrtps::rtps::GuidPrefix_t& participant);
-
-  /// Every topic seen, sorted by name then type.
-  std::vector<TopicSummary> topics() const;
-
-  /// The writers on `dds_topic` right now.
-  std::vector<Endpoint> writers(const std::string& dds_topic) const;
-
-  /// Waits up to `timeout` of wall time for a writer on `dds_topic`; its
-  /// writers (empty after a timeout or a stop request).
-  std::vector<Endpoint> wait_for_writers(const std::string& dds_topic, std::chrono::milliseconds timeout) const;
-
- private:
-  void update(const eprosima::fastrtps::rtps::GUID_t& guid, std::optional<Endpoint> endpoint);
-  bool ignored(const Endpoint& e) const;
-
-  mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
-  std::map<eprosima::fastrtps::rtps::GUID_t, Endpoint> endpoints_;
-  std::optional<eprosima::fastrtps::rtps::GuidPrefix_t> ignored_;
-};
 
 struct ListOptions {
   double wait_s{1.5};  ///< discovery time before printing
