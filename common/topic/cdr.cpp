@@ -18,13 +18,16 @@
 #include <fastrtps/types/TypeObjectFactory.h>
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <limits>
@@ -33,6 +36,7 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <type_traits>
 #include <utility>
 
 namespace tiago::topic {
@@ -554,6 +558,163 @@ class Decoder {
   std::size_t max_items_;
 };
 
+// ---- the encoder ------------------------------------------------------------
+
+/// Writes classic CDR, little-endian, as Fast DDS 2.9 does: the 4-byte
+/// encapsulation header, then each primitive aligned to its size (at most
+/// 8) from the end of the header.
+class CdrWriter {
+ public:
+  CdrWriter() : bytes_{0x00, 0x01, 0x00, 0x00} {}  // CDR_LE, no options
+
+  template <class T> void write(T v) {
+    static_assert(std::endian::native == std::endian::little, "the writer writes the host's order as CDR_LE");
+    align(std::min<std::size_t>(sizeof(T), 8));
+    const auto at = bytes_.size();
+    bytes_.resize(at + sizeof(T));
+    std::memcpy(bytes_.data() + at, &v, sizeof(T));
+  }
+  void write_string(const std::string& s) {
+    write(static_cast<std::uint32_t>(s.size() + 1));  // with its NUL
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+    bytes_.push_back(0);
+  }
+  std::vector<std::uint8_t> take() { return std::move(bytes_); }
+
+ private:
+  void align(std::size_t n) {
+    const std::size_t pos = bytes_.size() - 4;
+    bytes_.resize(4 + ((pos + n - 1) & ~(n - 1)), 0);
+  }
+  std::vector<std::uint8_t> bytes_;
+};
+
+/// Walks a Layout and a YAML value together, writing CDR. A member the
+/// YAML leaves out is written as its zero: 0, false, "", an empty
+/// sequence, an array of zeros.
+class Encoder {
+ public:
+  explicit Encoder(CdrWriter& out) : out_(out) {}
+
+  void value(const Layout& t, const YAML::Node& n, const std::string& path) {
+    const bool given = n.IsDefined() && !n.IsNull();
+    switch (t.kind) {
+      case ftypes::TK_STRUCTURE: {
+        if (given && !n.IsMap()) fail(path, "expected a mapping of its members");
+        if (given)
+          for (const auto& kv : n) {
+            const auto key = kv.first.as<std::string>();
+            if (std::none_of(t.members.begin(), t.members.end(),
+                             [&](const Layout::Member& m) { return m.name == key; }))
+              fail(join(path, key), fmt::format("no such member (the members: {})", names(t)));
+          }
+        for (const auto& m : t.members) value(*m.type, given ? n[m.name] : YAML::Node(), join(path, m.name));
+        return;
+      }
+      case ftypes::TK_SEQUENCE: {
+        if (given && !n.IsSequence()) fail(path, "expected a list");
+        const std::size_t size = given ? n.size() : 0;
+        out_.write(static_cast<std::uint32_t>(size));
+        for (std::size_t i = 0; i < size; ++i) value(*t.element, n[i], fmt::format("{}[{}]", path, i));
+        return;
+      }
+      case ftypes::TK_ARRAY: {
+        if (given && !(n.IsSequence() && n.size() == t.length))
+          fail(path, fmt::format("expected a list of {} items{}", t.length,
+                                 n.IsSequence() ? fmt::format(", got {}", n.size()) : std::string()));
+        for (std::size_t i = 0; i < t.length; ++i)
+          value(*t.element, given ? n[i] : YAML::Node(), fmt::format("{}[{}]", path, i));
+        return;
+      }
+      default:
+        if (given && !n.IsScalar()) fail(path, "expected a single value");
+        scalar(t, given ? std::optional<std::string>(n.Scalar()) : std::nullopt, path);
+    }
+  }
+
+ private:
+  [[noreturn]] static void fail(const std::string& path, const std::string& what) {
+    throw TopicError(fmt::format("{}: {}", path.empty() ? "(the message)" : path, what));
+  }
+  static std::string join(const std::string& path, const std::string& name) {
+    return path.empty() ? name : path + "." + name;
+  }
+  static std::string names(const Layout& t) {
+    std::string out;
+    for (const auto& m : t.members) out += (out.empty() ? "" : ", ") + m.name;
+    return out;
+  }
+
+  /// An integer of type T from `text`, or a reason.
+  template <class T> T integer(const std::string& text, const std::string& path) {
+    errno = 0;
+    char* end = nullptr;
+    T v{};
+    if constexpr (std::is_signed_v<T>) {
+      const long long x = std::strtoll(text.c_str(), &end, 0);
+      if (end != text.c_str() && *end == '\0' && errno == 0 && x >= std::numeric_limits<T>::min() &&
+          x <= std::numeric_limits<T>::max())
+        return static_cast<T>(x);
+    } else {
+      const unsigned long long x = std::strtoull(text.c_str(), &end, 0);
+      if (end != text.c_str() && *end == '\0' && errno == 0 && text.find('-') == std::string::npos &&
+          x <= std::numeric_limits<T>::max())
+        return static_cast<T>(x);
+    }
+    fail(path, fmt::format("expected an integer in [{}, {}], got '{}'", +std::numeric_limits<T>::min(),
+                           +std::numeric_limits<T>::max(), text));
+    return v;
+  }
+
+  template <class F> F real(const std::string& text, const std::string& path) {
+    YAML::Node n(text);
+    try {
+      return n.as<F>();
+    } catch (const YAML::Exception&) {
+      fail(path, fmt::format("expected a number, got '{}'", text));
+    }
+  }
+
+  void scalar(const Layout& t, const std::optional<std::string>& text, const std::string& path) {
+    const std::string s = text.value_or("");
+    const bool given = text.has_value();
+    switch (t.kind) {
+      case ftypes::TK_BOOLEAN: {
+        bool b = false;
+        if (given && !YAML::convert<bool>::decode(YAML::Node(s), b))
+          fail(path, fmt::format("expected true or false, got '{}'", s));
+        out_.write(static_cast<std::uint8_t>(b));
+        return;
+      }
+      case ftypes::TK_BYTE: out_.write(given ? integer<std::uint8_t>(s, path) : std::uint8_t{0}); return;
+      case ftypes::TK_CHAR8: out_.write(given ? integer<std::int8_t>(s, path) : std::int8_t{0}); return;
+      case ftypes::TK_INT16: out_.write(given ? integer<std::int16_t>(s, path) : std::int16_t{0}); return;
+      case ftypes::TK_INT32: out_.write(given ? integer<std::int32_t>(s, path) : std::int32_t{0}); return;
+      case ftypes::TK_INT64: out_.write(given ? integer<std::int64_t>(s, path) : std::int64_t{0}); return;
+      case ftypes::TK_UINT16: out_.write(given ? integer<std::uint16_t>(s, path) : std::uint16_t{0}); return;
+      case ftypes::TK_UINT32: out_.write(given ? integer<std::uint32_t>(s, path) : std::uint32_t{0}); return;
+      case ftypes::TK_UINT64: out_.write(given ? integer<std::uint64_t>(s, path) : std::uint64_t{0}); return;
+      case ftypes::TK_FLOAT32: out_.write(given ? real<float>(s, path) : 0.0f); return;
+      case ftypes::TK_FLOAT64: out_.write(given ? real<double>(s, path) : 0.0); return;
+      case ftypes::TK_STRING8: out_.write_string(s); return;
+      case ftypes::TK_ENUM: {
+        std::uint32_t v = 0;
+        if (given) {
+          const auto it = std::find_if(t.enumerators.begin(), t.enumerators.end(),
+                                       [&](const auto& e) { return e.second == s; });
+          v = it != t.enumerators.end() ? it->first : integer<std::uint32_t>(s, path);
+        }
+        out_.write(v);
+        return;
+      }
+      default:
+        fail(path, fmt::format("members of type kind 0x{:02x} cannot be written", t.kind));
+    }
+  }
+
+  CdrWriter& out_;
+};
+
 }  // namespace
 
 // ---- names and types ------------------------------------------------------
@@ -578,17 +739,25 @@ ftypes::DynamicType_ptr project_type(const std::string& dds_type) {
 
 // ---- SampleFormatter --------------------------------------------------------
 
-struct SampleFormatter::Layouts {
+struct detail::Layouts {
   explicit Layouts(const ftypes::DynamicType_ptr& type) : set(type) {}
   LayoutSet set;
 };
 
-SampleFormatter::SampleFormatter(const ftypes::DynamicType_ptr& type) {
+namespace {
+
+/// The Layouts of a struct type.
+/// @throws TopicError if it is not a struct.
+std::unique_ptr<const detail::Layouts> struct_layouts(const ftypes::DynamicType_ptr& type) {
   const auto t = resolved(type);
   if (!t || t->get_kind() != ftypes::TK_STRUCTURE)
     throw TopicError(fmt::format("type {} is not a struct", t ? t->get_name() : std::string("(none)")));
-  layouts_ = std::make_unique<const Layouts>(t);
+  return std::make_unique<const detail::Layouts>(t);
 }
+
+}  // namespace
+
+SampleFormatter::SampleFormatter(const ftypes::DynamicType_ptr& type) : layouts_(struct_layouts(type)) {}
 
 SampleFormatter::~SampleFormatter() = default;
 SampleFormatter::SampleFormatter(SampleFormatter&&) noexcept = default;
@@ -606,6 +775,26 @@ std::string format_sample(const std::vector<std::uint8_t>& cdr, const ftypes::Dy
   const auto t = resolved(type);
   if (!t || t->get_kind() != ftypes::TK_STRUCTURE) return "<not a struct>\n";
   return SampleFormatter(t).format(cdr.data(), cdr.size(), max_items);
+}
+
+// ---- SampleWriter -----------------------------------------------------------
+
+SampleWriter::SampleWriter(const ftypes::DynamicType_ptr& type) : layouts_(struct_layouts(type)) {}
+
+SampleWriter::~SampleWriter() = default;
+SampleWriter::SampleWriter(SampleWriter&&) noexcept = default;
+SampleWriter& SampleWriter::operator=(SampleWriter&&) noexcept = default;
+
+std::vector<std::uint8_t> SampleWriter::serialize(const std::string& yaml) const {
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw TopicError(fmt::format("the message is not YAML: {}", e.what()));
+  }
+  CdrWriter out;
+  Encoder(out).value(layouts_->set.root(), node, "");
+  return out.take();
 }
 
 }  // namespace tiago::topic

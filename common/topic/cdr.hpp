@@ -20,6 +20,10 @@ namespace tiago::topic {
 
 namespace ftypes = eprosima::fastrtps::types;
 
+namespace detail {
+struct Layouts;  ///< a struct type's layout and those of the types it uses
+}  // namespace detail
+
 /// A failure to report to the user as it is (unknown topic, foreign type).
 class TopicError : public std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -60,8 +64,29 @@ class SampleFormatter {
   std::string format(const std::uint8_t* cdr, std::size_t size, std::size_t max_items) const;
 
  private:
-  struct Layouts;
-  std::unique_ptr<const Layouts> layouts_;
+  std::unique_ptr<const detail::Layouts> layouts_;
+};
+
+/// Serializes samples of one type from YAML, as `ros2 topic pub` takes
+/// them: a mapping of member names, nested mappings for structs, lists for
+/// sequences and arrays, enumerators by name or by value. A member left out
+/// is its zero (0, false, "", an empty sequence). The bytes are those Fast
+/// DDS 2.9 writes: the CDR_LE encapsulation header, then classic CDR.
+class SampleWriter {
+ public:
+  /// @throws TopicError if `type` is not a struct.
+  explicit SampleWriter(const ftypes::DynamicType_ptr& type);
+  ~SampleWriter();
+  SampleWriter(SampleWriter&&) noexcept;
+  SampleWriter& operator=(SampleWriter&&) noexcept;
+
+  /// @throws TopicError naming the member ("goal.x: expected a number, got
+  /// 'far'") for text that is not YAML, a member the type lacks, a value of
+  /// the wrong kind or out of its type's range, an array of another length.
+  std::vector<std::uint8_t> serialize(const std::string& yaml) const;
+
+ private:
+  std::unique_ptr<const detail::Layouts> layouts_;
 };
 
 /// SampleFormatter(type).format(cdr) for a one-off; "<not a struct>\n" if

@@ -74,25 +74,37 @@ std::vector<TopicSummary> Discovery::topics() const {
   return out;
 }
 
-std::vector<Endpoint> Discovery::writers(const std::string& dds_topic) const {
+std::vector<Endpoint> Discovery::on(const std::string& dds_topic, bool writers_only) const {
   std::lock_guard lock(mutex_);
   std::vector<Endpoint> out;
   for (const auto& [guid, e] : endpoints_)
-    if (e.writer && e.topic == dds_topic && !ignored(e)) out.push_back(e);
+    if ((e.writer || !writers_only) && e.topic == dds_topic && !ignored(e)) out.push_back(e);
   return out;
 }
 
-std::vector<Endpoint> Discovery::wait_for_writers(const std::string& dds_topic,
-                                                  std::chrono::milliseconds timeout) const {
+std::vector<Endpoint> Discovery::writers(const std::string& dds_topic) const { return on(dds_topic, true); }
+
+std::vector<Endpoint> Discovery::wait_for(const std::string& dds_topic, bool writers_only,
+                                          std::chrono::milliseconds timeout) const {
   const auto end = SteadyClock::now() + timeout;
   for (;;) {
-    if (auto w = writers(dds_topic); !w.empty()) return w;
+    if (auto e = on(dds_topic, writers_only); !e.empty()) return e;
     const auto now = SteadyClock::now();
     if (now >= end || shutdown::requested()) return {};
     // Short slices: a stop request is seen promptly.
     std::unique_lock lock(mutex_);
     changed_.wait_for(lock, std::min<SteadyClock::duration>(end - now, 50ms));
   }
+}
+
+std::vector<Endpoint> Discovery::wait_for_writers(const std::string& dds_topic,
+                                                  std::chrono::milliseconds timeout) const {
+  return wait_for(dds_topic, true, timeout);
+}
+
+std::vector<Endpoint> Discovery::wait_for_endpoints(const std::string& dds_topic,
+                                                    std::chrono::milliseconds timeout) const {
+  return wait_for(dds_topic, false, timeout);
 }
 
 }  // namespace tiago::topic

@@ -59,8 +59,16 @@ class Discovery : public fdds::DomainParticipantListener {
   /// writers (empty after a timeout or a stop request).
   std::vector<Endpoint> wait_for_writers(const std::string& dds_topic, std::chrono::milliseconds timeout) const;
 
+  /// The same for any endpoint, reader or writer: every endpoint on the
+  /// topic once one is seen.
+  std::vector<Endpoint> wait_for_endpoints(const std::string& dds_topic, std::chrono::milliseconds timeout) const;
+
  private:
   void update(const eprosima::fastrtps::rtps::GUID_t& guid, std::optional<Endpoint> endpoint);
+  /// The endpoints on `dds_topic`, writers only if `writers_only`.
+  std::vector<Endpoint> on(const std::string& dds_topic, bool writers_only) const;
+  std::vector<Endpoint> wait_for(const std::string& dds_topic, bool writers_only,
+                                 std::chrono::milliseconds timeout) const;
   bool ignored(const Endpoint& e) const;
 
   mutable std::mutex mutex_;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
+#include <cstring>
 #include <deque>
 #include <iostream>
 #include <utility>
@@ -80,6 +81,29 @@ class RawType : public UndecodedType {
   void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
 };
 
+/// Writes samples of any type from their serialized bytes (a
+/// std::vector<std::uint8_t>, encapsulation header included), as
+/// SampleWriter makes them.
+class EncodedType : public UndecodedType {
+ public:
+  using UndecodedType::UndecodedType;
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& bytes = *static_cast<const std::vector<std::uint8_t>*>(data);
+    if (bytes.size() < 4 || payload->max_size < bytes.size()) return false;
+    std::memcpy(payload->data, bytes.data(), bytes.size());
+    payload->length = static_cast<std::uint32_t>(bytes.size());
+    payload->encapsulation = bytes[1] == 1 ? CDR_LE : CDR_BE;
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto size = static_cast<const std::vector<std::uint8_t>*>(data)->size();
+    return [size] { return static_cast<std::uint32_t>(size); };
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  void* createData() override { return new std::vector<std::uint8_t>(); }
+  void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
+};
+
 /// The reader QoS that matches every writer seen: latched (reliable,
 /// transient local) when all of them are, so that a latched topic shows its
 /// stored sample; reliable when all are; best effort otherwise.
@@ -115,6 +139,36 @@ class Reader {
  private:
   std::shared_ptr<dds::detail::Participant> participant_;
   fdds::DataReader* reader_{nullptr};
+};
+
+/// A writer made from a run-time type support.
+class Writer {
+ public:
+  Writer(const dds::Node& node, const std::string& dds_topic, fdds::TypeSupport type, const dds::Qos& qos)
+      : participant_(node.shared()) {
+    auto* topic = participant_->topic(dds_topic, type);
+    auto wqos = participant_->publisher()->get_default_datawriter_qos();
+    dds::apply(qos, wqos);
+    writer_ = participant_->publisher()->create_datawriter(topic, wqos);
+    if (!writer_) throw dds::DdsError("cannot create a writer on '" + dds_topic + "' (" + qos.describe() + ")");
+  }
+  ~Writer() { participant_->publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  int matched() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  bool write(std::vector<std::uint8_t>& bytes) { return writer_->write(&bytes); }
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    return ok(writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count() / 1000.0)));
+  }
+
+ private:
+  std::shared_ptr<dds::detail::Participant> participant_;
+  fdds::DataWriter* writer_{nullptr};
 };
 
 /// Warns once when a publisher's QoS keeps it from matching.
@@ -228,6 +282,17 @@ std::vector<Endpoint> find_writers(const Discovery& discovery, const std::string
 
 std::string user_topic(const std::string& dds_topic) {
   return dds_topic.rfind("rt/", 0) == 0 ? dds_topic.substr(3) : dds_topic;
+}
+
+std::string dds_type_name(const std::string& type) {
+  if (type.find("::") != std::string::npos) return type;
+  const auto first = type.find('/'), last = type.rfind('/');
+  if (first == std::string::npos || first == last || first == 0 || last + 1 == type.size() ||
+      type.find('/', first + 1) != last)
+    throw TopicError(fmt::format("type '{}' is neither package/msg/Name (ROS 2) nor package::msg::dds_::Name_ (DDS)",
+                                 type));
+  return fmt::format("{}::{}::dds_::{}_", type.substr(0, first), type.substr(first + 1, last - first - 1),
+                     type.substr(last + 1));
 }
 
 std::optional<RateStats> rate_stats(const std::vector<double>& arrivals, std::optional<double> previous) {
@@ -349,10 +414,54 @@ int hz(const HzOptions& options, std::ostream& out) {
   return 0;
 }
 
+int pub(const PubOptions& options, std::ostream& out) {
+  Discovery discovery;
+  dds::Node node(kNodeName, node_options(discovery));
+  discovery.ignore(node.participant()->guid().guidPrefix);
+  const auto topic = dds::ros_topic(options.topic);
+  std::string dds_type = options.type.empty() ? std::string() : dds_type_name(options.type);
+  if (dds_type.empty()) {
+    const auto seen = discovery.wait_for_endpoints(topic, to_ms(options.wait_s));
+    if (seen.empty()) {
+      if (shutdown::requested()) return 0;
+      throw TopicError(fmt::format("nobody reads or writes '{}' within {} s: give its type with --type "
+                                   "package/msg/Name",
+                                   user_topic(topic), options.wait_s));
+    }
+    dds_type = seen.front().type;
+  }
+  const auto type = project_type(dds_type);
+  if (!type)
+    throw TopicError(fmt::format("'{}' has type {}, which is not one of the project's types (idl/*.idl): tiago_topic "
+                                 "cannot write it",
+                                 user_topic(topic), dds_type));
+  auto bytes = SampleWriter(type).serialize(options.message);
+  // Reliable and transient local: it matches every reader, latched or not.
+  Writer writer(node, topic, fdds::TypeSupport(new EncodedType(dds_type)), dds::Qos::latched());
+  const auto until = SteadyClock::now() + to_ms(options.wait_s);
+  while (writer.matched() == 0) {
+    if (SteadyClock::now() >= until)
+      throw TopicError(fmt::format("no subscriber of '{}' matched within {} s: nothing was published",
+                                   user_topic(topic), options.wait_s));
+    if (shutdown::wait_for(20ms)) return 0;
+  }
+  const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::duration<double>(1.0 / options.rate_hz));
+  for (int n = 1; options.count == 0 || n <= options.count; ++n) {
+    if (!writer.write(bytes)) throw TopicError(fmt::format("DDS refused message #{} on '{}'", n, user_topic(topic)));
+    out << fmt::format("publishing #{} on {}\n", n, user_topic(topic)) << std::flush;
+    if (n == options.count) break;
+    if (shutdown::wait_for(period)) break;
+  }
+  // What was written reaches the readers before the writer goes.
+  if (!writer.wait_for_acknowledgments(2s)) log::warn("not every subscriber acknowledged the messages within 2 s");
+  return 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
-      "Lists, prints and times the DDS topics of the stack, like `ros2 topic`. Domain from TIAGO_DOMAIN_ID, transport "
-      "from TIAGO_DDS_PROFILE (default shm). Topic names are given and shown without ROS 2's \"rt/\" prefix (given "
+      "Lists, prints, times and publishes the DDS topics of the stack, like `ros2 topic`. Domain from "
+      "TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm). Topic names are given and shown without ROS 2's \"rt/\" prefix (given "
       "with it, they are accepted too)."};
   app.require_subcommand(1);
 
@@ -394,13 +503,35 @@ int run(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 
+  PubOptions pub_options;
+  auto* pub_cmd = app.add_subcommand(
+      "pub", "publish MESSAGE (YAML, e.g. '{left: 1.0, right: 1.0}') on TOPIC at --rate until --count messages or "
+             "SIGINT, once a subscriber matches; the type is the one its readers or writers have, or --type");
+  pub_cmd->add_option("topic", pub_options.topic, "the topic, e.g. cmd/wheels")->required();
+  pub_cmd->add_option("message", pub_options.message, "the message as YAML; members left out are 0, false or empty")
+      ->required();
+  pub_cmd->add_option("--type", pub_options.type, "the message type, e.g. tiago_msgs/msg/WheelSpeeds");
+  bool pub_once = false;
+  auto* pub_once_flag = pub_cmd->add_flag("--once", pub_once, "publish one message and exit");
+  pub_cmd->add_option("--count", pub_options.count, "exit after N messages (default: until SIGINT)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(pub_once_flag);
+  pub_cmd->add_option("--rate", pub_options.rate_hz, "messages per second (wall time)")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  pub_cmd->add_option("--wait", pub_options.wait_s, "seconds to wait for the topic's readers")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
   tiago::parse_cli(app, argc, argv);
   if (once) echo_options.count = 1;
+  if (pub_once) pub_options.count = 1;
   return tiago::run_main("tiago_topic", [&] {
     try {
       if (*list_cmd) return list(list_options, std::cout);
       if (*echo_cmd) return echo(echo_options, std::cout);
       if (*hz_cmd) return hz(hz_options, std::cout);
+      if (*pub_cmd) return pub(pub_options, std::cout);
       return kExitUsage;
     } catch (const TopicError& e) {
       log::error("{}", e.what());

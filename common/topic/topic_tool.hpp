@@ -2,7 +2,7 @@
 /// @file
 /// The logic of tiago_topic, a `ros2 topic` for the stack without ROS:
 /// `list` what discovery sees on the domain, `echo` the messages of a topic
-/// as YAML-like text, and `hz` their rate. A topic's type name comes from
+/// as YAML-like text, `hz` their rate, and `pub` a message given as YAML. A topic's type name comes from
 /// discovery of its publishers; the messages are taken as serialized bytes
 /// and decoded by SampleFormatter, guided by DynamicTypes built from the
 /// project's own generated type objects (idl/, compiled with -typeobject),
@@ -58,6 +58,20 @@ struct HzOptions {
   double wait_s{5.0};   ///< for a publisher to appear
 };
 
+struct PubOptions {
+  std::string topic;     ///< with or without "rt/"
+  std::string message;   ///< YAML, as `ros2 topic pub` takes it: "{left: 1.0, right: 1.0}"
+  std::string type;      ///< "tiago_msgs/msg/WheelSpeeds"; empty: the type its readers or writers have
+  double rate_hz{1.0};   ///< messages per second of wall time
+  int count{0};          ///< exit after this many messages; 0: until SIGINT
+  double wait_s{5.0};    ///< for a reader or writer of the topic to appear, and for a reader to match
+};
+
+/// "tiago_msgs/msg/WheelSpeeds" -> "tiago_msgs::msg::dds_::WheelSpeeds_", the
+/// DDS name of a ROS 2 type; a name already in DDS form is returned as it is.
+/// @throws TopicError for a name of neither form.
+std::string dds_type_name(const std::string& type);
+
 /// `tiago_topic list`: one line per topic on `out`. Returns the exit code.
 /// @throws tiago::dds::DdsError, tiago::config::ConfigError as tiago::dds::Node.
 int list(const ListOptions& options, std::ostream& out);
@@ -70,6 +84,13 @@ int echo(const EchoOptions& options, std::ostream& out);
 /// counted, not decoded, so any type works.
 /// @throws TopicError if no publisher appears.
 int hz(const HzOptions& options, std::ostream& out);
+
+/// `tiago_topic pub`: writes the message on the topic, reliable and
+/// transient local (so that every reader matches), once a reader matches;
+/// one line per message on `out`.
+/// @throws TopicError if the type is unknown or not a project type, the
+/// message does not fit it, or no reader matches within the wait.
+int pub(const PubOptions& options, std::ostream& out);
 
 /// The whole command line of tiago_topic (CLI11, tiago::run_main).
 int run(int argc, char** argv);

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <regex>
 
 namespace tiago::dds {
@@ -196,6 +197,49 @@ TEST(TopicTool, EchoOfATypeThatIsNotTheProjectsNamesTheType) {
             std::string::npos)
       << r.output;
   node.shared()->publisher()->delete_datawriter(writer);
+}
+
+TEST(TopicTool, PubWritesTheMessageToTheTopicsReaderWithTheTypeTheReaderHas) {
+  // As a user drives the base by hand: the type comes from the reader.
+  const int domain = test::test_domain(28);
+  Node node("pub_reader", shm(domain));
+  std::mutex mutex;
+  std::vector<tiago_msgs::msg::WheelSpeeds> got;
+  auto sub = node.subscribe<tiago_msgs::msg::WheelSpeeds>("cmd/wheels", Qos::reliable(), [&](const auto& m) {
+    std::lock_guard lock(mutex);
+    got.push_back(m);
+  });
+  auto r = run_tool({"pub", "cmd/wheels", "{left: 1.5, right: -2, header: {frame_id: base_link}}", "--count", "3",
+                     "--rate", "20"},
+                    domain, "topic_pub");
+  ASSERT_EQ(r.rc, std::optional<int>(0)) << r.output;
+  EXPECT_NE(r.output.find("publishing #3 on cmd/wheels"), std::string::npos) << r.output;
+  std::lock_guard lock(mutex);
+  ASSERT_EQ(got.size(), 3u) << r.output;
+  for (const auto& m : got) {
+    EXPECT_EQ(m.left(), 1.5);
+    EXPECT_EQ(m.right(), -2.0);
+    EXPECT_EQ(m.header().frame_id(), "base_link");
+  }
+}
+
+TEST(TopicTool, PubOfAMessageThatDoesNotFitOrToNobodyFailsClearly) {
+  const int domain = test::test_domain(29);
+  auto r = run_tool({"pub", "cmd/wheels", "{left: 1}", "--once", "--wait", "1"}, domain, "topic_pub_nobody");
+  EXPECT_EQ(r.rc, std::optional<int>(1)) << r.output;
+  EXPECT_NE(r.output.find("nobody reads or writes 'cmd/wheels' within 1 s: give its type with --type"),
+            std::string::npos)
+      << r.output;
+  r = run_tool({"pub", "cmd/wheels", "{left: 1}", "--type", "tiago_msgs/msg/WheelSpeeds", "--once", "--wait", "1"},
+               domain, "topic_pub_unmatched");
+  EXPECT_EQ(r.rc, std::optional<int>(1)) << r.output;
+  EXPECT_NE(r.output.find("no subscriber of 'cmd/wheels' matched within 1 s: nothing was published"),
+            std::string::npos)
+      << r.output;
+  r = run_tool({"pub", "cmd/wheels", "{lfet: 1}", "--type", "tiago_msgs/msg/WheelSpeeds", "--once"}, domain,
+               "topic_pub_misspelt");
+  EXPECT_EQ(r.rc, std::optional<int>(1)) << r.output;
+  EXPECT_NE(r.output.find("lfet: no such member (the members: header, left, right)"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -888,5 +888,90 @@ end: 1094914330112
 )");
 }
 
+// ---- SampleWriter: YAML to the bytes the generated code writes -------------------
+
+/// `yaml` as tiago_topic pub serializes it for T.
+template <class T> std::vector<std::uint8_t> written(const std::string& yaml) {
+  const auto type = topic::project_type(dds_name<T>());
+  EXPECT_TRUE(type) << dds_name<T>();
+  return topic::SampleWriter(type).serialize(yaml);
+}
+
+/// The reason SampleWriter gives for `yaml` as a T.
+template <class T> std::string refusal(const std::string& yaml) {
+  try {
+    written<T>(yaml);
+  } catch (const topic::TopicError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(CdrWriter, WritesWhatTheGeneratedCodeWritesForTheSameMessage) {
+  tiago_msgs::msg::WheelSpeeds wheels;
+  wheels.header().frame_id("base_link");
+  wheels.header().stamp().sec(3);
+  wheels.left(1.5);
+  wheels.right(-2.0);
+  EXPECT_EQ(written<tiago_msgs::msg::WheelSpeeds>(
+                "{header: {stamp: {sec: 3}, frame_id: base_link}, left: 1.5, right: -2}"),
+            serialized(wheels));
+
+  tiago_msgs::msg::JointCommand joints;
+  joints.name({"arm_1_joint", "torso_lift_joint", "x"});
+  joints.position({0.1, 0.25, -3});
+  EXPECT_EQ(written<tiago_msgs::msg::JointCommand>(
+                "{name: [arm_1_joint, torso_lift_joint, x], position: [0.1, 0.25, -3]}"),
+            serialized(joints));
+
+  // Nested structs in a sequence, an octet, a boolean, strings that move
+  // what follows off alignment.
+  tiago_msgs::msg::NavigateGoal goal;
+  goal.goal_id().client("abcde");
+  goal.goal_id().seq(7);
+  goal.mode(2);
+  goal.goal().x(1.0);
+  goal.goal().y(-0.5);
+  goal.goal().theta(0.3);
+  goal.use_final_heading(true);
+  goal.path().poses().resize(2);
+  goal.path().poses()[0].pose().position().x(1.0);
+  goal.path().poses()[0].header().frame_id("w");
+  goal.path().poses()[1].pose().position().y(2.0);
+  goal.distance(0.4);
+  EXPECT_EQ(written<tiago_msgs::msg::NavigateGoal>(
+                "goal_id: {client: abcde, seq: 7}\nmode: 2\ngoal: {x: 1.0, y: -0.5, theta: 0.3}\n"
+                "use_final_heading: true\n"
+                "path: {poses: [{header: {frame_id: w}, pose: {position: {x: 1}}}, {pose: {position: {y: 2}}}]}\n"
+                "distance: 0.4\n"),
+            serialized(goal));
+
+  // Arrays, and IDL char (ROS 2's int8) as numbers.
+  sensor_msgs::msg::CameraInfo info;
+  info.k({1, 0, 2, 0, 1, 3, 0, 0, 1});
+  info.width(320);
+  EXPECT_EQ(written<sensor_msgs::msg::CameraInfo>("{width: 320, k: [1, 0, 2, 0, 1, 3, 0, 0, 1]}"), serialized(info));
+  nav_msgs::msg::OccupancyGrid grid;
+  grid.data({-1, 0, 100});
+  EXPECT_EQ(written<nav_msgs::msg::OccupancyGrid>("{data: [-1, 0, 100]}"), serialized(grid));
+  // Nothing given: every member its zero.
+  EXPECT_EQ(written<tiago_msgs::msg::NavigateGoal>("{}"), serialized(tiago_msgs::msg::NavigateGoal()));
+}
+
+TEST(CdrWriter, AMessageThatDoesNotFitItsTypeIsRefusedNamingTheMember) {
+  using tiago_msgs::msg::NavigateGoal;
+  EXPECT_EQ(refusal<NavigateGoal>("{goal: {x: 1, z: 2}}"), "goal.z: no such member (the members: x, y, theta)");
+  EXPECT_EQ(refusal<NavigateGoal>("{goal: {x: far}}"), "goal.x: expected a number, got 'far'");
+  EXPECT_EQ(refusal<NavigateGoal>("{mode: 300}"), "mode: expected an integer in [0, 255], got '300'");
+  EXPECT_EQ(refusal<NavigateGoal>("{mode: -1}"), "mode: expected an integer in [0, 255], got '-1'");
+  EXPECT_EQ(refusal<NavigateGoal>("{use_final_heading: maybe}"),
+            "use_final_heading: expected true or false, got 'maybe'");
+  EXPECT_EQ(refusal<NavigateGoal>("{path: {poses: {x: 1}}}"), "path.poses: expected a list");
+  EXPECT_EQ(refusal<NavigateGoal>("{goal: [1, 2]}"), "goal: expected a mapping of its members");
+  EXPECT_EQ(refusal<NavigateGoal>("[1, 2]"), "(the message): expected a mapping of its members");
+  EXPECT_EQ(refusal<sensor_msgs::msg::CameraInfo>("{k: [1, 2]}"), "k: expected a list of 9 items, got 2");
+  EXPECT_NE(refusal<NavigateGoal>("{goal: {x: 1").find("the message is not YAML"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tiago::dds
