@@ -263,6 +263,25 @@ dds::NodeOptions node_options(Discovery& discovery) {
   return options;
 }
 
+/// The tool's participant, and what discovery shows of the others.
+struct Tool {
+  Tool() : node(kNodeName, node_options(discovery)) { discovery.ignore(node.participant()->guid().guidPrefix); }
+  Discovery discovery;  // first: the node reports to it from the start
+  dds::Node node;
+};
+
+/// The project type `dds_type` of `dds_topic`, for `what` ("decode").
+/// @throws TopicError if it is not one of the project's types.
+ftypes::DynamicType_ptr project_type_of(const std::string& dds_topic, const std::string& dds_type,
+                                        const std::string& what) {
+  auto type = project_type(dds_type);
+  if (!type)
+    throw TopicError(fmt::format("'{}' has type {}, which is not one of the project's types (idl/*.idl): tiago_topic "
+                                 "cannot {} it",
+                                 user_topic(dds_topic), dds_type, what));
+  return type;
+}
+
 /// The writers of `dds_topic`, waiting up to `wait_s`.
 /// @throws TopicError if none appears (and no stop was requested).
 std::vector<Endpoint> find_writers(const Discovery& discovery, const std::string& dds_topic, double wait_s) {
@@ -320,9 +339,8 @@ std::optional<RateStats> rate_stats(const std::vector<double>& arrivals, std::op
 // ---- the subcommands ------------------------------------------------------
 
 int list(const ListOptions& options, std::ostream& out) {
-  Discovery discovery;
-  dds::Node node(kNodeName, node_options(discovery));
-  discovery.ignore(node.participant()->guid().guidPrefix);
+  Tool tool;
+  auto& [discovery, node] = tool;
   shutdown::wait_for(to_ms(options.wait_s));
   const auto topics = discovery.topics();
   if (topics.empty()) {
@@ -345,18 +363,13 @@ int list(const ListOptions& options, std::ostream& out) {
 }
 
 int echo(const EchoOptions& options, std::ostream& out) {
-  Discovery discovery;
-  dds::Node node(kNodeName, node_options(discovery));
-  discovery.ignore(node.participant()->guid().guidPrefix);
+  Tool tool;
+  auto& [discovery, node] = tool;
   const auto topic = dds::ros_topic(options.topic);
   const auto writers = find_writers(discovery, topic, options.wait_s);
   if (writers.empty()) return 0;  // stopped while waiting
   const auto& dds_type = writers.front().type;
-  auto type = project_type(dds_type);
-  if (!type)
-    throw TopicError(fmt::format("'{}' has type {}, which is not one of the project's types (idl/*.idl): tiago_topic "
-                                 "cannot decode it",
-                                 user_topic(topic), dds_type));
+  const auto type = project_type_of(topic, dds_type, "decode");
   std::optional<SampleFormatter> formatter;
   try {
     formatter.emplace(type);
@@ -376,9 +389,8 @@ int echo(const EchoOptions& options, std::ostream& out) {
 }
 
 int hz(const HzOptions& options, std::ostream& out) {
-  Discovery discovery;
-  dds::Node node(kNodeName, node_options(discovery));
-  discovery.ignore(node.participant()->guid().guidPrefix);
+  Tool tool;
+  auto& [discovery, node] = tool;
   const auto topic = dds::ros_topic(options.topic);
   const auto writers = find_writers(discovery, topic, options.wait_s);
   if (writers.empty()) return 0;  // stopped while waiting
@@ -415,9 +427,8 @@ int hz(const HzOptions& options, std::ostream& out) {
 }
 
 int pub(const PubOptions& options, std::ostream& out) {
-  Discovery discovery;
-  dds::Node node(kNodeName, node_options(discovery));
-  discovery.ignore(node.participant()->guid().guidPrefix);
+  Tool tool;
+  auto& [discovery, node] = tool;
   const auto topic = dds::ros_topic(options.topic);
   std::string dds_type = options.type.empty() ? std::string() : dds_type_name(options.type);
   if (dds_type.empty()) {
@@ -430,12 +441,7 @@ int pub(const PubOptions& options, std::ostream& out) {
     }
     dds_type = seen.front().type;
   }
-  const auto type = project_type(dds_type);
-  if (!type)
-    throw TopicError(fmt::format("'{}' has type {}, which is not one of the project's types (idl/*.idl): tiago_topic "
-                                 "cannot write it",
-                                 user_topic(topic), dds_type));
-  auto bytes = SampleWriter(type).serialize(options.message);
+  auto bytes = SampleWriter(project_type_of(topic, dds_type, "write")).serialize(options.message);
   // Reliable and transient local: it matches every reader, latched or not.
   Writer writer(node, topic, fdds::TypeSupport(new EncodedType(dds_type)), dds::Qos::latched());
   const auto until = SteadyClock::now() + to_ms(options.wait_s);
