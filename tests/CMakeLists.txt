@@ -11,7 +11,6 @@ tiago_add_gtest(dds_integration_tests
   DEFINES TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" DEPENDS tiago_dds_peer)
 
 add_subdirectory(eval)
-add_subdirectory(bench)
 
 # tiago_topic (common/topic) against real processes.
 tiago_add_gtest(topic_tool_tests
@@ -38,6 +37,9 @@ tiago_add_gtest(planning_integration_tests
 # The services and tools a test of the whole stack starts.
 set(tiago_stack tiago_sim tiago_mapping tiago_planning tiago_navigation tiago_perception tiago_manipulation tiago_bt
   tiago_evaluate)
+
+# Benchmark programs (bench_mission starts the whole stack).
+add_subdirectory(bench)
 
 # tiago_navigation driving the simulated robot, with mapping and planning,
 # each a process; the test is the client.

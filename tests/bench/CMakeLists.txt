@@ -9,3 +9,7 @@ tiago_executable(bench_mapping SOURCES bench_mapping.cpp
   LIBS tiago::mapping tiago::planning tiago::eval tiago::sim_world benchmark::benchmark SOURCE_DIR)
 tiago_executable(bench_ik SOURCES bench_ik.cpp LIBS tiago::manipulation tiago::common)
 tiago_executable(bench_arm_motion SOURCES bench_arm_motion.cpp LIBS tiago::manipulation tiago::sim_world SOURCE_DIR)
+# The whole stock mission, as a user runs it, and what it costs.
+find_package(nlohmann_json 3 REQUIRED)
+tiago_executable(bench_mission SOURCES bench_mission.cpp LIBS tiago::test_support nlohmann_json::nlohmann_json
+  SOURCE_DIR BUILD_DIR DEPENDS ${tiago_stack})
