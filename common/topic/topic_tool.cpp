@@ -442,8 +442,14 @@ int pub(const PubOptions& options, std::ostream& out) {
     dds_type = seen.front().type;
   }
   auto bytes = SampleWriter(project_type_of(topic, dds_type, "write")).serialize(options.message);
-  // Reliable and transient local: it matches every reader, latched or not.
-  Writer writer(node, topic, fdds::TypeSupport(new EncodedType(dds_type)), dds::Qos::latched());
+  // Reliable, keeping the last 10 (as ROS 2 publishes by default: a burst
+  // is not thinned before the readers acknowledge it), and transient local
+  // if a reader seen so far asks for it (a latched topic).
+  const auto endpoints = discovery.wait_for_endpoints(topic, 0ms);
+  const bool latched =
+      std::any_of(endpoints.begin(), endpoints.end(), [](const Endpoint& e) { return !e.writer && e.transient_local; });
+  Writer writer(node, topic, fdds::TypeSupport(new EncodedType(dds_type)),
+                latched ? dds::Qos::latched(10) : dds::Qos::reliable(10));
   const auto until = SteadyClock::now() + to_ms(options.wait_s);
   while (writer.matched() == 0) {
     if (SteadyClock::now() >= until)

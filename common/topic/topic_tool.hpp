@@ -85,9 +85,9 @@ int echo(const EchoOptions& options, std::ostream& out);
 /// @throws TopicError if no publisher appears.
 int hz(const HzOptions& options, std::ostream& out);
 
-/// `tiago_topic pub`: writes the message on the topic, reliable and
-/// transient local (so that every reader matches), once a reader matches;
-/// one line per message on `out`.
+/// `tiago_topic pub`: writes the message on the topic once a reader
+/// matches, reliable with a history of 10 (transient local if a reader seen
+/// asks for it); one line per message on `out`.
 /// @throws TopicError if the type is unknown or not a project type, the
 /// message does not fit it, or no reader matches within the wait.
 int pub(const PubOptions& options, std::ostream& out);

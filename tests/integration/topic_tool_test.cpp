@@ -214,6 +214,13 @@ TEST(TopicTool, PubWritesTheMessageToTheTopicsReaderWithTheTypeTheReaderHas) {
                     domain, "topic_pub");
   ASSERT_EQ(r.rc, std::optional<int>(0)) << r.output;
   EXPECT_NE(r.output.find("publishing #3 on cmd/wheels"), std::string::npos) << r.output;
+  // Acknowledged before the tool exits; handed to the callback a moment later.
+  EXPECT_TRUE(test::eventually(
+      [&] {
+        std::lock_guard lock(mutex);
+        return got.size() >= 3;
+      },
+      5s));
   std::lock_guard lock(mutex);
   ASSERT_EQ(got.size(), 3u) << r.output;
   for (const auto& m : got) {
