@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Starts the stack's services, each in its own process with its log in a
 # run folder, runs a driver command against them, watches them all and
-# stops them all (also on Ctrl-C). A service that dies stops the run.
+# stops them all (also on Ctrl-C). A robot service that dies is started
+# again, up to --restarts N times each (default 3; 0.5 s, 1 s, 2 s ... later;
+# not after exit code 2, bad input); the simulator or the judge dying stops the run.
 # Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"] [--timeout S]
-#                          [--world FILE] [--time-limit S] [--sim-args "ARGS"] [--sim-arg ARG] -- DRIVER [ARGS...]
+#                          [--world FILE] [--time-limit S] [--sim-args "ARGS"] [--sim-arg ARG] [--restarts N]
+#                          -- DRIVER [ARGS...]
 # The driver is a lockstep participant too (tiago_route, say). Exit code: the driver's, or 1.
 #        deploy/compose.sh mission TREE [--out DIR] [--world FILE] [--map MAP.yaml] [--time-limit S] [--timeout S]
+#                          [--restarts N]
 #        deploy/compose.sh up [--run DIR] [--services "..."] [--world FILE] [--sim-args "ARGS"] [--map MAP.yaml]
 #        deploy/compose.sh down [--run DIR]
 # `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
@@ -18,13 +22,14 @@
 # The run folder gets compose.json, how the run ended: {"exit": code, "reason": R, "service": name, ...},
 #   R one of ok (every process ended as it should: the judge's verdict is result.json's), tree_failed
 #   (the driver exited non-zero), crash (a process ended early: service, its code), time_limit (the
-#   simulator reached --time-limit first), wall_timeout (--timeout), interrupted (Ctrl-C, SIGTERM).
+#   simulator reached --time-limit first), wall_timeout (--timeout), interrupted (Ctrl-C, SIGTERM);
+#   "restarts" counts each service's.
 # `up` starts the services (default: all six, the simulator in real time)
 # and returns, for working by hand; `down` stops them (the last `up`'s by default).
 # Each service is started with --config DIR/<service>.yaml where that file exists, DIR being
 #   $TIAGO_CONFIG_DIR (default deploy/config): edit those files, or point it at a copy.
 set -euo pipefail
-usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; }
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${TIAGO_BUILD_DIR:-$top/build}
 configs=${TIAGO_CONFIG_DIR:-$top/deploy/config}
@@ -32,6 +37,7 @@ run=$top/runs/compose-$(date +%Y%m%d-%H%M%S)
 services="sim mapping planning navigation"
 timeout=
 time_limit=
+max_restarts=3
 sim_args=()
 command=run
 run_given=
@@ -65,6 +71,8 @@ while [[ $# -gt 0 ]]; do
                   time_limit=$(awk -v t="$2" 'BEGIN { print t + 0 }'); shift 2 ;;
     --sim-args) read -r -a sim_args <<< "$2"; shift 2 ;;
     --sim-arg) sim_args+=("$2"); shift 2 ;;
+    --restarts) [[ "${2:-}" =~ ^[0-9]+$ ]] || { echo "compose: --restarts needs a count, got '${2:-}'" >&2; exit 2; }
+                max_restarts=$2; shift 2 ;;
     --) shift; break ;;
     *) echo "compose: unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
@@ -132,14 +140,16 @@ done
 
 # The arguments of service $1, into the array `args`: its config file, and
 # what this run gives it (`up` runs the simulator free, with no driver).
+# service_args NAME [MAP]: the arguments of service NAME into $args; MAP,
+# for mapping, is the map to start from (default: --map's).
 service_args() {
-  local s=$1
+  local s=$1 load=${2:-$map}
   args=()
   [[ -f "$configs/$s.yaml" ]] && args+=(--config "$configs/$s.yaml")
   case "$s" in
     sim) [[ $command == up ]] || args+=(--wait-for "$participants" --stop-on-leave --snapshots "$run")
          args+=("${sim_args[@]}" "${sim_fixed_args[@]}") ;;
-    mapping) args+=(--save "$run/map.yaml" ${map:+--load "$map"}) ;;
+    mapping) args+=(--save "$run/map.yaml" ${load:+--load "$load"}) ;;
     perception) [[ $command == up ]] || args+=(--snapshots "$run/detections") ;;
   esac
   return 0
@@ -225,7 +235,15 @@ finish() {
     printf '  "driver_exit": %s,\n  "judge_exit": %s,\n' "$(json_or_null "${rc:-}")" "$(json_or_null "${judge_rc:-}")"
     printf '  "wall_time_s": %s,\n  "time_limit_s": %s,\n  "timeout_s": %s,\n' "$wall" "$(json_or_null "$time_limit")" "$timeout"
     printf '  "command": %s,\n  "driver": %s,\n' "$(json_str "$command")" "$(json_str "$driver_line")"
-    printf '  "world": %s,\n  "domain": %s\n}\n' "$(json_str "${world:-}")" "$TIAGO_DOMAIN_ID"
+    printf '  "world": %s,\n  "domain": %s,\n' "$(json_str "${world:-}")" "$TIAGO_DOMAIN_ID"
+    local sep="" name
+    printf '  "restarts": {'
+    for name in $services; do
+      (( ${restarts[$name]:-0} > 0 )) || continue
+      printf '%s%s: %d' "$sep" "$(json_str "$name")" "${restarts[$name]}"
+      sep=", "
+    done
+    printf '}\n}\n'
   } > "$run/compose.json.tmp" && mv "$run/compose.json.tmp" "$run/compose.json"
   if [[ $command == mission && -f "$run/result.json" ]]; then
     echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
@@ -247,6 +265,29 @@ sim_reached_limit() {
 # Every process below runs in a session of its own (setsid), so that a
 # Ctrl-C in the terminal reaches this script alone, which stops them in
 # order: each gets one SIGINT (a second one makes a service quit at once).
+# restart NAME CODE: starts the robot service NAME again after it ended
+# with CODE, after its back-off, if it has restarts left; false if not (the
+# simulator, exit code 2, the limit reached). Its log goes on in the same
+# file.
+declare -A restarts=()
+restart() {
+  local s=$1 code=$2 how
+  [[ "$s" != sim && $code -ne 2 && ${restarts[$s]} -lt $max_restarts ]] || return 1
+  restarts[$s]=$((restarts[$s] + 1))
+  local wait_s
+  wait_s=$(awk -v k="${restarts[$s]}" 'BEGIN { printf "%g", 0.5 * 2 ^ (k - 1) }')
+  how="exited with code $code"
+  (( code > 128 )) && how="was ended by signal $((code - 128))"
+  echo "compose: $s $how; restarting it in $wait_s s (restart ${restarts[$s]} of $max_restarts)" >&2
+  sleep "$wait_s"
+  # Mapping goes on from the map it saved last (every save_period).
+  if [[ "$s" == mapping && -f "$run/map.yaml" ]]; then service_args "$s" "$run/map.yaml"; else service_args "$s"; fi
+  echo "---- compose: restart ${restarts[$s]} of $s ----" >> "$run/$s.log"
+  setsid "$(exe "$s")" "${args[@]}" >> "$run/$s.log" 2>&1 < /dev/null &
+  pid[$s]=$!
+  echo "compose: restarted $s (pid ${pid[$s]})" >&2
+}
+
 interrupted=
 trap 'interrupted=1' INT TERM
 trap 'stop_all' EXIT
@@ -268,6 +309,7 @@ for s in $services; do
   service_args "$s"
   setsid "$(exe "$s")" "${args[@]}" > "$run/$s.log" 2>&1 < /dev/null &
   pid[$s]=$!
+  restarts[$s]=0
   order+=("$s")
   echo "compose: started $s (pid ${pid[$s]}, log $run/$s.log)"
 done
@@ -307,6 +349,7 @@ while true; do
           continue 2
         fi
       fi
+      if restart "$s" "$src"; then continue; fi
       echo "compose: $s exited early with code $src; the end of its log:" >&2
       tail -n 15 "$run/$s.log" >&2
       forget "$s"

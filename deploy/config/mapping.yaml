@@ -13,7 +13,8 @@ robot: ""                  # robot description; empty: deploy/robots/tiago.yaml
 places: ""                 # the room's surfaces, solid in the cspace (the lidar's plane passes under a worktop's overhang and a table's top); empty: deploy/places/kitchen.yaml
 load: ""                   # map YAML to start from; empty: an empty map
 save: ""                   # map YAML to write on exit (and every save_period), with <stem>_cspace.yaml
-save_period: 0.0           # s of simulation time between saves; 0: only on exit
+save_period: 5.0           # s of simulation time between saves; 0: only on exit. compose starts a mapping
+                           # service that died again from the last one
 lockstep: true             # take part in the simulator's lockstep
 # What the head camera saw standing on the floor (perception's height_map,
 # as it was 0.5 s before the tick) is solid in the cspace too: a chair's

@@ -30,7 +30,7 @@ struct MappingConfig {
   std::string places;
   std::string load;                        ///< map YAML to start from; empty: an empty map
   std::string save;                        ///< map YAML to write (atomically) at each save and on exit
-  double save_period{0};                   ///< s of simulation time between saves; 0: only on exit
+  double save_period{5.0};                 ///< s of simulation time between saves; 0: only on exit
   bool lockstep{true};                     ///< take part in the simulator's lockstep
   SeenLayerConfig seen_layer;              ///< what the head camera saw (perception's height_map) in the cspace
 

@@ -8,9 +8,11 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 
 namespace tiago {
@@ -125,6 +127,53 @@ TEST(Compose, EachServiceIsStartedWithItsFileFromTheConfigFolder) {
     std::filesystem::remove_all(run);
     std::filesystem::remove_all(configs);
   }
+}
+
+// A robot service that dies is started again, after a back-off that
+// doubles, with its log going on; past --restarts the run stops, and
+// compose.json counts the restarts.
+TEST(Compose, AServiceThatDiesIsRestartedUpToItsLimit) {
+  const int domain = test::test_domain(66);
+  const auto run = std::filesystem::temp_directory_path() / ("compose_restart_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(run);
+  auto env = test::dds_env(domain, "info");
+  env["TIAGO_BUILD_DIR"] = TIAGO_BUILD_DIR;
+  const auto log = test::temp_log("compose_restart");
+  const auto before = test::shm_files();
+  test::ChildProcess compose({"/bin/bash", TIAGO_SOURCE_DIR "/deploy/compose.sh", "--services", "sim planning",
+                              "--restarts", "2", "--run", run.string(), "--", "/bin/sleep", "60"},
+                             env, log);
+  std::set<std::string> made;
+  std::vector<pid_t> killed;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<pid_t> planning;
+    ASSERT_TRUE(test::eventually(
+        [&] {
+          planning = test::descendants(compose.pid(), "tiago_planning");
+          return planning.size() == 1 &&
+                 std::find(killed.begin(), killed.end(), planning[0]) == killed.end() &&
+                 test::read_file((run / "planning.log").string()).find("tiago_planning: serving") != std::string::npos;
+        },
+        20s))
+        << "planning is not running (again): " << k << "\n" << test::read_file(log);
+    made.merge(test::shm_files_made_by(planning[0], before));
+    ::kill(planning[0], SIGKILL);
+    killed.push_back(planning[0]);
+  }
+  EXPECT_EQ(compose.wait(30s), std::optional<int>(1)) << test::read_file(log);
+  const auto text = test::read_file(log);
+  EXPECT_NE(text.find("compose: planning was ended by signal 9; restarting it in 0.5 s (restart 1 of 2)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("restarting it in 1 s (restart 2 of 2)"), std::string::npos) << text;
+  EXPECT_NE(text.find("compose: planning exited early with code 137"), std::string::npos) << text;
+  const auto planning_log = test::read_file((run / "planning.log").string());
+  EXPECT_NE(planning_log.find("---- compose: restart 2 of planning ----"), std::string::npos) << planning_log;
+  const auto ended = test::read_file((run / "compose.json").string());
+  EXPECT_NE(ended.find("\"reason\": \"crash\""), std::string::npos) << ended;
+  EXPECT_NE(ended.find("\"restarts\": {\"planning\": 2}"), std::string::npos) << ended;
+  test::remove_shm_left_by_killed(domain, made);
+  if (!HasFailure()) std::filesystem::remove_all(run);
 }
 
 }  // namespace
