@@ -138,10 +138,10 @@ for s in $services; do
   [[ "$s" == sim ]] || participants=$((participants + 1))
 done
 
-# The arguments of service $1, into the array `args`: its config file, and
-# what this run gives it (`up` runs the simulator free, with no driver).
-# service_args NAME [MAP]: the arguments of service NAME into $args; MAP,
-# for mapping, is the map to start from (default: --map's).
+# service_args NAME [MAP]: the arguments of service NAME, into the array
+# `args`: its config file, and what this run gives it (`up` runs the
+# simulator free, with no driver); MAP, for mapping, is the map to start
+# from (default: --map's).
 service_args() {
   local s=$1 load=${2:-$map}
   args=()
@@ -262,9 +262,6 @@ sim_reached_limit() {
   t=$(sed -n 's/.*tiago_sim: stopped at t = \([0-9.]*\) s.*/\1/p' "$run/sim.log" | tail -n 1)
   [[ -n "$t" ]] && awk -v t="$t" -v l="$time_limit" 'BEGIN { exit !(t + 0.01 >= l) }'
 }
-# Every process below runs in a session of its own (setsid), so that a
-# Ctrl-C in the terminal reaches this script alone, which stops them in
-# order: each gets one SIGINT (a second one makes a service quit at once).
 # restart NAME CODE: starts the robot service NAME again after it ended
 # with CODE, after its back-off, if it has restarts left; false if not (the
 # simulator, exit code 2, the limit reached). Its log goes on in the same
@@ -288,6 +285,9 @@ restart() {
   echo "compose: restarted $s (pid ${pid[$s]})" >&2
 }
 
+# Every process below runs in a session of its own (setsid), so that a
+# Ctrl-C in the terminal reaches this script alone, which stops them in
+# order: each gets one SIGINT (a second one makes a service quit at once).
 interrupted=
 trap 'interrupted=1' INT TERM
 trap 'stop_all' EXIT

@@ -57,7 +57,7 @@ r = json.load(open(sys.argv[1]))
 print(str(r["success"]).lower(), r["jars_placed"], len(r["contacts"]))
 EOF
 )
-    restarts=$(sed -n 's/.*"restarts": {\(.*\)}.*/\1/p' "$dir/compose.json" 2>/dev/null)
+    restarts=$(sed -n 's/.*"restarts": {\(.*\)}.*/\1/p' "$dir/compose.json" 2>/dev/null || true)
     [[ "$ok" == true ]] || failed=$((failed + 1))
     echo "| $s | $r | $at | $ok | $jars | $contacts | ${restarts:-none} | $left |"
   done
