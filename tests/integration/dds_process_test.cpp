@@ -134,13 +134,15 @@ TEST(DdsProcesses, RequestReplyThroughADiscoveryServer) {
     std::ofstream f(path);
     f << xml;
   }
-  ChildProcess server({"/usr/bin/fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
+  // The server itself: `fastdds discovery` is a Python wrapper that starts
+  // it as a child and leaves it running when the wrapper gets SIGTERM.
+  ChildProcess server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
                       {}, test::temp_log("discovery_server"));
   std::this_thread::sleep_for(300ms);
   ASSERT_TRUE(server.running()) << test::read_file(test::temp_log("discovery_server"));
   plan_round_trip(domain, path);
   server.signal(SIGTERM);
-  server.wait(5s);
+  EXPECT_TRUE(server.wait(5s).has_value()) << "the discovery server did not stop on SIGTERM";
   std::filesystem::remove(path);
 }
 
