@@ -129,7 +129,13 @@ void MappingNode::on_tick(Nanos t) {
   }
   if (publish_now) publish();
   if (save_now) {
-    save(config_.save);
+    // A save that fails (a full disk, a folder removed) is no reason to
+    // stop mapping: the next one may succeed, and the map is still served.
+    try {
+      save(config_.save);
+    } catch (const std::exception& e) {
+      log::error("mapping: could not save the map: {}", e.what());
+    }
     std::lock_guard lock(mutex_);
     last_save_ = t;
   }
