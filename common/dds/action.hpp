@@ -18,6 +18,12 @@
 /// the Clock it is given (simulation time in the stack): a goal that no
 /// server takes, or that gets no result in time, ends with a TIMEOUT result
 /// whose message says which.
+///
+/// A server that leaves (its process died, or it stopped) takes the goals
+/// it was serving with it: the client ends them at once with SERVER_LOST,
+/// so that its caller can retry them, on a restarted server for instance,
+/// instead of waiting out their timeout. Any reader of the goal topic that
+/// leaves counts: there is one server per action.
 
 #include "common/clock.hpp"
 #include "common/dds/lockstep.hpp"
@@ -256,10 +262,30 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
           }
         }
       }
+      if (const auto lost = goal_pub_->readers_lost(); lost != readers_lost_) {
+        readers_lost_ = lost;
+        abandon_locked(release);
+      }
       expire_locked(release);
     }
     for (const auto& g : to_send) goal_pub_->publish(g);
     for (const auto& h : release) h.release();
+    if (!release.empty()) cv_.notify_all();
+  }
+
+  /// Ends the goals a server had taken (a goal not yet taken is still sent
+  /// again, to whichever server comes).
+  void abandon_locked(std::vector<Held>& release) {
+    for (auto& [seq, p] : pending_) {
+      const auto state = tracker_.state(seq);
+      if (state != GoalState::kActive && state != GoalState::kCancelling) continue;
+      tracker_.on_result(seq);
+      release.push_back(std::exchange(p.held, Held{}));
+      release.push_back(std::exchange(p.cancel_held, Held{}));
+      p.result = make_result(
+          seq, ErrorCode::SERVER_LOST,
+          fmt::format("the server of '{}' went away while serving the goal (was it stopped?)", action_));
+    }
   }
 
   void expire_locked(std::vector<Held>& release) {
@@ -330,6 +356,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   std::condition_variable cv_;
   RequestTracker tracker_;
   std::map<std::uint64_t, Pending> pending_;
+  std::uint64_t readers_lost_{0};  ///< of the goal topic, when last looked at
   std::unique_ptr<Publisher<GoalT>> goal_pub_;
   std::unique_ptr<Publisher<GoalCancel>> cancel_pub_;
   std::unique_ptr<Publisher<GoalCancel>> receipt_pub_;

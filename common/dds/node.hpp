@@ -135,6 +135,9 @@ template <class T> class Publisher {
 
   /// Readers matched right now.
   int matched() const { return listener_.matched.load(); }
+  /// Readers that have unmatched so far: deleted, or their participant's
+  /// lease (1.5 s) ran out after their process died.
+  std::uint64_t readers_lost() const { return listener_.lost.load(); }
 
   /// Waits up to `timeout` of wall time until at least `n` readers match.
   bool wait_for_subscribers(int n, std::chrono::milliseconds timeout) const {
@@ -160,8 +163,10 @@ template <class T> class Publisher {
   struct Listener : fdds::DataWriterListener {
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
       matched = s.current_count;
+      if (s.current_count_change < 0) lost += static_cast<std::uint64_t>(-s.current_count_change);
     }
     std::atomic<int> matched{0};
+    std::atomic<std::uint64_t> lost{0};
   };
   std::shared_ptr<detail::Participant> participant_;
   std::string topic_;

@@ -56,8 +56,11 @@ int latched_map(Node& node) {
   return 0;
 }
 
-int plan_server(Node& node) {
-  PlanServer server(node, "plan", [](PlanServer& server, const tiago_msgs::msg::PlanGoal& g) {
+/// Answers plan goals with a straight path; a silent one takes them and
+/// never answers (a server that dies while serving).
+int plan_server(Node& node, bool silent) {
+  PlanServer server(node, "plan", [silent](PlanServer& server, const tiago_msgs::msg::PlanGoal& g) {
+    if (silent) return;
     tiago_msgs::msg::PlanResult r;
     r.goal_id() = g.goal_id();
     r.error_code(ErrorCode::OK);
@@ -117,6 +120,8 @@ int main(int argc, char** argv) {
   images->add_option("--count", count, "number of images")->check(CLI::Range(1, 1000));
   auto* map = app.add_subcommand("latched-map", "publish one latched map on map, then wait for SIGTERM");
   auto* plan = app.add_subcommand("plan-server", "answer plan requests until SIGTERM");
+  bool silent = false;
+  plan->add_flag("--silent", silent, "take every request and never answer it");
   auto* beat = app.add_subcommand("heartbeat", "publish on test/heartbeat at 20 Hz until SIGTERM");
   auto* laser = app.add_subcommand("scan", "publish a 360-beam LaserScan on scan at 10 Hz until SIGTERM");
   tiago::parse_cli(app, argc, argv);
@@ -124,7 +129,7 @@ int main(int argc, char** argv) {
     Node node("dds_peer");
     if (*images) return publish_images(node, count);
     if (*map) return latched_map(node);
-    if (*plan) return plan_server(node);
+    if (*plan) return plan_server(node, silent);
     if (*beat) return heartbeat(node);
     if (*laser) return scan(node);
     return 2;

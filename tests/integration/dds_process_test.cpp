@@ -160,6 +160,40 @@ TEST(DdsProcesses, RequestToAServiceThatIsNotRunningTimesOutClearly) {
   EXPECT_LT(waited, 5s);
 }
 
+TEST(DdsProcesses, AServerKilledWhileServingEndsItsGoalAtOnceAndTheRetryReachesItsSuccessor) {
+  const int domain = test::test_domain(18);
+  std::set<std::string> theirs;
+  {
+    Node node("planner_client", shm(domain));
+    SteadyClock clock;
+    PlanClient client(node, "plan", clock);
+    const auto before = test::shm_files();
+    ChildProcess silent({kPeer, "plan-server", "--silent"}, test::dds_env(domain), test::temp_log("silent_plan"));
+    const auto seq = client.send(tiago_msgs::msg::PlanGoal{}, 60s);
+    ASSERT_TRUE(eventually([&] { return client.state(seq) == GoalState::kActive; }, 10s));
+    theirs = test::shm_files_made_by(silent.pid(), before);
+    const auto killed = std::chrono::steady_clock::now();
+    silent.signal(SIGKILL);
+    ASSERT_TRUE(eventually([&] { return is_final(client.state(seq)); }, 5s)) << "the goal outlived its server";
+    const auto noticed = std::chrono::steady_clock::now() - killed;
+    EXPECT_LT(noticed, 2500ms) << "ended after " << std::chrono::duration<double>(noticed).count() << " s";
+    const auto lost = *client.result(seq);
+    EXPECT_EQ(lost.error_code(), ErrorCode::SERVER_LOST) << lost.message();
+    EXPECT_NE(lost.message().find("the server of 'plan' went away"), std::string::npos) << lost.message();
+    silent.wait(5s);
+
+    ChildProcess successor({kPeer, "plan-server"}, test::dds_env(domain), test::temp_log("successor_plan"));
+    tiago_msgs::msg::PlanGoal retry;
+    retry.goal().x(1.25);
+    const auto r = client.call(retry, 10s);
+    EXPECT_EQ(r.error_code(), ErrorCode::OK) << r.message();
+    EXPECT_EQ(r.message(), "from pid " + std::to_string(successor.pid()));
+    successor.signal(SIGTERM);
+    EXPECT_EQ(successor.wait(10s), std::optional<int>(0));
+  }
+  test::remove_shm_left_by_killed(domain, theirs);
+}
+
 TEST(DdsProcesses, KilledPublisherIsNoticedThroughItsParticipantsLease) {
   const int domain = test::test_domain(14);
   std::set<std::string> theirs;
