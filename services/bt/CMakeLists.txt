@@ -36,14 +36,16 @@ if(TIAGO_BUILD_TESTS)
 endif()
 
 # tiago::bt_mission — the mission's action nodes over DDS, and tiago_bt.
+find_package(nlohmann_json 3 REQUIRED)
 tiago_library(tiago_bt_mission ALIAS bt_mission
-  SOURCES mission_nodes.cpp choice_nodes.cpp
-  PUBLIC tiago::bt tiago::bt_choices tiago::dds tiago::manipulation tiago::places)
+  SOURCES mission_nodes.cpp choice_nodes.cpp checkpoint.cpp
+  PUBLIC tiago::bt tiago::bt_choices tiago::dds tiago::manipulation tiago::places
+  PRIVATE nlohmann_json::nlohmann_json)
 tiago_executable(tiago_bt SOURCES main.cpp LIBS tiago::bt_mission)
 
 if(TIAGO_BUILD_TESTS)
   tiago_add_gtest(bt_mission_tests
-    SOURCES test/mission_trees_test.cpp test/mission_nodes_test.cpp
+    SOURCES test/mission_trees_test.cpp test/mission_nodes_test.cpp test/checkpoint_test.cpp
     LIBS tiago::bt_mission tiago::test_support yaml-cpp
     LABELS "unit;bt" TIMEOUT 30 SOURCE_DIR)
 endif()

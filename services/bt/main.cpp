@@ -16,12 +16,15 @@ int main(int argc, char** argv) {
       "Exit code 0 if the tree succeeds and gave up no target (TargetGivenUp), 1 if it fails, gave up a\n"
       "target, ran past --limit or was stopped, 2 on a bad tree or arguments. The last line says how many\n"
       "targets were carried: 'tiago_bt: carried 2 of 3 targets (gave up: jam_purple)'.\n"
+      "With --checkpoint FILE it writes its progress there, and a tiago_bt started again on that file\n"
+      "(compose restarts one that died) takes the mission up where it was.\n"
       "Domain from TIAGO_DOMAIN_ID, transport from TIAGO_DDS_PROFILE (default shm)."};
   std::string tree_file;
   double limit = 1200;
   bool free_running = false;
   std::string places_file = tiago::places::default_places_file().string();
   std::string robot_file;
+  std::string checkpoint_file;
   app.add_option("tree", tree_file, "the tree's XML file")->required()->check(CLI::ExistingFile);
   app.add_option("--limit", limit, "s of simulation time before the tree is halted and fails")->capture_default_str();
   app.add_flag("--no-lockstep", free_running, "do not take part in the simulator's lockstep");
@@ -29,6 +32,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--robot", robot_file, "robot description (default: deploy/robots/tiago.yaml)")
       ->check(CLI::ExistingFile);
+  app.add_option("--checkpoint", checkpoint_file,
+                 "JSON file of the mission's progress (targets carried, spots used, the jar in the hand): written "
+                 "as it changes, and resumed from if it exists at start");
   tiago::parse_cli(app, argc, argv);
   return tiago::run_main("tiago_bt", [&] {
     namespace dds = tiago::dds;
@@ -64,6 +70,8 @@ int main(int argc, char** argv) {
       dds::History<nav_msgs::msg::OccupancyGrid> map(node, "map", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> cspace(node, "cspace", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> height_map(node, "height_map", dds::Qos::latched(), kKept);
+      dds::History<tiago_msgs::msg::GripperState> gripper(node, "gripper/state", dds::Qos::reliable(5), kKept);
+      bt::Checkpoint checkpointed;  // as last written
       std::unique_ptr<dds::NavigateClient> navigate;
       std::unique_ptr<dds::ManipulateClient> manipulate;
       std::unique_ptr<dds::LockstepParticipant> lockstep;
@@ -82,6 +90,16 @@ int main(int argc, char** argv) {
               log::error("tiago_bt: {}", e.what());
               s = bt::Status::kFailure;
             }
+            if (!checkpoint_file.empty()) {
+              if (auto progress = bt::checkpoint_of(context); progress != checkpointed) {
+                try {
+                  bt::save_checkpoint(checkpoint_file, progress);
+                  checkpointed = std::move(progress);
+                } catch (const std::exception& e) {
+                  log::warn("tiago_bt: {}", e.what());
+                }
+              }
+            }
             if (s == bt::Status::kRunning) return;
             tree->halt();
             outcome = s;
@@ -99,6 +117,7 @@ int main(int argc, char** argv) {
       context.map = &map;
       context.cspace = &cspace;
       context.height_map = &height_map;
+      context.gripper = &gripper;
       bt::Factory factory;
       bt::register_mission_nodes(factory, context);
       bt::TreeOptions options;
@@ -111,6 +130,11 @@ int main(int argc, char** argv) {
       }
       const auto targets = bt::count_targets(*tree);
       log::info("tiago_bt: running {} ({} targets)", tree_file, targets);
+      if (const auto saved = checkpoint_file.empty() ? std::nullopt : bt::load_checkpoint(checkpoint_file)) {
+        bt::resume(context, *saved);
+        checkpointed = *saved;
+        log::info("tiago_bt: resuming from {}: {}", checkpoint_file, bt::describe(*saved));
+      }
       ready = true;
       std::unique_lock lock(mutex);
       while (!outcome && !shutdown::requested()) cv.wait_for(lock, std::chrono::milliseconds(100));

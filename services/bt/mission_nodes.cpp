@@ -54,9 +54,17 @@ class RequestNode : public StatefulAction {
   virtual Goal goal() = 0;
   /// What the request's success tells the tree.
   virtual void on_done() {}
+  /// After the request, whatever its end (halted too).
+  virtual void on_end() {}
+  /// Whether the request may be sent again when its server went away while
+  /// serving it (SERVER_LOST): a restarted server then does it whole. Only
+  /// for a request that ends in the same state from wherever it starts
+  /// again: a pose to reach, not a distance to drive.
+  virtual bool resendable() const { return false; }
 
   Status on_start() override {
-    seq_ = client_->send(goal(), std::chrono::seconds(300), context_.lockstep, dds::Hold::kUntilAccepted);
+    resent_ = 0;
+    send();
     return Status::kRunning;
   }
   Status on_running() override {
@@ -64,8 +72,16 @@ class RequestNode : public StatefulAction {
     if (!r || !dds::sent_before(r->goal_id(), context_.now)) return Status::kRunning;
     client_->forget(*seq_);
     seq_.reset();
+    if (r->error_code() == Code::SERVER_LOST && resendable() && resent_ < kResends) {
+      ++resent_;
+      log::warn("bt: {}: {}: {}; sending it again ({} of {})", stamp(context_), name(), r->message(), resent_,
+                kResends);
+      send();
+      return Status::kRunning;
+    }
+    if (r->error_code() == Code::OK) on_done();
+    on_end();
     if (r->error_code() == Code::OK) {
-      on_done();
       log::info("bt: {}: {} done", stamp(context_), name());
       return Status::kSuccess;
     }
@@ -77,14 +93,20 @@ class RequestNode : public StatefulAction {
     client_->cancel(*seq_, context_.lockstep);
     client_->forget(*seq_);
     seq_.reset();
+    on_end();
     log::info("bt: {}: {} halted", stamp(context_), name());
   }
 
   MissionContext& context_;
 
  private:
+  static constexpr int kResends = 2;
+  void send() {
+    seq_ = client_->send(goal(), std::chrono::seconds(300), context_.lockstep, dds::Hold::kUntilAccepted);
+  }
   Client* client_;
   std::optional<std::uint64_t> seq_;
+  int resent_{0};
 };
 
 using NavigateNode = RequestNode<dds::NavigateClient, tiago_msgs::msg::NavigateGoal>;
@@ -96,6 +118,7 @@ class Navigate final : public NavigateNode {
   static PortList provided_ports() { return {input_port<Vec>("goal", "x;y or x;y;yaw, world frame")}; }
 
  private:
+  bool resendable() const override { return true; }
   tiago_msgs::msg::NavigateGoal goal() override {
     const auto v = sized(*this, "goal", get_input<Vec>("goal"), 2, 3);
     tiago_msgs::msg::NavigateGoal g;
@@ -114,6 +137,7 @@ class TurnTo final : public NavigateNode {
   static PortList provided_ports() { return {input_port<double>("yaw", "heading, rad")}; }
 
  private:
+  bool resendable() const override { return true; }
   tiago_msgs::msg::NavigateGoal goal() override {
     tiago_msgs::msg::NavigateGoal g;
     g.mode(Mode::TURN_TO);
@@ -152,6 +176,7 @@ class ArmPose final : public ManipulateNode {
   static PortList provided_ports() { return {input_port<std::string>("pose", "a named pose of the robot file")}; }
 
  private:
+  bool resendable() const override { return true; }
   tiago_msgs::msg::ManipulateGoal goal() override {
     return manipulate(Action::NAMED_POSE, {0, 0, 0}, get_input<std::string>("pose"));
   }
@@ -168,13 +193,13 @@ class Grasp final : public ManipulateNode {
  private:
   tiago_msgs::msg::ManipulateGoal goal() override {
     target_ = sized(*this, "target", get_input<Vec>("target"), 3, 3);
+    context_.grasping = MissionContext::Held{get_input<std::string>("label"),
+                                             {target_[0], target_[1], target_[2] - context_.jar_height / 2},
+                                             context_.robot_pose()};
     return manipulate(Action::GRASP, target_);
   }
-  void on_done() override {
-    context_.held = MissionContext::Held{get_input<std::string>("label"),
-                                         {target_[0], target_[1], target_[2] - context_.jar_height / 2},
-                                         context_.robot_pose()};
-  }
+  void on_done() override { context_.held = context_.grasping; }
+  void on_end() override { context_.grasping.reset(); }
   Vec target_;
 };
 
@@ -321,6 +346,39 @@ double known_fraction(const nav_msgs::msg::OccupancyGrid& map) {
   return 1.0 - static_cast<double>(unknown) / static_cast<double>(cells.size());
 }
 
+namespace {
+
+std::optional<Checkpoint::Jar> to_jar(const std::optional<MissionContext::Held>& h) {
+  if (!h) return std::nullopt;
+  Checkpoint::Jar j{h->label, h->base, std::nullopt};
+  if (h->robot) j.robot = std::array{h->robot->x, h->robot->y, h->robot->yaw};
+  return j;
+}
+
+std::optional<MissionContext::Held> to_held(const std::optional<Checkpoint::Jar>& j) {
+  if (!j) return std::nullopt;
+  MissionContext::Held h{j->label, j->base, std::nullopt};
+  if (j->robot) h.robot = robot::PlanarPose{(*j->robot)[0], (*j->robot)[1], (*j->robot)[2]};
+  return h;
+}
+
+}  // namespace
+
+Checkpoint checkpoint_of(const MissionContext& c) {
+  Checkpoint k{c.targets.carried(), c.targets.given_up(), {}, to_jar(c.held),
+               to_jar(c.grasping ? c.grasping : c.maybe_held)};
+  for (const auto& p : c.placed) k.placed.push_back({p.x(), p.y()});
+  return k;
+}
+
+void resume(MissionContext& c, const Checkpoint& saved) {
+  for (const auto& t : saved.carried) c.targets.carried(t);
+  for (const auto& t : saved.given_up) c.targets.given_up(t);
+  for (const auto& p : saved.placed) c.placed.emplace_back(p[0], p[1]);
+  c.held = to_held(saved.held);
+  c.maybe_held = to_held(saved.grasping);
+}
+
 void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_node<Navigate>("Navigate", std::ref(m));
   f.register_node<TurnTo>("TurnTo", std::ref(m));
@@ -333,6 +391,14 @@ void register_mission_nodes(Factory& f, MissionContext& m) {
   f.register_simple_condition(
       "Holding",
       [&m](Node& n) {
+        if (m.maybe_held) {
+          const auto fingers = m.settled(m.gripper);
+          const double squeeze = fingers ? std::min(fingers->left_force(), fingers->right_force()) : 0.0;
+          if (squeeze >= m.task.force_threshold) m.held = m.maybe_held;
+          log::info("bt: {}: after the restart, {} is {}in the hand (the fingers squeeze {:.1f} N)", stamp(m),
+                    m.maybe_held->label, m.held ? "" : "not ", squeeze);
+          m.maybe_held.reset();
+        }
         const auto label = n.get_input<std::string>("label");
         return m.held && (label.empty() || m.held->label == label);
       },

@@ -5,6 +5,11 @@
 /// running request is cancelled when the tree halts its node. The DDS
 /// adapter of the behaviour tree; the engine itself knows nothing of DDS.
 ///
+/// A request whose server went away while serving it (SERVER_LOST: its
+/// process died) is sent again, up to twice, by Navigate, TurnTo and
+/// ArmPose, which end in the same state from wherever they start; the
+/// others fail, and the tree decides.
+///
 /// Nodes (ports in brackets; positions are "x;y" or "x;y;z", world frame):
 /// - Navigate [goal: x;y or x;y;yaw] plans to the goal and drives there.
 /// - TurnTo [yaw], DriveStraight [distance: m, negative backs up].
@@ -14,6 +19,7 @@
 /// - Holding [label = any]: a jar (that one) is in the hand, as far as the
 ///   tree's own requests tell: a Grasp that succeeded fills the hand with
 ///   its label; a Place, a Release or a PutBack that succeeded empties it.
+///   After a restart in the middle of a grasp, the fingers' forces tell.
 /// - GripStand [out back_in: m]: how far to drive straight to stand again
 ///   where the jar in the hand was gripped; fails if none is held, or the
 ///   robot is no longer in line with that stand (see kGripStandSlack).
@@ -37,6 +43,7 @@
 #include "common/dds/pose_source.hpp"
 #include "common/dds/stamped_history.hpp"
 #include "common/places/places.hpp"
+#include "services/bt/checkpoint.hpp"
 #include "services/bt/factory.hpp"
 #include "services/bt/target_tally.hpp"
 #include "services/manipulation/task.hpp"
@@ -79,6 +86,12 @@ struct MissionContext {
     std::optional<robot::PlanarPose> robot;  ///< where the robot stood when it gripped it
   };
   std::optional<Held> held;
+  /// The jar of the Grasp under way, if one is.
+  std::optional<Held> grasping;
+  /// After a restart in the middle of a grasp (resume): the jar the grasp
+  /// was for, held if the fingers squeeze it when Holding next asks.
+  std::optional<Held> maybe_held;
+  dds::History<tiago_msgs::msg::GripperState>* gripper{nullptr};
   /// The robot's pose two control periods before this tick, if known (see position()).
   std::optional<robot::PlanarPose> robot_pose() const;
 };
@@ -113,6 +126,11 @@ std::optional<double> grip_stand(const robot::PlanarPose& now, const robot::Plan
 
 /// The fraction of the map's cells that are known (free or occupied).
 double known_fraction(const nav_msgs::msg::OccupancyGrid& map);
+
+/// What a restarted tiago_bt needs of this mission (see checkpoint.hpp).
+Checkpoint checkpoint_of(const MissionContext& c);
+/// Takes up the mission where `saved` left it.
+void resume(MissionContext& c, const Checkpoint& saved);
 
 /// Registers every mission node on `factory`, the choosing ones too;
 /// `context` must outlive the trees.

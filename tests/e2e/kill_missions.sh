@@ -4,12 +4,12 @@
 # still place every jar. Prints a Markdown table (service, run, when it was
 # killed, success, jars, contacts, restarts, /dev/shm files left behind)
 # and exits 0 only if every run succeeded. About a minute a run.
-# Usage: tests/e2e/kill_missions.sh [--services "planning perception mapping navigation manipulation"]
+# Usage: tests/e2e/kill_missions.sh [--services "planning perception mapping navigation manipulation bt"]
 #                                   [--runs N] [--seed S] [--out DIR]
 # Not in CI: 15 missions take a quarter of an hour on 2 cores.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
-services="planning perception mapping navigation manipulation"
+services="planning perception mapping navigation manipulation bt"
 runs=3
 seed=1
 out=$top/runs/kill-$(date +%Y%m%d-%H%M%S)
@@ -26,8 +26,8 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 for s in $services; do
-  case "$s" in mapping|planning|navigation|perception|manipulation) ;;
-    *) echo "kill_missions: '$s' is not a robot service compose restarts" >&2; exit 2 ;; esac
+  case "$s" in mapping|planning|navigation|perception|manipulation|bt) ;;
+    *) echo "kill_missions: '$s' is not a robot service or the tree (bt), which compose restarts" >&2; exit 2 ;; esac
 done
 mkdir -p "$out"
 export TIAGO_DOMAIN_ID=${TIAGO_DOMAIN_ID:-93}
@@ -47,7 +47,8 @@ for s in $services; do
     bash "$top/deploy/compose.sh" mission "$top/services/bt/trees/three_jars.xml" --out "$dir" > "$dir.log" 2>&1 &
     compose=$!
     sleep "$at"
-    victim=$(sed -n "s/^compose: started $s (pid \([0-9]*\).*/\1/p" "$dir.log" | head -1)
+    if [[ $s == bt ]]; then victim=$(sed -n "s/^compose: driver .* (pid \([0-9]*\), log.*/\1/p" "$dir.log" | head -1)
+    else victim=$(sed -n "s/^compose: started $s (pid \([0-9]*\).*/\1/p" "$dir.log" | head -1); fi
     [[ -n "$victim" ]] && kill -KILL "$victim" 2>/dev/null || echo "kill_missions: $s was not running at $at s" >&2
     wait "$compose" || true
     left=$(comm -13 <(echo "$before") <(shm_now) | grep -c . || true)

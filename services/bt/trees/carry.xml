@@ -18,9 +18,11 @@
 
   <!-- A first pass over the jars: one jar, or put it off until the others
        have been carried (a jar in front of it may be what keeps the arm
-       from it), and go on with the next. -->
+       from it), and go on with the next. A jar carried already is one that
+       a tree started again (tiago_bt checkpoint) carried before. -->
   <BehaviorTree ID="CarryOrPutOff">
     <Fallback name="carry it or put it off">
+      <TargetIsCarried target="{label}"/>
       <SubTree ID="CarryJar" label="{label}"/>
       <Sequence name="put off">
         <ForceSuccess><SubTree ID="EmptyTheHand" label="{label}"/></ForceSuccess>
