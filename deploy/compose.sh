@@ -3,7 +3,8 @@
 # run folder, runs a driver command against them, watches them all and
 # stops them all (also on Ctrl-C). A robot service that dies is started
 # again, up to --restarts N times each (default 3; 0.5 s, 1 s, 2 s ... later;
-# not after exit code 2, bad input); the simulator or the judge dying stops the run.
+# not after exit code 2, bad input), and so is a mission's tree that a signal
+# ended (it resumes from its checkpoint); the simulator or the judge dying stops the run.
 # Usage: deploy/compose.sh [--run DIR] [--services "sim mapping planning navigation"] [--timeout S]
 #                          [--world FILE] [--time-limit S] [--sim-args "ARGS"] [--sim-arg ARG] [--restarts N]
 #                          -- DRIVER [ARGS...]
@@ -14,6 +15,7 @@
 #        deploy/compose.sh down [--run DIR]
 # `mission` runs all six services, tiago_bt on TREE and the judge (tiago_evaluate):
 # DIR/result.json says how it went; exit 0 only if the judge passed the run and the tree exited 0.
+# The tree keeps its progress in DIR/bt_checkpoint.json (removed when the run starts).
 # --map starts the mapping service from a saved map (a run's map.yaml): the trees then skip mapping.
 # --time-limit S: the simulator stops at S s of simulated time (--duration) and the judge fails the run
 #   at S (its --time-limit); the wall-clock --timeout then defaults to max(600, 4 S + 120) s.
@@ -97,9 +99,11 @@ interrupt() {
   kill -0 "$p" 2>/dev/null || return 0
   kill -INT "$p" 2>/dev/null || true
   for _ in $(seq $((seconds * 10))); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-  kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in $seconds s: killed" >&2; kill -KILL "$p" 2>/dev/null || true; }
+  kill -0 "$p" 2>/dev/null && { echo "compose: $name did not stop in $seconds s: killed" >&2; kill -KILL "$p" 2>/dev/null || true
+                               killed=1; }
   return 0
 }
+killed=  # set once a process of the run was ended by a signal: it left files in /dev/shm
 if [[ $command == down ]]; then
   [[ -n "$run_given" ]] || run=$(readlink -f "$current" 2>/dev/null || true)
   [[ -n "$run" && -f "$run/pids" ]] || { echo "compose: nothing to stop (no $current/pids; give --run DIR)" >&2; exit 1; }
@@ -114,7 +118,7 @@ if [[ $command == down ]]; then
   exit 0
 fi
 if [[ $command == mission ]]; then
-  set -- "$build/services/bt/tiago_bt" "$tree"
+  set -- "$build/services/bt/tiago_bt" "$tree" --checkpoint "$run/bt_checkpoint.json"
   [[ -x "$1" ]] || { echo "compose: $1 is missing: run deploy/build.sh first" >&2; exit 1; }
 fi
 [[ $command == up || $# -gt 0 ]] || { echo "compose: no driver command after --" >&2; usage >&2; exit 2; }
@@ -189,6 +193,7 @@ reap() {
     (( again == 127 )) || c=$again
   fi
   reaped=$c
+  (( c <= 128 )) || killed=1
 }
 # One SIGINT, 5 s to stop, then SIGKILL; says so unless it stopped cleanly.
 stop_one() {
@@ -238,13 +243,16 @@ finish() {
     printf '  "world": %s,\n  "domain": %s,\n' "$(json_str "${world:-}")" "$TIAGO_DOMAIN_ID"
     local sep="" name
     printf '  "restarts": {'
-    for name in $services; do
+    for name in $services driver; do
       (( ${restarts[$name]:-0} > 0 )) || continue
       printf '%s%s: %d' "$sep" "$(json_str "$name")" "${restarts[$name]}"
       sep=", "
     done
     printf '}\n}\n'
   } > "$run/compose.json.tmp" && mv "$run/compose.json.tmp" "$run/compose.json"
+  # A process that a signal ended left its shared memory behind; a clean
+  # exit leaves none, and the scan takes most of a second.
+  [[ -z "$killed" ]] || bash "$top/deploy/dds/shm-clean.sh" --quiet || true
   if [[ $command == mission && -f "$run/result.json" ]]; then
     echo "compose: the result (tiago_evaluate, from ground truth): $run/result.json"
     grep -E '"(success|jars_placed|sim_time_s|wall_time_s|distance_driven_m|collisions)"' "$run/result.json" | sed 's/^ */  /' || true
@@ -262,11 +270,11 @@ sim_reached_limit() {
   t=$(sed -n 's/.*tiago_sim: stopped at t = \([0-9.]*\) s.*/\1/p' "$run/sim.log" | tail -n 1)
   [[ -n "$t" ]] && awk -v t="$t" -v l="$time_limit" 'BEGIN { exit !(t + 0.01 >= l) }'
 }
-# restart NAME CODE: starts the robot service NAME again after it ended
-# with CODE, after its back-off, if it has restarts left; false if not (the
-# simulator, exit code 2, the limit reached). Its log goes on in the same
-# file.
-declare -A restarts=()
+# restart NAME CODE: starts the robot service NAME, or the driver, again
+# after it ended with CODE, after its back-off, if it has restarts left;
+# false if not (the simulator, exit code 2, the limit reached). Its log goes
+# on in the same file.
+declare -A restarts=([driver]=0)
 restart() {
   local s=$1 code=$2 how
   [[ "$s" != sim && $code -ne 2 && ${restarts[$s]} -lt $max_restarts ]] || return 1
@@ -277,9 +285,15 @@ restart() {
   (( code > 128 )) && how="was ended by signal $((code - 128))"
   echo "compose: $s $how; restarting it in $wait_s s (restart ${restarts[$s]} of $max_restarts)" >&2
   sleep "$wait_s"
+  echo "---- compose: restart ${restarts[$s]} of $s ----" >> "$run/$s.log"
+  if [[ $s == driver ]]; then
+    setsid "${driver[@]}" >> "$run/driver.log" 2>&1 < /dev/null &
+    driver_pid=$!
+    echo "compose: restarted the driver (pid $driver_pid)" >&2
+    return 0
+  fi
   # Mapping goes on from the map it saved last (every save_period).
   if [[ "$s" == mapping && -f "$run/map.yaml" ]]; then service_args "$s" "$run/map.yaml"; else service_args "$s"; fi
-  echo "---- compose: restart ${restarts[$s]} of $s ----" >> "$run/$s.log"
   setsid "$(exe "$s")" "${args[@]}" >> "$run/$s.log" 2>&1 < /dev/null &
   pid[$s]=$!
   echo "compose: restarted $s (pid ${pid[$s]})" >&2
@@ -315,6 +329,8 @@ for s in $services; do
 done
 
 driver_line="$*"
+driver=("$@")
+[[ $command == mission ]] && rm -f "$run/bt_checkpoint.json"
 setsid "$@" > "$run/driver.log" 2>&1 < /dev/null &
 driver_pid=$!
 echo "compose: driver '$*' (pid $driver_pid, log $run/driver.log); $participants lockstep participants, domain $TIAGO_DOMAIN_ID${time_limit:+, time limit $time_limit s}, timeout $timeout s"
@@ -327,6 +343,8 @@ while true; do
   if ! kill -0 "$driver_pid" 2>/dev/null; then
     reap "$driver_pid"; rc=$reaped
     driver_pid=
+    # A mission's tree that a signal ended takes up the mission again.
+    if [[ $command == mission ]] && (( rc > 128 )) && restart driver "$rc"; then continue; fi
     break
   fi
   # The services before the simulator: one that dies makes the simulator
