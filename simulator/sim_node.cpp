@@ -83,7 +83,9 @@ SimNode::SimNode(dds::Node& node, const SimNodeConfig& config)
               d.camera.depth_noise_base, d.camera.depth_noise_quadratic, d.camera.depth_noise_offset);
   else
     log::info("sim: sensor noise off{}", config.lidar_noise > 0 ? fmt::format(" (lidar {} m)", config.lidar_noise) : "");
-  clock_pub_ = node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::reliable());
+  // Latched: a participant that starts again (compose restarts one that
+  // died) gets the tick the simulator holds for it at once, and answers it.
+  clock_pub_ = node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::latched());
   scan_pub_ = node.publisher<sensor_msgs::msg::LaserScan>("scan", Qos::sensor());
   gps_pub_ = node.publisher<geometry_msgs::msg::PointStamped>("gps", Qos::sensor());
   compass_pub_ = node.publisher<tiago_msgs::msg::Compass>("compass", Qos::sensor());

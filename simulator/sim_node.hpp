@@ -35,7 +35,7 @@ struct SimNodeConfig {
   std::string mode{"lockstep"};      ///< lockstep or realtime
   double control_period{0.01};       ///< s of simulation time per step
   double real_time_factor{1.0};      ///< realtime mode: simulated s per wall s
-  double ack_timeout{2.0};           ///< s of wall time before a silent participant is dropped
+  double ack_timeout{10.0};          ///< s of wall time a silent participant holds the clock before it is dropped
   double duration{0.0};              ///< s of simulation time to run, 0 = until stopped
   int wait_for{0};                   ///< lockstep: synchronous participants to wait for before time starts
   double wait_timeout{30.0};         ///< s of wall time to wait for them

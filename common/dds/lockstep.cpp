@@ -16,7 +16,7 @@ LockstepParticipant::LockstepParticipant(Node& node, std::string name, std::func
       ready_deadline_(std::chrono::steady_clock::now() + max_wait) {
   ack_pub_ = node.publisher<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50));
   clock_sub_ = node.subscribe<rosgraph_msgs::msg::Clock>(
-      "clock", Qos::reliable(), [this](const rosgraph_msgs::msg::Clock& c) { on_clock(c); });
+      "clock", Qos::latched(), [this](const rosgraph_msgs::msg::Clock& c) { on_clock(c); });
   if (enabled_) keep_alive_ = std::thread([this] { keep_alive(); });
 }
 
@@ -40,15 +40,23 @@ LockstepParticipant::~LockstepParticipant() {
 void LockstepParticipant::stop() { clock_sub_.reset(); }
 
 void LockstepParticipant::on_clock(const rosgraph_msgs::msg::Clock& c) {
-  const Nanos t = from_msg(c.clock());
+  std::lock_guard serial(clock_mutex_);
+  on_time(from_msg(c.clock()));
+}
+
+void LockstepParticipant::on_time(Nanos t) {
   {
     std::lock_guard lock(mutex_);
     if (!joined_ && enabled_ && ready_) {
       if (!ready_()) {
-        if (std::chrono::steady_clock::now() < ready_deadline_) return;
+        if (std::chrono::steady_clock::now() < ready_deadline_) {
+          refused_ = t;
+          return;
+        }
         log::warn("{}: joining lockstep before all its topics matched: this run may not repeat", name_);
       }
       joined_ = true;
+      refused_.reset();
     }
     // The simulator repeats time 0 while it waits for its participants.
     if (t == latest_ && t == acked_) {
@@ -126,6 +134,23 @@ void LockstepParticipant::keep_alive() {
       log::warn("{}: gave up waiting for {}: this run may not repeat", name_, it->what);
       it = timed_.erase(it);
       release_locked();
+    }
+    // The service got ready after it refused a tick: take that tick up,
+    // unless a newer one came meanwhile.
+    if (refused_ && !joined_ && (ready_() || now >= ready_deadline_)) {
+      const Nanos t = *refused_;
+      lock.unlock();
+      {
+        std::lock_guard serial(clock_mutex_);
+        bool still = false;
+        {
+          std::lock_guard check(mutex_);
+          still = !stopping_ && !joined_ && refused_ == t;
+        }
+        if (still) on_time(t);
+      }
+      lock.lock();
+      continue;
     }
     // Busy (held, or a long on_tick), not gone: repeat the last
     // acknowledgement, which moves no time.

@@ -21,6 +21,7 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -67,6 +68,8 @@ class LockstepParticipant final : public Clock {
 
  private:
   void on_clock(const rosgraph_msgs::msg::Clock& c);
+  /// A tick, from the clock topic or from the keep-alive; under clock_mutex_.
+  void on_time(Nanos t);
   void ack_locked(Nanos t, bool leaving = false);
   void release_locked();
   void keep_alive();
@@ -78,8 +81,12 @@ class LockstepParticipant final : public Clock {
   std::chrono::steady_clock::time_point ready_deadline_{};
   bool joined_{false};
   bool in_tick_{false};  ///< on_tick is running: a release must not acknowledge yet
+  std::mutex clock_mutex_;  ///< one tick at a time, taken before mutex_
   mutable std::mutex mutex_;
   std::condition_variable cv_;
+  /// A tick refused because the service was not ready: the simulator may
+  /// be holding it, for a service started again gets only that one.
+  std::optional<Nanos> refused_;
   Nanos latest_{-1};
   Nanos acked_{-1};
   int holds_{0};

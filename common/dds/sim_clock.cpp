@@ -23,7 +23,7 @@ Nanos from_msg(const builtin_interfaces::msg::Time& t) {
 }
 
 SimClock::SimClock(Node& node)
-    : sub_(node.subscribe<rosgraph_msgs::msg::Clock>("clock", Qos::reliable(), [this](const rosgraph_msgs::msg::Clock& c) {
+    : sub_(node.subscribe<rosgraph_msgs::msg::Clock>("clock", Qos::latched(), [this](const rosgraph_msgs::msg::Clock& c) {
         const auto t = from_msg(c.clock()).count();
         // Never go backwards, even if an old sample arrives late.
         auto cur = now_.load();

@@ -5,7 +5,8 @@ robot: ""                 # robot file; empty: deploy/robots/tiago.yaml
 mode: lockstep            # lockstep | realtime
 control_period: 0.01      # s of simulation time per step
 real_time_factor: 1.0     # realtime mode: simulated s per wall s
-ack_timeout: 2.0          # s of wall time before a silent synchronous participant is dropped
+ack_timeout: 10.0         # s of wall time a silent synchronous participant holds the clock (one that died
+                          # and that compose starts again is back within 4 s), then it is dropped
 duration: 0.0             # s of simulation time to run, 0 = until stopped
 wait_for: 0               # lockstep: synchronous participants to wait for before time starts
 wait_timeout: 30.0        # s of wall time to wait for them

@@ -27,13 +27,17 @@ class LockstepClient {
 
   /// Runs ticks until the clock reaches `until` (s); false if the clock
   /// stalls for 5 s. `control` runs once per distinct time (the simulator
-  /// repeats time 0 while it waits for its participants).
+  /// repeats time 0 while it waits for its participants). The tick that
+  /// reaches `until` is left unanswered, and the simulator waits there for
+  /// the next run (or leave()).
   bool run(double until, const std::function<void(double t)>& control) {
-    std::uint64_t seen = clock_->count();
     while (true) {
-      if (!clock_->wait_for(seen + 1, std::chrono::seconds(5))) return false;
-      seen = clock_->count();
-      const auto c = clock_->get()->clock();
+      if (!pending_) {
+        if (!clock_->wait_for(seen_ + 1, std::chrono::seconds(5))) return false;
+        seen_ = clock_->count();
+        pending_ = clock_->get()->clock();
+      }
+      const auto c = *pending_;
       const double t = to_seconds(dds::from_msg(c));
       if (t >= until) return true;
       if (dds::from_msg(c) != last_) control(t);
@@ -42,6 +46,7 @@ class LockstepClient {
       a.participant(name_);
       a.stamp(c);
       ack_->publish(a);
+      pending_.reset();
     }
   }
 
@@ -73,6 +78,8 @@ class LockstepClient {
   std::string name_;
   dds::Node node_;
   Nanos last_{-1};
+  std::uint64_t seen_{0};  ///< clock samples taken so far
+  std::optional<builtin_interfaces::msg::Time> pending_;  ///< the tick not yet answered
   std::unique_ptr<dds::Latest<rosgraph_msgs::msg::Clock>> clock_;
   std::unique_ptr<dds::Latest<geometry_msgs::msg::PointStamped>> gps_;
   std::unique_ptr<dds::Latest<tiago_msgs::msg::Compass>> compass_;

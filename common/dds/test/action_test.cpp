@@ -97,7 +97,7 @@ TEST(ActionClient, CancelReachesTheServerAndEndsTheGoal) {
 TEST(SimClock, FollowsTheClockTopic) {
   Node pub_node("sim", test_domain(4));
   Node sub_node("service", test_domain(4));
-  auto pub = pub_node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::reliable());
+  auto pub = pub_node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::latched());
   SimClock clock(sub_node);
   ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
   rosgraph_msgs::msg::Clock c;

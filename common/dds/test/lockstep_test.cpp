@@ -25,7 +25,7 @@ using test::eventually;
 struct StandInSimulator {
   explicit StandInSimulator(int domain)
       : node("stand_in_sim", NodeOptions{"shm", domain}),
-        clock(node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::reliable())),
+        clock(node.publisher<rosgraph_msgs::msg::Clock>("clock", Qos::latched())),
         acks(node.latest<tiago_msgs::msg::ClockAck>("clock_ack", Qos::reliable(50))) {}
   void tick(Nanos t) {
     rosgraph_msgs::msg::Clock c;
@@ -58,6 +58,37 @@ TEST(LockstepParticipant, AcknowledgesEachTickAfterItsWorkAndNoneWhileHeld) {
   p.release();
   EXPECT_TRUE(eventually([&] { return sim.acked() == 20ms; }, 2s)) << "release acknowledges the newest tick";
   EXPECT_GE(ticks.load(), 2);
+}
+
+TEST(LockstepParticipant, OneStartedWhileTheSimulatorHoldsATickAnswersThatTick) {
+  // A service that died, started again: the tick the simulator waits on
+  // was sent before its reader existed. The clock is latched, so it gets it.
+  const int domain = test::test_domain(19);
+  StandInSimulator sim(domain);
+  sim.tick(730ms);
+  Node node("restarted", NodeOptions{"shm", domain});
+  std::atomic<int> ticks{0};
+  LockstepParticipant p(node, "restarted", [&](Nanos) { ++ticks; });
+  EXPECT_TRUE(eventually([&] { return sim.acked() == 730ms; }, 5s)) << "the held tick was never answered";
+  EXPECT_EQ(ticks.load(), 1);
+}
+
+TEST(LockstepParticipant, OneThatGetsReadyAfterTheHeldTickCameAnswersItThen) {
+  // Its topics match a moment after the latched tick arrived: the tick is
+  // refused, and no other comes while the simulator waits for this one.
+  const int domain = test::test_domain(37);
+  StandInSimulator sim(domain);
+  sim.tick(730ms);
+  Node node("restarted", NodeOptions{"shm", domain});
+  std::atomic<bool> ready{false};
+  std::atomic<int> ticks{0};
+  LockstepParticipant p(node, "restarted", [&](Nanos) { ++ticks; }, true, [&] { return ready.load(); });
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(sim.acked(), Nanos{-1}) << "answered before it was ready";
+  EXPECT_EQ(ticks.load(), 0);
+  ready = true;
+  EXPECT_TRUE(eventually([&] { return sim.acked() == 730ms; }, 2s)) << "the refused tick was never taken up";
+  EXPECT_EQ(ticks.load(), 1);
 }
 
 TEST(LockstepParticipant, ATimedHoldGivesUpAndATokenReleasesOnlyItsOwnHold) {
