@@ -39,8 +39,12 @@ std::string Qos::describe() const {
 void apply(const Qos& preset, fdds::DataWriterQos& qos) {
   apply_common(preset, qos);
   if (preset.reliability == Qos::Reliability::kReliable) {
-    // Fast heartbeats: a lost fragment of a large sample is repaired quickly.
-    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
+    // Fast heartbeats: a reader learns that it missed a sample only from
+    // one, and in lockstep no later sample comes to show the gap: a tick or
+    // an acknowledgement lost on a lossy link stalls the run a period. At
+    // 100 ms, 10 % loss between two hosts ran the mission at 0.1x real
+    // time (tests/e2e/multihost.sh).
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 10'000'000);
   }
 }
 
