@@ -113,16 +113,22 @@
 
   <!-- The jar in the hand, with the arm in its carry pose, to a free spot
        on the placement surface. A spot that turns out not to do (the arm's
-       plan from where the robot stopped fails) is not offered again. -->
+       plan from where the robot stopped fails) is not offered again. A
+       place that failed on the way (the manipulation service died, say)
+       may leave the arm out over the table: it goes back to the carry pose
+       before the robot drives again. -->
   <BehaviorTree ID="PutDown">
     <Sequence name="put it down">
       <RetryUntilSuccessful num_attempts="3">
-        <Sequence name="put it down">
-          <PlaceSpot spot="{spot}" approach="{approach}" closer="{closer}"/>
-          <Navigate name="to the table" goal="{approach}"/>
-          <DriveStraight name="in to the table" distance="{closer}"/>
-          <Place target="{spot}"/>
-        </Sequence>
+        <Fallback name="put it down, or get ready to try again">
+          <Sequence name="put it down">
+            <PlaceSpot spot="{spot}" approach="{approach}" closer="{closer}"/>
+            <Navigate name="to the table" goal="{approach}"/>
+            <DriveStraight name="in to the table" distance="{closer}"/>
+            <Place target="{spot}"/>
+          </Sequence>
+          <ForceFailure><ArmPose name="carry" pose="tucked"/></ForceFailure>
+        </Fallback>
       </RetryUntilSuccessful>
       <Say message="released" what="{label}"/>
       <TargetCarried target="{label}"/>
