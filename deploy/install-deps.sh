@@ -22,8 +22,11 @@ packages=(
   libgtest-dev libbenchmark-dev
   # Small helpers.
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libtinyxml2-dev
-  # The mission's result file (tiago_evaluate).
+  # The mission's result file (tiago_evaluate), tiago_bt's checkpoint.
   nlohmann-json3-dev
+  # The two-host test (tests/e2e/multihost.sh): network namespaces, and
+  # packet loss between them (this kernel has no netem).
+  iproute2 nftables
 )
 
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
