@@ -53,9 +53,17 @@ sim_ip=10.231.0.1 robot_ip=10.231.0.2
 teardown() {
   local ns
   for ns in "$sim_host" "$robot_host"; do
+    ip netns pids "$ns" 2>/dev/null | xargs -r kill -TERM 2>/dev/null || true
+  done
+  for _ in $(seq 20); do
+    [[ -z "$(ip netns pids "$sim_host" 2>/dev/null)$(ip netns pids "$robot_host" 2>/dev/null)" ]] && break
+    sleep 0.1
+  done
+  for ns in "$sim_host" "$robot_host"; do
     ip netns pids "$ns" 2>/dev/null | xargs -r kill -KILL 2>/dev/null || true
     ip netns del "$ns" 2>/dev/null || true
   done
+  wait 2>/dev/null || true
 }
 trap teardown EXIT
 
