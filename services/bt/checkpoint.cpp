@@ -3,6 +3,7 @@
 #include "common/config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -39,19 +40,13 @@ std::optional<Checkpoint::Jar> optional_jar_from(const json& o, const char* key)
 }  // namespace
 
 std::string describe(const Checkpoint& c) {
-  auto names = [](const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
-    return s;
-  };
-  std::vector<std::string> parts{c.carried.empty() ? "nothing carried" : "carried " + names(c.carried)};
-  if (!c.given_up.empty()) parts.push_back("gave up " + names(c.given_up));
+  std::vector<std::string> parts{c.carried.empty() ? "nothing carried"
+                                                   : fmt::format("carried {}", fmt::join(c.carried, ", "))};
+  if (!c.given_up.empty()) parts.push_back(fmt::format("gave up {}", fmt::join(c.given_up, ", ")));
   parts.push_back(fmt::format("{} spot(s) used", c.placed.size()));
   if (c.held) parts.push_back(c.held->label + " in the hand");
   if (c.grasping) parts.push_back("a grasp of " + c.grasping->label + " under way");
-  std::string s;
-  for (const auto& p : parts) s += (s.empty() ? "" : "; ") + p;
-  return s;
+  return fmt::format("{}", fmt::join(parts, "; "));
 }
 
 std::string to_json(const Checkpoint& c) {

@@ -79,9 +79,10 @@ class RequestNode : public StatefulAction {
       send();
       return Status::kRunning;
     }
-    if (r->error_code() == Code::OK) on_done();
+    const bool ok = r->error_code() == Code::OK;
+    if (ok) on_done();
     on_end();
-    if (r->error_code() == Code::OK) {
+    if (ok) {
       log::info("bt: {}: {} done", stamp(context_), name());
       return Status::kSuccess;
     }
