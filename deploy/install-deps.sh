@@ -27,6 +27,9 @@ packages=(
   # The two-host test (tests/e2e/multihost.sh): network namespaces, and
   # packet loss between them (this kernel has no netem).
   iproute2 nftables
+  # Another DDS vendor for the interop test (tests/interop): Cyclone DDS's
+  # library and its IDL compiler, idlc.
+  cyclonedds-dev cyclonedds-tools
 )
 
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then

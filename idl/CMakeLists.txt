@@ -37,3 +37,21 @@ target_link_libraries(tiago_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(tiago_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Generated code: not ours to warn about.
 target_compile_options(tiago_msgs PRIVATE -w)
+
+# The same IDL in ROS 2's own shape (pkg::msg::dds_::Name_), in
+# build/idl/ros2, for other vendors' IDL compilers: Cyclone DDS's idlc takes
+# the names as written, where fastddsgen's -typeros2 renames them.
+set(ros2_dir ${CMAKE_CURRENT_BINARY_DIR}/ros2)
+set(ros2_idl "")
+foreach(name IN LISTS TIAGO_IDL_FILES)
+  list(APPEND ros2_idl ${ros2_dir}/${name}.idl)
+endforeach()
+add_custom_command(
+  OUTPUT ${ros2_idl}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ros2_dir} "-DIDL=${idl_paths}" -P ${CMAKE_CURRENT_SOURCE_DIR}/ros2_shape.cmake
+  DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_shape.cmake
+  COMMENT "Writing the topic types in ROS 2's shape (build/idl/ros2)"
+  VERBATIM)
+add_custom_target(tiago_idl_ros2 ALL DEPENDS ${ros2_idl})
+set(TIAGO_ROS2_IDL_DIR ${ros2_dir} PARENT_SCOPE)
+set(TIAGO_ROS2_IDL ${ros2_idl} PARENT_SCOPE)

@@ -20,6 +20,41 @@ tiago_add_gtest(topic_tool_tests
   DEFINES TIAGO_DDS_PEER="$<TARGET_FILE:tiago_dds_peer>" TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>"
   DEPENDS tiago_dds_peer tiago_topic)
 
+# Another DDS vendor: Cyclone DDS's idlc compiles the IDL in ROS 2's shape
+# (idl/ros2_shape.cmake) into C, and a Cyclone program reads the
+# simulator's scans and drives its base over the udp profile.
+enable_language(C)
+find_package(CycloneDDS CONFIG REQUIRED)
+find_program(CYCLONE_IDLC idlc REQUIRED)  # cyclonedds-tools
+set(cyclone_dir ${CMAKE_CURRENT_BINARY_DIR}/cyclone)
+set(cyclone_sources "")
+foreach(idl IN LISTS TIAGO_ROS2_IDL)
+  get_filename_component(name ${idl} NAME_WE)
+  list(APPEND cyclone_sources ${cyclone_dir}/${name}.c)
+  add_custom_command(
+    OUTPUT ${cyclone_dir}/${name}.c ${cyclone_dir}/${name}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_dir}
+    # -f case-sensitive: `Header header;` is legal IDL, which idlc refuses
+    # by default; -x final: what fastddsgen makes of a struct.
+    COMMAND ${CYCLONE_IDLC} -f case-sensitive -x final -I ${TIAGO_ROS2_IDL_DIR} -o ${cyclone_dir} ${idl}
+    DEPENDS ${TIAGO_ROS2_IDL} tiago_idl_ros2
+    COMMENT "Compiling ${name}.idl for Cyclone DDS (idlc)"
+    VERBATIM)
+endforeach()
+add_library(tiago_cyclone_msgs STATIC ${cyclone_sources})
+target_include_directories(tiago_cyclone_msgs SYSTEM PUBLIC ${cyclone_dir})
+target_link_libraries(tiago_cyclone_msgs PUBLIC CycloneDDS::ddsc)
+target_compile_options(tiago_cyclone_msgs PRIVATE -w)
+tiago_executable(tiago_cyclone_peer SOURCES interop/cyclone_peer.cpp LIBS tiago_cyclone_msgs CLI11::CLI11)
+
+tiago_add_gtest(interop_integration_tests
+  SOURCES integration/interop_test.cpp
+  LIBS tiago::dds tiago::test_support
+  LABELS "integration;dds" TIMEOUT 120
+  DEFINES TIAGO_SIM="$<TARGET_FILE:tiago_sim>" TIAGO_CYCLONE_PEER="$<TARGET_FILE:tiago_cyclone_peer>"
+  TIAGO_TOPIC="$<TARGET_FILE:tiago_topic>"
+  DEPENDS tiago_sim tiago_cyclone_peer tiago_topic)
+
 # The simulator as a process, driven through DDS in lockstep.
 tiago_add_gtest(sim_integration_tests
   SOURCES integration/sim_process_test.cpp

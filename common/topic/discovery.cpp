@@ -28,6 +28,10 @@ template <class ProxyData> Endpoint endpoint_of(const ProxyData& data, bool writ
   e.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
   e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
   e.participant = data.guid().guidPrefix;
+  // An empty list is the default, XCDR1.
+  const auto& encodings = data.m_qos.representation.m_value;
+  e.plain_cdr = encodings.empty() || std::find(encodings.begin(), encodings.end(),
+                                               fdds::XCDR_DATA_REPRESENTATION) != encodings.end();
   return e;
 }
 

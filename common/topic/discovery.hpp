@@ -25,6 +25,9 @@ struct Endpoint {
   bool writer{false};
   bool reliable{false};
   bool transient_local{false};  ///< transient local or stronger durability
+  /// Offers plain CDR (XCDR1), the encoding Fast DDS 2.9 and tiago_topic
+  /// read; false for a writer that offers only XCDR2 (Cyclone DDS can).
+  bool plain_cdr{true};
   eprosima::fastrtps::rtps::GuidPrefix_t participant;
 };
 

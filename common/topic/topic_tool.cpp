@@ -171,13 +171,27 @@ class Writer {
   fdds::DataWriter* writer_{nullptr};
 };
 
+/// The QoS policies a publisher can offer so that a reader does not match.
+std::string policy_name(fdds::QosPolicyId_t id) {
+  switch (id) {
+    case fdds::DURABILITY_QOS_POLICY_ID: return "durability";
+    case fdds::DEADLINE_QOS_POLICY_ID: return "deadline";
+    case fdds::OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case fdds::LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case fdds::RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID: return "data representation: XCDR2 only?";
+    default: return fmt::format("policy {}", static_cast<int>(id));
+  }
+}
+
 /// Warns once when a publisher's QoS keeps it from matching.
 class WarningListener : public fdds::DataReaderListener {
  public:
   void on_requested_incompatible_qos(fdds::DataReader* reader, const fdds::RequestedIncompatibleQosStatus& s) override {
     if (!warned_.exchange(true))
-      log::warn("a publisher of '{}' offers QoS incompatible with this reader (policy {}); it is not shown",
-                user_topic(reader->get_topicdescription()->get_name()), s.last_policy_id);
+      log::warn("a publisher of '{}' offers QoS incompatible with this reader ({}); it is not shown",
+                user_topic(reader->get_topicdescription()->get_name()), policy_name(s.last_policy_id));
   }
 
  private:
@@ -290,6 +304,16 @@ std::vector<Endpoint> find_writers(const Discovery& discovery, const std::string
     throw TopicError(fmt::format("no publisher of '{}' within {} s (`tiago_topic list` shows the topics; is "
                                  "TIAGO_DOMAIN_ID the stack's?)",
                                  user_topic(dds_topic), wait_s));
+  // Fast DDS 2.9 matches no writer that offers only XCDR2: a reader
+  // would wait for it in silence.
+  const auto xcdr2 = std::erase_if(writers, [](const Endpoint& w) { return !w.plain_cdr; });
+  if (xcdr2 > 0 && writers.empty())
+    throw TopicError(fmt::format("the {} publisher(s) of '{}' write XCDR2 only, which Fast DDS 2.9 and tiago_topic "
+                                 "cannot read: make them offer XCDR1 (plain CDR, ROS 2's encoding)",
+                                 xcdr2, user_topic(dds_topic)));
+  if (xcdr2 > 0)
+    log::warn("{} publisher(s) of '{}' write XCDR2 only and are not shown (tiago_topic reads XCDR1)", xcdr2,
+              user_topic(dds_topic));
   for (const auto& w : writers)
     if (w.type != writers.front().type)
       log::warn("publishers of '{}' disagree on the type ({} and {}); using {}", user_topic(dds_topic),
