@@ -188,7 +188,9 @@ class Grasp final : public ManipulateNode {
   Grasp(NodeConfig c, MissionContext& m) : ManipulateNode(std::move(c), m, &MissionContext::manipulate) {}
   static PortList provided_ports() {
     return {input_port<Vec>("target", "x;y;z of the jar, world frame"),
-            input_port<std::string>("label", "", "what the hand then holds, for the tree's record")};
+            input_port<std::string>("label", "",
+                                    "the jar's detection: manipulation takes that one (object_label), and the "
+                                    "tree records it in the hand")};
   }
 
  private:
@@ -197,7 +199,9 @@ class Grasp final : public ManipulateNode {
     context_.grasping = MissionContext::Held{get_input<std::string>("label"),
                                              {target_[0], target_[1], target_[2] - context_.jar_height / 2},
                                              context_.robot_pose()};
-    return manipulate(Action::GRASP, target_);
+    auto g = manipulate(Action::GRASP, target_);
+    g.object_label(context_.grasping->label);
+    return g;
   }
   void on_done() override { context_.held = context_.grasping; }
   void on_end() override { context_.grasping.reset(); }

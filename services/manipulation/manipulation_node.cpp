@@ -185,7 +185,7 @@ ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, 
   if (detections) {
     // The jar being grasped is no obstacle, nor is any other track of it
     // (a jar that moved is a new track); the carried one is the held object.
-    if (action == Action::GRASP)
+    if (action == Action::GRASP && target_label.empty())
       for (const auto& d : detections->detections())
         if ((Eigen::Vector2d(d.position().x(), d.position().y()) - target.head<2>()).norm() < config_.target_match)
           target_label = d.label();
@@ -224,6 +224,27 @@ ArmScene ManipulationNode::scene_locked(Nanos t, const Eigen::Vector3d& target, 
   return scene;
 }
 
+std::optional<std::string> ManipulationNode::label_error_locked(Nanos t, const std::string& label,
+                                                                const Eigen::Vector3d& target) const {
+  const auto detections = detections_->settled(t);
+  std::vector<std::string> seen;
+  if (detections)
+    for (const auto& d : detections->detections()) {
+      if (d.label() != label) {
+        seen.push_back(d.label());
+        continue;
+      }
+      const Eigen::Vector2d at(d.position().x(), d.position().y());
+      const double off = (at - target.head<2>()).norm();
+      if (off < config_.target_match) return std::nullopt;
+      return fmt::format("object_label '{}' was seen at ({:.2f}, {:.2f}), {:.2f} m from the target ({:.2f}, {:.2f}): "
+                         "more than target_match, {} m",
+                         label, at.x(), at.y(), off, target.x(), target.y(), config_.target_match);
+    }
+  return fmt::format("object_label '{}': no detection has that label (seen: {})", label,
+                     seen.empty() ? std::string("none") : fmt::format("{}", fmt::join(seen, ", ")));
+}
+
 void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Nanos t) {
   if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
   active_ = std::make_unique<Active>();
@@ -237,6 +258,15 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const auto base = kinematics_.base_link_in_world(base_pose.x, base_pose.y, base_pose.yaw);
   const Eigen::Vector3d world(g.target().x(), g.target().y(), g.target().z());
   if (!world.allFinite()) return finish_locked(Code::INVALID_GOAL, "the target is not finite");
+  // A grasp may name its jar: that detection, which must be at the target,
+  // is then the jar taken, not whichever is nearest the target.
+  if (!g.object_label().empty()) {
+    if (g.action() != Action::GRASP)
+      return finish_locked(Code::INVALID_GOAL, fmt::format("object_label '{}' names the jar of a grasp (action {}), "
+                                                           "and action {} takes none",
+                                                           g.object_label(), Action::GRASP, g.action()));
+    if (const auto why = label_error_locked(t, g.object_label(), world)) return finish_locked(Code::INVALID_GOAL, *why);
+  }
   const auto& robot = kinematics_.description();
   const double finger_limit =
       robot.gripper.finger_joints.empty() ? 0.0 : robot.joint(robot.gripper.finger_joints.front()).effort;
@@ -252,7 +282,7 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&
                        !(state->left_finger < c.closed_below && state->right_finger < c.closed_below);
   const Eigen::Vector3d grasp_point = base * kinematics_.pose("hold_frame", state->q).translation();
-  std::string target_label;
+  std::string target_label = g.object_label();
   const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)
                                                : ArmScene();
   const ArmChecker checker(arm_model_, scene, base_pose,

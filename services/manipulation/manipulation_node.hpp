@@ -60,8 +60,13 @@ class ManipulationNode {
   void start_locked(const tiago_msgs::msg::ManipulateGoal& g, Nanos t);
   void finish_locked(std::uint16_t code, const std::string& message);
   std::optional<ArmState> state_locked() const;
+  /// What the arm's moves are checked against. For a grasp, `target_label`
+  /// names the jar taken (no obstacle); empty on entry, it becomes the
+  /// detection nearest the target.
   ArmScene scene_locked(Nanos t, const Eigen::Vector3d& target, std::uint8_t action, bool holding,
                         const Eigen::Vector3d& grasp_point, std::string& target_label) const;
+  /// Why a grasp's object_label cannot be honoured at `target`, if it cannot.
+  std::optional<std::string> label_error_locked(Nanos t, const std::string& label, const Eigen::Vector3d& target) const;
 
   ManipulationConfig config_;
   robot::Kinematics kinematics_;

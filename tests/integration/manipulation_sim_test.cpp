@@ -114,7 +114,11 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
               done = true;
               return;
             }
-            send(request(Action::GRASP, "", *jar));
+            {
+              auto g = request(Action::GRASP, "", *jar);
+              g.object_label("honey");  // the detection to take
+              send(g);
+            }
             break;
           case 3: send(request(Action::PLACE, "", {jar->x(), jar->y(), counter_top})); break;
           // Nothing there: 15 cm to the side and 12 cm up, the fingers clear
@@ -131,6 +135,20 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
             send(g);
             break;
           }
+          // A grasp that names its jar is honoured or refused: no detection
+          // of that name, or the named one 20 cm from the target.
+          case 7: {
+            auto g = request(Action::GRASP, "", *jar);
+            g.object_label("marmalade");
+            send(g);
+            break;
+          }
+          case 8: {
+            auto g = request(Action::GRASP, "", *jar + Eigen::Vector3d(0, 0.2, 0));
+            g.object_label("honey");
+            send(g);
+            break;
+          }
           default:
             lockstep->hold();
             done = true;
@@ -141,13 +159,20 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   ready = true;
   ASSERT_TRUE(test::eventually([&] { return done.load(); }, 120s)) << logs();
   ASSERT_TRUE(jar.has_value()) << "no honey jar in the detections\n" << logs();
-  ASSERT_EQ(results.size(), 7u) << logs();
+  ASSERT_EQ(results.size(), 9u) << logs();
   for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i].second.error_code(), Code::OK) << i << ": " << results[i].second.message();
   EXPECT_EQ(results[4].second.error_code(), Code::MANIP_GRASP_FAILED) << results[4].second.message();
   EXPECT_EQ(results[5].second.error_code(), Code::INVALID_GOAL) << results[5].second.message();
   EXPECT_EQ(results[5].second.message(), "the target is not finite");
   EXPECT_EQ(results[6].second.error_code(), Code::INVALID_GOAL) << results[6].second.message();
   EXPECT_EQ(results[6].second.message(), "max_force 40 N: expected 0 (the configured one) up to the fingers' limit, 16 N");
+  EXPECT_EQ(results[7].second.error_code(), Code::INVALID_GOAL) << results[7].second.message();
+  EXPECT_EQ(results[7].second.message().rfind("object_label 'marmalade': no detection has that label (seen: ", 0), 0u)
+      << results[7].second.message();
+  EXPECT_NE(results[7].second.message().find("honey"), std::string::npos) << results[7].second.message();
+  EXPECT_EQ(results[8].second.error_code(), Code::INVALID_GOAL) << results[8].second.message();
+  EXPECT_EQ(results[8].second.message().rfind("object_label 'honey' was seen at (", 0), 0u)
+      << results[8].second.message();
   {
     std::lock_guard lock(contacts_mutex);
     for (const auto& t : touched) ADD_FAILURE() << t;
