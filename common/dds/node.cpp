@@ -4,6 +4,7 @@
 #include "common/logging.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,50 @@ namespace tiago::dds {
 namespace {
 
 constexpr int kMaxDomain = 232;
+
+// RTPS's well-known ports (RTPS 2.3, 9.6.1.1): a participant's two
+// unicast ports are kPortBase + kDomainGain * domain + 10 + 2 * id (+ 1).
+constexpr int kPortBase = 7400;
+constexpr int kDomainGain = 250;
+constexpr int kMaxParticipantId = 119;  // the last whose ports stay within its domain's 250
+
+bool uses_shared_memory(const fdds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return true;  // UDP and shared memory
+  for (const auto& t : qos.transport().user_transports)
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) return true;
+  return false;
+}
+
+/// Whether /dev/shm holds a port of participant `id` on `domain`: a live
+/// participant's, or one a killed process left behind.
+bool shm_ports_exist(int domain, int id) {
+  const int first = kPortBase + kDomainGain * domain + 10 + 2 * id;
+  for (const int port : {first, first + 1})
+    if (std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(port))) return true;
+  return false;
+}
+
+/// Creates the participant. Over shared memory, with an id whose ports no
+/// other process holds or left behind: Fast DDS 2.9 (left to choose) takes
+/// the lowest id whose ports are unlocked, which includes those of a
+/// process killed with SIGKILL; it then deletes and re-creates such a port,
+/// while the live participants go on writing into the deleted one, so that
+/// nothing reaches the new participant (seen after a restart in a kill run:
+/// the simulator and the tree mapped `fastrtps_port30421 (deleted)`;
+/// eProsima/Fast-DDS#4728). The ports of a participant that ended normally
+/// are gone, so ids are reused then.
+fdds::DomainParticipant* create_participant(int domain, fdds::DomainParticipantQos qos,
+                                            fdds::DomainParticipantListener* listener) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (!uses_shared_memory(qos) || qos.wire_protocol().participant_id >= 0)
+    return factory->create_participant(domain, qos, listener, fdds::StatusMask::none());
+  for (int id = 0; id <= kMaxParticipantId; ++id) {
+    if (shm_ports_exist(domain, id)) continue;
+    qos.wire_protocol().participant_id = id;
+    if (auto* p = factory->create_participant(domain, qos, listener, fdds::StatusMask::none())) return p;
+  }
+  return nullptr;
+}
 
 /// Loads each XML file once per process; Fast DDS keeps the profiles.
 void load_profiles_once(const std::string& file) {
@@ -85,7 +130,7 @@ Participant::Participant(const std::string& name, const NodeOptions& options) : 
   if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK)
     throw config::ConfigError(file, participant_profile, "the file has no participant profile of this name");
   qos.name(name);
-  participant_ = factory->create_participant(domain_, qos, options.listener, fdds::StatusMask::none());
+  participant_ = create_participant(domain_, qos, options.listener);
   if (!participant_) throw DdsError(fmt::format("cannot create participant '{}' on domain {} with {}", name, domain_, file));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
