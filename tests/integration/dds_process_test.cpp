@@ -188,6 +188,11 @@ TEST(DdsProcesses, AServerKilledWhileServingEndsItsGoalAtOnceAndTheRetryReachesI
     const auto r = client.call(retry, 10s);
     EXPECT_EQ(r.error_code(), ErrorCode::OK) << r.message();
     EXPECT_EQ(r.message(), "from pid " + std::to_string(successor.pid()));
+    // On ports of its own: the killed one's, taken over, are re-created
+    // under the feet of the participants still writing into them, and
+    // nothing would reach the successor (common/dds/node.cpp).
+    for (const auto& f : test::shm_files_mapped(successor.pid()))
+      EXPECT_EQ(theirs.count(f), 0u) << f << " of the killed server is the successor's too";
     successor.signal(SIGTERM);
     EXPECT_EQ(successor.wait(10s), std::optional<int>(0));
   }
