@@ -35,8 +35,12 @@
                 </metatrafficUnicastLocatorList>
               </RemoteServer>
             </discoveryServersList>
+            <!-- A peer that dies is dropped after 1.5 s. Announced every
+                 0.15 s: a live one is dropped only if 10 announcements in a
+                 row are lost (at 0.5 s, 3 in a row, which 10 % packet loss
+                 made happen within a minute through the discovery server). -->
             <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseAnnouncement><sec>0</sec><nanosec>150000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>
