@@ -3,24 +3,32 @@
 # random moment, run after run: compose must start it again and the mission
 # still place every jar. Prints a Markdown table (service, run, when it was
 # killed, success, jars, contacts, restarts, /dev/shm files left behind)
-# and exits 0 only if every run succeeded. About a minute a run.
+# and exits 0 only if every run succeeded. About a minute a run; a run
+# ends at --time-limit S of simulated time (default 600; the stock mission
+# takes 106). --clean-shm: a run that leaves files in /dev/shm fails too
+# (only meaningful when nothing else uses Fast DDS meanwhile: ctest runs it
+# alone).
 # Usage: tests/e2e/kill_missions.sh [--services "planning perception mapping navigation manipulation bt"]
-#                                   [--runs N] [--seed S] [--out DIR]
-# Not in CI: 15 missions take a quarter of an hour on 2 cores.
+#                                   [--runs N] [--seed S] [--time-limit S] [--clean-shm] [--out DIR]
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 services="planning perception mapping navigation manipulation bt"
 runs=3
 seed=1
+time_limit=600
+clean_shm=false
 out=$top/runs/kill-$(date +%Y%m%d-%H%M%S)
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --services) services=$2; shift 2 ;;
     --runs) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "kill_missions: --runs needs a count, got '${2:-}'" >&2; exit 2; }
             runs=$2; shift 2 ;;
     --seed) [[ "${2:-}" =~ ^[0-9]+$ ]] || { echo "kill_missions: --seed needs a number, got '${2:-}'" >&2; exit 2; }
             seed=$2; shift 2 ;;
+    --time-limit) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "kill_missions: --time-limit needs whole seconds, got '${2:-}'" >&2; exit 2; }
+                  time_limit=$2; shift 2 ;;
+    --clean-shm) clean_shm=true; shift ;;
     --out) out=$2; shift 2 ;;
     *) echo "kill_missions: unknown option $1" >&2; exit 2 ;;
   esac
@@ -44,7 +52,7 @@ for s in $services; do
     dir=$out/$s-$r
     at=$(moment "$k")
     before=$(shm_now)
-    bash "$top/deploy/compose.sh" mission "$top/services/bt/trees/three_jars.xml" --out "$dir" > "$dir.log" 2>&1 &
+    bash "$top/deploy/compose.sh" mission "$top/services/bt/trees/three_jars.xml" --out "$dir" --time-limit "$time_limit" > "$dir.log" 2>&1 &
     compose=$!
     sleep "$at"
     if [[ $s == bt ]]; then victim=$(sed -n "s/^compose: driver .* (pid \([0-9]*\), log.*/\1/p" "$dir.log" | head -1)
@@ -59,7 +67,7 @@ print(str(r["success"]).lower(), r["jars_placed"], len(r["contacts"]))
 EOF
 )
     restarts=$(sed -n 's/.*"restarts": {\(.*\)}.*/\1/p' "$dir/compose.json" 2>/dev/null || true)
-    [[ "$ok" == true ]] || failed=$((failed + 1))
+    [[ "$ok" == true && ( $clean_shm == false || $left -eq 0 ) ]] || failed=$((failed + 1))
     echo "| $s | $r | $at | $ok | $jars | $contacts | ${restarts:-none} | $left |"
   done
 done
