@@ -135,15 +135,26 @@ tiago_add_gtest(mission_e2e_tests
 # End to end: deploy/evaluate.sh on two seeds of level 1, two jobs at once,
 # and the summary of its runs.
 # The mission on two hosts (network namespaces joined by a veth pair) over
-# UDP, through a discovery server, and over UDP with 10 % of the datagrams
-# lost (through a discovery server with loss, the participants drop out of
-# lockstep: docs/dds.md). Needs root (CI runs as root) and nftables;
-# elsewhere it says it is skipped (exit 77).
+# UDP and through a discovery server, each again with 10 % of the
+# datagrams lost. Needs root (CI runs as root) and nftables; elsewhere it
+# says it is skipped (exit 77).
 add_test(NAME Multihost.TheMissionAcrossTwoHostsOverUdpADiscoveryServerAndALossyLink
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/e2e/multihost.sh --configs "udp discovery_client udp+loss"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/e2e/multihost.sh
+                 --configs "udp discovery_client udp+loss discovery_client+loss"
                  --out ${PROJECT_BINARY_DIR}/multihost)
 set_tests_properties(Multihost.TheMissionAcrossTwoHostsOverUdpADiscoveryServerAndALossyLink PROPERTIES
   LABELS "e2e;dds;multihost" TIMEOUT 2400 SKIP_RETURN_CODE 77 ENVIRONMENT "TIAGO_BUILD_DIR=${PROJECT_BINARY_DIR}")
+
+# Recovery: each robot service and the tree killed with SIGKILL at a seeded
+# random moment in three whole missions each (18 missions, about 20 min):
+# compose starts it again, every jar is placed in every run, and nothing is
+# left in /dev/shm. Alone, so that no other test's shared memory counts.
+add_test(NAME KillMissions.EachServiceAndTheTreeKilledInThreeMissionsEachPlaceEveryJarAndLeaveNoSharedMemory
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/e2e/kill_missions.sh --clean-shm
+                 --out ${PROJECT_BINARY_DIR}/kill_missions)
+set_tests_properties(KillMissions.EachServiceAndTheTreeKilledInThreeMissionsEachPlaceEveryJarAndLeaveNoSharedMemory
+  PROPERTIES LABELS "e2e;mission;recovery" TIMEOUT 5400 RUN_SERIAL TRUE
+  ENVIRONMENT "TIAGO_BUILD_DIR=${PROJECT_BINARY_DIR}")
 
 tiago_add_gtest(evaluate_e2e_tests
   SOURCES e2e/evaluate_test.cpp
