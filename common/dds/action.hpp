@@ -172,6 +172,28 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
     if (to_server) cancel_pub_->publish(c);
   }
 
+  /// Asks the server to cancel whatever goal it serves, whoever sent it: a
+  /// GoalCancel without a client (as ROS 2's cancel with a zero goal id).
+  /// For a client that takes over from one that died mid-request, before it
+  /// decides anything. Waits up to `wall_limit` for a server and its
+  /// receipt, sending again every kResendPeriod; false if none came. The
+  /// server acts on it at its first tick after now.
+  bool cancel_all(std::chrono::milliseconds wall_limit) {
+    GoalCancel c;
+    c.goal_id().stamp(to_msg(clock_.now()));
+    {
+      std::lock_guard lock(mutex_);
+      cancel_all_received_ = false;
+    }
+    const auto end = std::chrono::steady_clock::now() + wall_limit;
+    while (std::chrono::steady_clock::now() < end && !shutdown::requested()) {
+      if (cancel_pub_->matched() > 0) cancel_pub_->publish(c);
+      std::unique_lock lock(mutex_);
+      if (cv_.wait_for(lock, kResendPeriod, [&] { return cancel_all_received_; })) return true;
+    }
+    return false;
+  }
+
   /// Drops the records of a final goal.
   void forget(std::uint64_t seq) {
     Held held, cancel_held;
@@ -304,6 +326,12 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   bool ours(const GoalId& id) const { return id.client() == client_; }
 
   void on_status(const GoalStatus& s) {
+    if (!s.accepted() && s.goal_id().client().empty()) {  // the receipt of a cancel_all
+      std::lock_guard lock(mutex_);
+      cancel_all_received_ = true;
+      cv_.notify_all();
+      return;
+    }
     if (!ours(s.goal_id())) return;
     Held held;
     {
@@ -357,6 +385,7 @@ template <class GoalT, class FeedbackT, class ResultT> class ActionClient {
   RequestTracker tracker_;
   std::map<std::uint64_t, Pending> pending_;
   std::uint64_t readers_lost_{0};  ///< of the goal topic, when last looked at
+  bool cancel_all_received_{false};
   std::unique_ptr<Publisher<GoalT>> goal_pub_;
   std::unique_ptr<Publisher<GoalCancel>> cancel_pub_;
   std::unique_ptr<Publisher<GoalCancel>> receipt_pub_;
@@ -484,12 +513,23 @@ template <class GoalT, class FeedbackT, class ResultT> class LockstepServer {
   }
 
   /// Calls `cancel(goal_id)` for each cancel sent before the tick `now`, in
-  /// the order they arrived, and forgets it.
+  /// the order they arrived, and forgets it. A cancel without a client
+  /// (ActionClient::cancel_all) is one for each goal started and not yet
+  /// answered.
   template <class F> void cancels_due(Nanos now, F&& cancel) {
     std::lock_guard lock(mutex_);
     std::erase_if(cancels_, [&](const GoalId& id) {
       if (!sent_before(id, now)) return false;
-      cancel(id);
+      if (!id.client().empty()) {
+        cancel(id);
+        return true;
+      }
+      std::vector<GoalId> running;
+      {
+        std::lock_guard running_lock(running_mutex_);
+        running = running_;
+      }
+      for (const auto& r : running) cancel(r);
       return true;
     });
   }
@@ -498,17 +538,35 @@ template <class GoalT, class FeedbackT, class ResultT> class LockstepServer {
   /// again on the next tick.
   template <class F> void goals_due(Nanos now, F&& start) {
     std::lock_guard lock(mutex_);
-    std::erase_if(goals_, [&](const GoalT& g) { return sent_before(g.goal_id(), now) && start(g); });
+    std::erase_if(goals_, [&](const GoalT& g) {
+      if (!sent_before(g.goal_id(), now)) return false;
+      set_running(g.goal_id(), true);  // before start(): it may answer the goal at once
+      if (start(g)) return true;
+      set_running(g.goal_id(), false);
+      return false;
+    });
   }
 
-  void send_result(ResultT r) { server_.send_result(std::move(r)); }
+  void send_result(ResultT r) {
+    set_running(r.goal_id(), false);
+    server_.send_result(std::move(r));
+  }
   void publish_feedback(const FeedbackT& f) { server_.publish_feedback(f); }
 
  private:
+  void set_running(const GoalId& id, bool running) {
+    std::lock_guard lock(running_mutex_);
+    std::erase_if(running_, [&](const GoalId& r) { return r.client() == id.client() && r.seq() == id.seq(); });
+    if (running) running_.push_back(id);
+  }
+
   // Before the server: its callbacks use them from its constructor on.
   std::mutex mutex_;
   std::vector<GoalT> goals_;
   std::vector<GoalId> cancels_;
+  /// Of send_result, which a start() may call within goals_due.
+  std::mutex running_mutex_;
+  std::vector<GoalId> running_;  ///< started, not yet answered
   Server server_;
 };
 

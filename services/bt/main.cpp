@@ -134,6 +134,14 @@ int main(int argc, char** argv) {
         bt::resume(context, *saved);
         checkpointed = *saved;
         log::info("tiago_bt: resuming from {}: {}", checkpoint_file, bt::describe(*saved));
+        // The tree before this one may have died mid-request: what it left
+        // running is stopped before this one decides anything (a grasp
+        // going on would close the fingers after they were asked whether
+        // they hold the jar). Time waits for this participant meanwhile.
+        const bool stopped = navigate->cancel_all(std::chrono::seconds(5)) &&
+                             manipulate->cancel_all(std::chrono::seconds(5));
+        if (stopped) log::info("tiago_bt: navigate and manipulate stop what the tree before this one left running");
+        else log::warn("tiago_bt: navigate or manipulate did not confirm it stops what the tree before this one left");
       }
       ready = true;
       std::unique_lock lock(mutex);

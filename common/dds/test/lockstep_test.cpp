@@ -215,5 +215,70 @@ TEST(LockstepServer, HandsAGoalOnTheTickAfterItWasSentAndACancelOnTheTickAfterIt
   EXPECT_EQ(seen()[1], std::make_pair(Nanos{50ms}, std::string("cancel")));
 }
 
+// A tree started again after it died mid-request stops what it left
+// running: its cancel_all cancels every goal the server started and has
+// not answered, whoever sent it, on the tick after it was sent.
+TEST(LockstepServer, ACancelWithoutAClientCancelsEveryGoalStartedAndNotYetAnswered) {
+  const int domain = test::test_domain(67);
+  StandInSimulator sim(domain);
+  Node server_node("service", NodeOptions{"shm", domain});
+  std::mutex m;
+  std::vector<std::pair<Nanos, std::string>> cancelled;  // the tick, which goal
+  std::vector<tiago_msgs::msg::NavigateGoal> started;
+  std::atomic<NavigateLockstepServer*> server{nullptr};
+  LockstepParticipant p(server_node, "service", [&](Nanos t) {
+    if (!server) return;
+    std::lock_guard lock(m);
+    server.load()->cancels_due(t, [&](const GoalId& id) { cancelled.emplace_back(t, to_string(id)); });
+    server.load()->goals_due(t, [&](const auto& g) {
+      started.push_back(g);
+      return true;
+    });
+  });
+  NavigateLockstepServer lockstep_server(server_node, "navigate", p);
+  server = &lockstep_server;
+  Node client_node("client", NodeOptions{"shm", domain});
+  ManualClock clock(10ms);
+  NavigateClient first(client_node, "navigate", clock), second(client_node, "navigate", clock),
+      successor(client_node, "navigate", clock);
+  ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
+  const auto tick = [&](Nanos t) {
+    ASSERT_TRUE(eventually([&] {
+      sim.tick(t);
+      return sim.acked() == t;
+    }, 5s));
+  };
+  const auto a = first.send({}, 10s), b = second.send({}, 10s), c = second.send({}, 10s);
+  ASSERT_TRUE(eventually([&] {
+    return first.state(a) == GoalState::kActive && second.state(b) == GoalState::kActive &&
+           second.state(c) == GoalState::kActive;
+  }, 5s));
+  tick(20ms);
+  std::string answered;
+  {
+    std::lock_guard lock(m);
+    ASSERT_EQ(started.size(), 3u);
+    tiago_msgs::msg::NavigateResult r;
+    r.goal_id(started[1].goal_id());  // b is done: nothing to cancel
+    answered = to_string(r.goal_id());
+    lockstep_server.send_result(r);
+  }
+  clock.advance(15ms);  // sent in the tick of 25 ms
+  ASSERT_TRUE(successor.cancel_all(5s)) << "the server confirms it has the cancel";
+  tick(25ms);
+  {
+    std::lock_guard lock(m);
+    EXPECT_TRUE(cancelled.empty()) << "a cancel sent in this tick is not for this tick";
+  }
+  tick(30ms);
+  std::lock_guard lock(m);
+  ASSERT_EQ(cancelled.size(), 2u);
+  for (const auto& [t, id] : cancelled) {
+    EXPECT_EQ(t, Nanos{30ms});
+    EXPECT_NE(id, answered);
+  }
+  EXPECT_NE(cancelled[0].second, cancelled[1].second);
+}
+
 }  // namespace
 }  // namespace tiago::dds
