@@ -33,6 +33,13 @@ struct StandInSimulator {
     clock->publish(c);
   }
   Nanos acked() const { return acks->get() ? from_msg(acks->get()->stamp()) : Nanos{-1}; }
+  /// Ticks `t` (again and again, as the simulator does) until it is acknowledged.
+  bool tick_until_acked(Nanos t) {
+    return eventually([&] {
+      tick(t);
+      return acked() == t;
+    }, std::chrono::seconds(5));
+  }
   Node node;
   std::unique_ptr<Publisher<rosgraph_msgs::msg::Clock>> clock;
   std::unique_ptr<Latest<tiago_msgs::msg::ClockAck>> acks;
@@ -189,12 +196,7 @@ TEST(LockstepServer, HandsAGoalOnTheTickAfterItWasSentAndACancelOnTheTickAfterIt
   ManualClock clock(30ms);  // the client sends in the tick of 30 ms
   NavigateClient client(client_node, "navigate", clock);
   ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
-  const auto tick = [&](Nanos t) {
-    ASSERT_TRUE(eventually([&] {
-      sim.tick(t);
-      return sim.acked() == t;
-    }, 5s));
-  };
+  const auto tick = [&](Nanos t) { ASSERT_TRUE(sim.tick_until_acked(t)) << "tick " << to_seconds(t); };
   const auto seen = [&] {
     std::lock_guard lock(m);
     return handed;
@@ -242,12 +244,7 @@ TEST(LockstepServer, ACancelWithoutAClientCancelsEveryGoalStartedAndNotYetAnswer
   NavigateClient first(client_node, "navigate", clock), second(client_node, "navigate", clock),
       successor(client_node, "navigate", clock);
   ASSERT_TRUE(sim.clock->wait_for_subscribers(1, 5s));
-  const auto tick = [&](Nanos t) {
-    ASSERT_TRUE(eventually([&] {
-      sim.tick(t);
-      return sim.acked() == t;
-    }, 5s));
-  };
+  const auto tick = [&](Nanos t) { ASSERT_TRUE(sim.tick_until_acked(t)) << "tick " << to_seconds(t); };
   const auto a = first.send({}, 10s), b = second.send({}, 10s), c = second.send({}, 10s);
   ASSERT_TRUE(eventually([&] {
     return first.state(a) == GoalState::kActive && second.state(b) == GoalState::kActive &&
