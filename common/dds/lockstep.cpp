@@ -117,6 +117,7 @@ void LockstepParticipant::ack_locked(Nanos t, bool leaving) {
   // The simulator's acknowledgement callback takes no lock of ours, so
   // publishing under the mutex cannot deadlock even in one process.
   ack_pub_->publish(a);
+  ack_readers_ = ack_pub_->matched();
   if (!leaving) acked_ = std::max(acked_, t);
 }
 
@@ -152,9 +153,16 @@ void LockstepParticipant::keep_alive() {
       lock.lock();
       continue;
     }
+    // An acknowledgement sent before the simulator's reader matched never
+    // reached it (a reliable volatile writer keeps nothing for a reader
+    // that comes later): a participant started while the simulator held
+    // its tick answered that latched tick at once. Sent again once a
+    // reader more has matched; a repeat moves no time.
+    const bool reader_came = ack_pub_->matched() > ack_readers_;
     // Busy (held, or a long on_tick), not gone: repeat the last
     // acknowledgement, which moves no time.
-    if ((holds_ > 0 || in_tick_) && acked_ >= Nanos{0} && now - last_keep_alive_ > std::chrono::milliseconds(500)) {
+    const bool busy = (holds_ > 0 || in_tick_) && now - last_keep_alive_ > std::chrono::milliseconds(500);
+    if (acked_ >= Nanos{0} && (reader_came || busy)) {
       ack_locked(acked_);
       last_keep_alive_ = now;
     }

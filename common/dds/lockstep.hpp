@@ -89,6 +89,7 @@ class LockstepParticipant final : public Clock {
   std::optional<Nanos> refused_;
   Nanos latest_{-1};
   Nanos acked_{-1};
+  int ack_readers_{0};  ///< readers of clock_ack matched when the last acknowledgement went
   int holds_{0};
   struct TimedHold {
     std::uint64_t token;
