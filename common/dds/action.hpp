@@ -556,6 +556,7 @@ template <class GoalT, class FeedbackT, class ResultT> class LockstepServer {
  private:
   void set_running(const GoalId& id, bool running) {
     std::lock_guard lock(running_mutex_);
+    // By client and seq: a result's stamp is not its goal's.
     std::erase_if(running_, [&](const GoalId& r) { return r.client() == id.client() && r.seq() == id.seq(); });
     if (running) running_.push_back(id);
   }

@@ -138,8 +138,8 @@ int main(int argc, char** argv) {
         // running is stopped before this one decides anything (a grasp
         // going on would close the fingers after they were asked whether
         // they hold the jar). Time waits for this participant meanwhile.
-        const bool stopped = navigate->cancel_all(std::chrono::seconds(5)) &&
-                             manipulate->cancel_all(std::chrono::seconds(5));
+        const bool navigate_stopped = navigate->cancel_all(std::chrono::seconds(5));
+        const bool stopped = manipulate->cancel_all(std::chrono::seconds(5)) && navigate_stopped;
         if (stopped) log::info("tiago_bt: navigate and manipulate stop what the tree before this one left running");
         else log::warn("tiago_bt: navigate or manipulate did not confirm it stops what the tree before this one left");
       }

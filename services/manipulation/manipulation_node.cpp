@@ -228,19 +228,20 @@ std::optional<std::string> ManipulationNode::label_error_locked(Nanos t, const s
                                                                 const Eigen::Vector3d& target) const {
   const auto detections = detections_->settled(t);
   std::vector<std::string> seen;
+  std::optional<Eigen::Vector2d> nearest;  // of the tracks with that label (a jar that moved has several)
   if (detections)
     for (const auto& d : detections->detections()) {
-      if (d.label() != label) {
-        seen.push_back(d.label());
-        continue;
-      }
       const Eigen::Vector2d at(d.position().x(), d.position().y());
-      const double off = (at - target.head<2>()).norm();
-      if (off < config_.target_match) return std::nullopt;
-      return fmt::format("object_label '{}' was seen at ({:.2f}, {:.2f}), {:.2f} m from the target ({:.2f}, {:.2f}): "
-                         "more than target_match, {} m",
-                         label, at.x(), at.y(), off, target.x(), target.y(), config_.target_match);
+      if (d.label() != label) seen.push_back(d.label());
+      else if (!nearest || (at - target.head<2>()).norm() < (*nearest - target.head<2>()).norm()) nearest = at;
     }
+  if (nearest) {
+    const double off = (*nearest - target.head<2>()).norm();
+    if (off < config_.target_match) return std::nullopt;
+    return fmt::format("object_label '{}' was seen at ({:.2f}, {:.2f}), {:.2f} m from the target ({:.2f}, {:.2f}): "
+                       "more than target_match, {} m",
+                       label, nearest->x(), nearest->y(), off, target.x(), target.y(), config_.target_match);
+  }
   return fmt::format("object_label '{}': no detection has that label (seen: {})", label,
                      seen.empty() ? std::string("none") : fmt::format("{}", fmt::join(seen, ", ")));
 }
