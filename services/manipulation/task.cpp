@@ -71,6 +71,11 @@ Step check(Step::Kind kind, std::string name) {
   return s;
 }
 
+Step leaving(Step s, Step::Leave leave) {
+  s.leave = leave;
+  return s;
+}
+
 }  // namespace
 
 Task::Task(std::vector<Step> steps, const robot::Kinematics& kinematics, TaskConfig config)
@@ -89,6 +94,41 @@ void Task::fail(TaskError e, std::string message) {
 std::string Task::phase() const { return done() ? "" : steps_[index_].name; }
 double Task::progress() const {
   return steps_.empty() ? 1.0 : static_cast<double>(std::min(index_, steps_.size())) / steps_.size();
+}
+
+std::vector<Step> Task::way_out() const {
+  std::vector<Step> out;
+  if (index_ >= steps_.size()) return out;
+  const auto leave = [&](std::size_t i) { return steps_[i].leave; };
+  if (leave(index_) == Step::Leave::kOn) {
+    for (std::size_t i = index_; i < steps_.size() && leave(i) == Step::Leave::kOn; ++i) out.push_back(steps_[i]);
+    return out;
+  }
+  if (leave(index_) != Step::Leave::kBack) return out;
+  // Undone newest first: a close (begun, or done before this step) by
+  // opening, a move by going back to where it started, the target of the
+  // move before it; the last is the move that led into the run.
+  const auto back = [&](const Step& s) {
+    Step b = s;
+    b.name = "back out";
+    b.scale = config_.slow_scale;
+    b.fine = true;
+    b.leave = Step::Leave::kOn;
+    return b;
+  };
+  const auto open = [&] {
+    Step g = gripper("open", config_.open_position, 0.5);
+    g.leave = Step::Leave::kOn;
+    return g;
+  };
+  if (started_ && steps_[index_].kind == Step::Kind::kGripper) out.push_back(open());
+  for (std::size_t i = index_; i-- > 0;) {
+    const Step& s = steps_[i];
+    if (s.kind == Step::Kind::kMove) out.push_back(back(s));
+    else if (s.kind == Step::Kind::kGripper && leave(i) == Step::Leave::kBack) out.push_back(open());
+    if (leave(i) != Step::Leave::kBack) break;
+  }
+  return out;
 }
 
 ArmCommand Task::update(const ArmState& s, double t) {
@@ -567,9 +607,11 @@ Plan plan_grasp(const IkSolver& ik, const Eigen::Vector3d& jar_centre, const Eig
         if (a % 2 == 1) failures.add(p.message);
         continue;
       }
-      for (const auto& q : line) p.steps.push_back(slow("approach", q, c));
-      p.steps.push_back(gripper("close", 0.0, c.close_time));
-      p.steps.push_back(check(Step::Kind::kCheckGrasp, "check the grasp"));
+      // Stopped on the way in or closing (cancelled, or the fingers found
+      // nothing), the arm backs out the way it came, fingers open.
+      for (const auto& q : line) p.steps.push_back(leaving(slow("approach", q, c), Step::Leave::kBack));
+      p.steps.push_back(leaving(gripper("close", 0.0, c.close_time), Step::Leave::kBack));
+      p.steps.push_back(leaving(check(Step::Kind::kCheckGrasp, "check the grasp"), Step::Leave::kBack));
       for (const auto& q : rise) p.steps.push_back(slow("lift", q, c));
       p.steps.push_back(check(Step::Kind::kCheckHeld, "check the jar is held"));
       p.cost += travel(k, pre, at) + travel(k, at, up);
@@ -651,9 +693,11 @@ Plan plan_place(const IkSolver& ik, const Eigen::Vector3d& surface_point, double
         if (a % 2 == 1) failures.add(p.message);
         continue;
       }
-      for (const auto& q : fall) p.steps.push_back(slow("lower", q, c));
-      p.steps.push_back(gripper("open", c.open_position, 0.5));
-      for (const auto& q : away) p.steps.push_back(slow("retreat", q, c));
+      // Stopped on the way down, the arm goes back up with the jar; once it
+      // lets go, on along the retreat.
+      for (const auto& q : fall) p.steps.push_back(leaving(slow("lower", q, c), Step::Leave::kBack));
+      p.steps.push_back(leaving(gripper("open", c.open_position, 0.5), Step::Leave::kOn));
+      for (const auto& q : away) p.steps.push_back(leaving(slow("retreat", q, c), Step::Leave::kOn));
       p.cost += travel(k, over, down) + travel(k, down, back);
       p.planning_seconds = since(t0);
       return p;

@@ -94,6 +94,14 @@ struct Step {
   bool fine{false};                  ///< kMove: done within fine_tolerance, not joint_tolerance
   double gripper_position{0};        ///< kGripper
   double duration{1.0};              ///< kGripper: s to wait
+  /// How the arm leaves a task stopped in this step (cancelled, preempted
+  /// or failed; Task::way_out).
+  enum class Leave {
+    kStop,  ///< where it is: nothing round it that it went in to
+    kBack,  ///< back the way it came, to the start of this run of kBack steps (onto a jar, down onto a table)
+    kOn,    ///< on through the rest of this run of kOn steps (the retreat off a jar let go)
+  };
+  Leave leave{Leave::kStop};
 };
 
 /// A running task.
@@ -108,6 +116,13 @@ class Task {
   /// The step under way ("" when done), and the fraction of steps done.
   std::string phase() const;
   double progress() const;
+  /// The steps that take the arm out of where this task, stopped now,
+  /// left it: after a step that went in to something (Step::kBack) the
+  /// gripper opens if it had begun to close, and the arm goes back slowly
+  /// through the targets it came by; in a Step::kOn run, the rest of it;
+  /// else none. Every step of the way out is kOn itself, so that a way
+  /// out stopped in turn leaves by the rest of it. None once finished.
+  std::vector<Step> way_out() const;
 
  private:
   void fail(TaskError e, std::string message);

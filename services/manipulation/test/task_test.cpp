@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <functional>
 #include <random>
 #include <regex>
 
@@ -38,11 +39,11 @@ struct Bench {
     std::tie(s.left_force, s.right_force) = sim.finger_forces();
     return s;
   }
-  /// Runs `task` to its end (at most `limit` s), sending its commands.
-  void run(Task& task, double limit = 40) {
+  /// Runs `task` to its end (at most `limit` s, or until `stop()`), sending its commands.
+  void run(Task& task, double limit = 40, const std::function<bool()>& stop = {}) {
     const auto& k = sim.kinematics();
     const double end = sim.time() + limit;
-    while (!task.done() && sim.time() < end) {
+    while (!task.done() && sim.time() < end && !(stop && stop())) {
       const auto cmd = task.update(state(), sim.time());
       if (cmd.joints) {
         std::vector<std::string> names;
@@ -351,6 +352,92 @@ TEST(ManipulationTask, TheStockGraspPlannedInTheKnownSceneTouchesNothingButTheJa
   const auto touched = touches(b.sim, 0, honey.name);
   for (const auto& t : touched) ADD_FAILURE() << t;
   EXPECT_TRUE(touched.empty());
+}
+
+// A grasp stopped on its way in (its client died, or cancelled it) leaves
+// the fingers round the jar: a tuck from there swept a finger into it
+// (the tree killed mid-grasp). Its way out goes back as it came.
+TEST(ManipulationTask, AGraspStoppedOnItsWayInBacksOutTheWayItCameAndTheTuckAfterTouchesNothing) {
+  for (const std::string stop_in : {"approach", "close"}) {
+    SCOPED_TRACE("stopped in " + stop_in);
+    Bench b;
+    const auto& honey = b.sim.world().jars[0];
+    const LidarMap map(b.sim.world());
+    const ArmScene scene(places::load_places(places::default_places_file()), map.info, map.cells,
+                         {{honey.label, honey.base.head<2>(), honey.radius, honey.base.z() + honey.height}});
+    const ArmModel model(b.sim.kinematics());
+    const auto& p = b.sim.base_pose();
+    const ArmChecker checker(model, scene, {p.x, p.y, p.yaw});
+    const MotionChecks checks{checker};
+    const auto start = b.jar(0);
+    const Eigen::Vector3d centre = start.translation() + Eigen::Vector3d(0, 0, honey.height / 2);
+    // The grasp's own checks leave the jar out of the scene, as the service does.
+    const ArmScene without(places::load_places(places::default_places_file()), map.info, map.cells, {});
+    const ArmChecker grasp_checker(model, without, {p.x, p.y, p.yaw});
+    MotionChecks grasp_checks{grasp_checker};
+    grasp_checks.target = SceneObject{honey.label, honey.base.head<2>(), honey.radius, honey.base.z() + honey.height};
+    const auto plan = plan_grasp(b.ik, b.in_base(centre), b.state().q, b.config, &grasp_checks);
+    ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+    Eigen::VectorXd pre_grasp;
+    for (const auto& s : plan.steps)
+      if (s.name == "pre-grasp") pre_grasp = s.target;
+    ASSERT_GT(pre_grasp.size(), 0);
+
+    Task grasp(plan.steps, b.sim.kinematics(), b.config);
+    std::optional<double> entered;
+    b.run(grasp, 40, [&] {
+      if (grasp.phase() == stop_in && !entered) entered = b.sim.time();
+      return entered && b.sim.time() > *entered + 0.3;
+    });
+    ASSERT_FALSE(grasp.done()) << grasp.message();
+    ASSERT_EQ(grasp.phase(), stop_in);
+    const auto out = grasp.way_out();
+    ASSERT_FALSE(out.empty());
+    EXPECT_EQ(out.front().kind == Step::Kind::kGripper, stop_in == "close") << "the fingers open first once closing";
+    ASSERT_EQ(out.back().kind, Step::Kind::kMove);
+    EXPECT_TRUE(out.back().target.isApprox(pre_grasp)) << "back to the pre-grasp pose";
+    for (const auto& s : out) EXPECT_EQ(s.leave, Step::Leave::kOn) << s.name;
+
+    Task back(out, b.sim.kinematics(), b.config);
+    b.run(back);
+    ASSERT_EQ(back.error(), TaskError::kOk) << back.message();
+    const auto tuck = plan_named_pose(b.sim.kinematics(), "tucked", b.state().q, b.config, &checks);
+    ASSERT_EQ(tuck.error, TaskError::kOk) << tuck.message;
+    Task tucking(tuck.steps, b.sim.kinematics(), b.config);
+    b.run(tucking);
+    ASSERT_EQ(tucking.error(), TaskError::kOk) << tucking.message();
+
+    const auto touched = touches(b.sim, 0, "");
+    for (const auto& t : touched) ADD_FAILURE() << t;
+    EXPECT_LT((b.jar(0).translation() - start.translation()).norm(), 0.005) << "the jar stays where it stood";
+  }
+}
+
+TEST(ManipulationTask, AFinishedTaskOrOneStoppedAwayFromAnyJarHasNoWayOut) {
+  Bench b;
+  const auto& honey = b.sim.world().jars[0];
+  const Eigen::Vector3d stood = b.jar(0).translation();
+  const auto plan = plan_grasp(b.ik, b.in_base(stood + Eigen::Vector3d(0, 0, honey.height / 2)), b.state().q, b.config);
+  ASSERT_EQ(plan.error, TaskError::kOk) << plan.message;
+  Task grasp(plan.steps, b.sim.kinematics(), b.config);
+  b.run(grasp, 40, [&] { return grasp.phase() == "pre-grasp"; });
+  EXPECT_TRUE(grasp.way_out().empty()) << "on the way to the pre-grasp pose it stops where it is";
+  b.run(grasp, 40, [&] { return grasp.phase() == "lift"; });
+  EXPECT_TRUE(grasp.way_out().empty()) << "the jar in the hand, lifting: it stays there";
+  b.run(grasp);
+  ASSERT_EQ(grasp.error(), TaskError::kOk) << grasp.message();
+  EXPECT_TRUE(grasp.way_out().empty());
+
+  // A place stopped after it let go goes on along its retreat.
+  const auto place = plan_place(b.ik, b.in_base(stood), honey.height / 2,
+                                b.state().q, b.config);
+  ASSERT_EQ(place.error, TaskError::kOk) << place.message;
+  Task placing(place.steps, b.sim.kinematics(), b.config);
+  b.run(placing, 40, [&] { return placing.phase() == "retreat"; });
+  const auto out = placing.way_out();
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out.back().name, "retreat");
+  EXPECT_TRUE(out.back().target.isApprox(place.steps.back().target)) << "to the retreat's end";
 }
 
 TEST(ManipulationTask, ANamedPoseThatWouldTouchIsRefusedUnlessTheArmIsThereAlready) {
