@@ -96,7 +96,7 @@ tiago_add_gtest(perception_integration_tests
 tiago_add_gtest(manipulation_integration_tests
   SOURCES integration/manipulation_sim_test.cpp
   LIBS tiago::dds tiago::test_support tiago::sim_world yaml-cpp
-  LABELS "integration;manipulation;perception" TIMEOUT 180 SOURCE_DIR BUILD_DIR
+  LABELS "integration;manipulation;perception" TIMEOUT 300 SOURCE_DIR BUILD_DIR
   DEPENDS tiago_sim tiago_perception tiago_manipulation)
 
 # Each service started with bad input: exit 2, naming the file and the key.

@@ -68,6 +68,7 @@ struct ManipulationNode::Active {
   std::optional<Task> task;
   std::string last_phase;
   std::string target_label;  ///< the detection a grasp takes
+  bool leaving{false};       ///< cancelled, its task now the way out of where it stopped
 };
 
 namespace {
@@ -247,7 +248,13 @@ std::optional<std::string> ManipulationNode::label_error_locked(Nanos t, const s
 }
 
 void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Nanos t) {
-  if (active_) finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
+  if (active_) {
+    if (active_->task) {
+      const auto state = state_locked();
+      way_out_ = {active_->task->way_out(), state ? state->q : Eigen::VectorXd()};
+    }
+    finish_locked(Code::CANCELLED, "preempted by " + dds::to_string(g.goal_id()));
+  }
   active_ = std::make_unique<Active>();
   active_->goal = g;
   active_->id = dds::to_string(g.goal_id());
@@ -278,11 +285,23 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const Eigen::Vector3d target = base.inverse() * world;
   TaskConfig c = config_.task;
   if (g.max_force() > 0) c.grasp_force = g.max_force();
+  // The way out of where the last request stopped comes first, and the
+  // plan starts where it ends.
+  const auto arm_moved = [&](const Eigen::VectorXd& from) {
+    return from.size() != state->q.size() || (from - state->q).cwiseAbs().maxCoeff() > 0.05;
+  };
+  if (!way_out_.steps.empty() && arm_moved(way_out_.from)) way_out_ = {};
+  Eigen::VectorXd start = state->q;
+  bool opens = false;
+  for (const auto& s : way_out_.steps) {
+    if (s.kind == Step::Kind::kMove) start = s.target;
+    if (s.kind == Step::Kind::kGripper && s.gripper_position > c.closed_below) opens = true;
+  }
   // What the arm's moves are checked against: the scene now, from where the
   // base stands, carrying a jar if the fingers hold one.
-  const bool holding = std::min(state->left_force, state->right_force) >= c.force_threshold &&
+  const bool holding = !opens && std::min(state->left_force, state->right_force) >= c.force_threshold &&
                        !(state->left_finger < c.closed_below && state->right_finger < c.closed_below);
-  const Eigen::Vector3d grasp_point = base * kinematics_.pose("hold_frame", state->q).translation();
+  const Eigen::Vector3d grasp_point = base * kinematics_.pose("hold_frame", start).translation();
   std::string target_label = g.object_label();
   const ArmScene scene = config_.check_motions ? scene_locked(t, world, g.action(), holding, grasp_point, target_label)
                                                : ArmScene();
@@ -299,14 +318,20 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   const MotionChecks* guard = config_.check_motions ? &checks : nullptr;
   Plan plan;
   switch (g.action()) {
-    case Action::NAMED_POSE: plan = plan_named_pose(kinematics_, g.pose_name(), state->q, c, guard); break;
-    case Action::REACH: plan = plan_reach(ik_, target, state->q, c); break;
-    case Action::GRASP: plan = plan_grasp(ik_, target, state->q, c, guard); break;
-    case Action::PLACE: plan = plan_place(ik_, target, config_.jar_height / 2, state->q, c, guard); break;
+    case Action::NAMED_POSE: plan = plan_named_pose(kinematics_, g.pose_name(), start, c, guard); break;
+    case Action::REACH: plan = plan_reach(ik_, target, start, c); break;
+    case Action::GRASP: plan = plan_grasp(ik_, target, start, c, guard); break;
+    case Action::PLACE: plan = plan_place(ik_, target, config_.jar_height / 2, start, c, guard); break;
     case Action::RELEASE: plan = plan_release(c); break;
     default: return finish_locked(Code::INVALID_GOAL, fmt::format("unknown action {}", g.action()));
   }
   if (plan.error != TaskError::kOk) return finish_locked(code_of(plan.error), plan.message);
+  if (!way_out_.steps.empty()) {
+    log::info("manipulation: {} first backs the arm out the way the last request took it in ({} step(s))", active_->id,
+              way_out_.steps.size());
+    plan.steps.insert(plan.steps.begin(), way_out_.steps.begin(), way_out_.steps.end());
+    way_out_ = {};
+  }
   active_->task.emplace(std::move(plan.steps), kinematics_, c);
   active_->target_label = target_label;
   log::info("manipulation: {} accepted (action {}{}), cost {:.2f}, planned in {:.1f} ms", active_->id, g.action(),
@@ -320,12 +345,26 @@ void ManipulationNode::on_tick(Nanos t) {
   if (!ready_) return;
   std::lock_guard lock(mutex_);
   server_->cancels_due(t, [&](const tiago_msgs::msg::GoalId& id) {
-    if (active_ && active_->id == dds::to_string(id)) {
-      // Stop where the arm is: its targets become its positions.
+    if (active_ && active_->id == dds::to_string(id) && !active_->leaving) {
+      // Beside a jar, the arm backs out the way it came before the goal
+      // ends (a tuck from there swept a finger into the jar).
+      if (auto out = active_->task ? active_->task->way_out() : std::vector<Step>{}; !out.empty()) {
+        log::info("manipulation: {} cancelled in '{}': the arm backs out the way it came ({} step(s))", active_->id,
+                  active_->task->phase(), out.size());
+        active_->task.emplace(std::move(out), kinematics_, config_.task);
+        active_->leaving = true;
+        active_->last_phase.clear();
+        return;
+      }
+      // Else stop where the arm is: its targets become its positions. Not
+      // the fingers': a finger told to stay where it stalls on a jar lets
+      // go of it (a grasp cancelled in its lift dropped the jar).
       if (const auto s = state_locked()) {
         tiago_msgs::msg::JointCommand stop;
         stop.header(dds::header(t, "base_link"));
+        const auto& fingers = kinematics_.description().gripper.finger_joints;
         for (std::size_t i = 0; i < kinematics_.joint_names().size(); ++i) {
+          if (std::find(fingers.begin(), fingers.end(), kinematics_.joint_names()[i]) != fingers.end()) continue;
           stop.name().push_back(kinematics_.joint_names()[i]);
           stop.position().push_back(s->q[static_cast<Eigen::Index>(i)]);
         }
@@ -371,8 +410,13 @@ void ManipulationNode::on_tick(Nanos t) {
     server_->publish_feedback(f);
     log::debug("manipulation: {} t = {:.2f} s: {}", active_->id, to_seconds(t), task.phase());
   }
-  if (task.done())
-    finish_locked(code_of(task.error()), task.error() == TaskError::kOk ? "done" : task.message());
+  if (!task.done()) return;
+  if (active_->leaving)
+    return finish_locked(Code::CANCELLED, task.error() == TaskError::kOk
+                                              ? "cancelled; the arm backed out the way it came"
+                                              : "cancelled; backing out: " + task.message());
+  if (task.error() != TaskError::kOk) way_out_ = {task.way_out(), state->q};
+  finish_locked(code_of(task.error()), task.error() == TaskError::kOk ? "done" : task.message());
 }
 
 }  // namespace tiago::manipulation

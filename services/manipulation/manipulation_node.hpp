@@ -78,6 +78,14 @@ class ManipulationNode {
   /// point): an obstacle whether or not the camera has seen it there yet.
   std::vector<Eigen::Vector3d> placed_;
   std::vector<std::string> carried_away_;  ///< the labels of the jars placed: their old tracks are gone
+  /// What a request stopped mid-way (failed or preempted) left to do to
+  /// take the arm out from beside a jar (Task::way_out), and the joints it
+  /// was stopped at: the next request does it first, if the arm is still there.
+  struct WayOut {
+    std::vector<Step> steps;
+    Eigen::VectorXd from;
+  };
+  WayOut way_out_;
   std::atomic<bool> ready_{false};
   mutable std::mutex mutex_;
   std::unique_ptr<Active> active_;

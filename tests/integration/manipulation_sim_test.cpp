@@ -1,7 +1,8 @@
 // tiago_manipulation with tiago_perception and tiago_sim, each a process,
 // and this test as the client, in lockstep: with the robot parked in front
 // of the counter, one request per step finds the honey jar, grasps it,
-// lifts it and puts it back; a grasp on empty air fails. The client uses
+// lifts it and puts it back; a grasp on empty air fails; requests that
+// cannot be honoured are refused; cancelled grasps leave the jar as it was. The client uses
 // only the detections; the test judges by the ground truth.
 #include "common/dds/action.hpp"
 #include "common/dds/lockstep.hpp"
@@ -51,7 +52,7 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   const auto env = test::dds_env(domain, "info");
   const std::string build = TIAGO_BUILD_DIR;
   test::ChildProcess sim({build + "/simulator/tiago_sim", "--world", (dir / "world.yaml").string(), "--wait-for", "3",
-                          "--duration", "120"},
+                          "--duration", "200"},
                          env, (dir / "sim.log").string());
   test::ChildProcess perception({build + "/services/perception/tiago_perception"}, env,
                                 (dir / "perception.log").string());
@@ -67,6 +68,7 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   dds::Node node("manipulation_test", dds::NodeOptions{"shm", domain});
   auto detections = node.latest<tiago_msgs::msg::Detections>("detections", dds::Qos::latched());
   auto truth = node.latest<tiago_msgs::msg::GroundTruth>("sim/ground_truth", dds::Qos::reliable(5));
+  auto gripper = node.latest<tiago_msgs::msg::GripperState>("gripper/state", dds::Qos::reliable(5));
   // The judge's contacts: of a robot part with anything but the grasped jar.
   std::mutex contacts_mutex;
   std::vector<std::string> touched;
@@ -82,6 +84,8 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   std::optional<Eigen::Vector3d> jar;  // from the detections
   std::optional<std::uint64_t> seq;
   int step = 0;
+  std::string cancel_in;  // the phase (feedback) in which the test cancels the request under way
+  double squeeze_after_cancel = -1;  // N, a second after the grasp cancelled in its lift
   double wait_until = 0;
   const double counter_top = honey.base.z();  // the surface the jar goes back on (the client's knowledge)
   std::unique_ptr<dds::LockstepParticipant> lockstep;
@@ -90,11 +94,19 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
       [&](Nanos now) {
         if (!ready || done) return;
         const double t = to_seconds(now);
+        if (seq && !cancel_in.empty()) {
+          const auto f = client->feedback(*seq);
+          if (f && f->phase() == cancel_in) {
+            client->cancel(*seq, lockstep.get());
+            cancel_in.clear();
+          }
+        }
         if (seq) {
           const auto r = client->result(*seq);
           if (!r || !dds::sent_before(r->goal_id(), now)) return;
           client->forget(*seq);
           seq.reset();
+          cancel_in.clear();
           results.emplace_back(std::to_string(step), *r);
           ++step;
           wait_until = t + 1.0;  // a second for the camera to look, and the jar to settle
@@ -149,6 +161,22 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
             send(g);
             break;
           }
+          // Cancelled in its lift, a grasp stops there, the jar still held
+          // (it is put back); cancelled closing, the fingers open and the arm
+          // backs out the way it came, touching nothing on its way to the tuck.
+          case 9:
+            send(request(Action::GRASP, "", *jar));
+            cancel_in = "lift";
+            break;
+          case 10:
+            if (const auto g = gripper->get()) squeeze_after_cancel = std::min(g->left_force(), g->right_force());
+            send(request(Action::PLACE, "", {jar->x(), jar->y(), counter_top}));
+            break;
+          case 11:
+            send(request(Action::GRASP, "", *jar));
+            cancel_in = "close";
+            break;
+          case 12: send(request(Action::NAMED_POSE, "tucked")); break;
           default:
             lockstep->hold();
             done = true;
@@ -157,9 +185,9 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
       true, [&] { return ready && client->servers() > 0; });
   client = std::make_unique<dds::ManipulateClient>(node, "manipulate", *lockstep);
   ready = true;
-  ASSERT_TRUE(test::eventually([&] { return done.load(); }, 120s)) << logs();
+  ASSERT_TRUE(test::eventually([&] { return done.load(); }, 200s)) << logs();
   ASSERT_TRUE(jar.has_value()) << "no honey jar in the detections\n" << logs();
-  ASSERT_EQ(results.size(), 9u) << logs();
+  ASSERT_EQ(results.size(), 13u) << logs();
   for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i].second.error_code(), Code::OK) << i << ": " << results[i].second.message();
   EXPECT_EQ(results[4].second.error_code(), Code::MANIP_GRASP_FAILED) << results[4].second.message();
   EXPECT_EQ(results[5].second.error_code(), Code::INVALID_GOAL) << results[5].second.message();
@@ -173,6 +201,16 @@ TEST(ManipulationInSimulator, PicksTheDetectedJarAndPutsItBackUprightAndAGraspOn
   EXPECT_EQ(results[8].second.error_code(), Code::INVALID_GOAL) << results[8].second.message();
   EXPECT_EQ(results[8].second.message().rfind("object_label 'honey' was seen at (", 0), 0u)
       << results[8].second.message();
+  const auto& lift_cancelled = results[9].second;
+  EXPECT_EQ(lift_cancelled.error_code(), Code::CANCELLED) << lift_cancelled.message();
+  EXPECT_EQ(lift_cancelled.message(), "cancelled");
+  EXPECT_GE(squeeze_after_cancel, 10.0) << "the fingers still squeeze a second later";
+  EXPECT_EQ(results[10].second.error_code(), Code::OK) << "put back: " << results[10].second.message();
+  const auto& close_cancelled = results[11].second;
+  EXPECT_EQ(close_cancelled.error_code(), Code::CANCELLED) << close_cancelled.message();
+  EXPECT_EQ(close_cancelled.message(), "cancelled; the arm backed out the way it came");
+  EXPECT_LT(std::max(close_cancelled.left_force(), close_cancelled.right_force()), 1.0) << "the fingers let go";
+  EXPECT_EQ(results[12].second.error_code(), Code::OK) << results[12].second.message();
   {
     std::lock_guard lock(contacts_mutex);
     for (const auto& t : touched) ADD_FAILURE() << t;
