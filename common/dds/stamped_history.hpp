@@ -11,6 +11,7 @@
 
 #include "common/clock.hpp"
 #include "common/dds/sim_clock.hpp"
+#include "common/logging.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +60,13 @@ template <class T> class StampedHistory {
   /// The newest message, whatever its stamp.
   const T* newest() const { return kept_.empty() ? nullptr : &kept_.back().second; }
   std::size_t size() const { return kept_.size(); }
+  /// Whether `t` is older than every stamp kept although the depth is
+  /// full: the depth does not span back to it, and as_of(t) will never
+  /// give anything (the tree's 8 stamps of gripper/state, 100 a second,
+  /// spanned 0.07 s of kSettled's 0.5 s).
+  bool too_shallow_for(Nanos t) const { return kept_.size() >= depth_ && kept_.front().first > t; }
+  /// The span of the stamps kept, newest minus oldest.
+  Nanos span() const { return kept_.empty() ? Nanos{0} : kept_.back().first - kept_.front().first; }
 
  private:
   std::size_t depth_;
@@ -70,15 +78,22 @@ template <class T> class StampedHistory {
 template <class T> class History {
  public:
   History(Node& node, const std::string& topic, const Qos& qos, std::size_t depth)
-      : kept_(depth), sub_(node.subscribe<T>(topic, qos, [this](const T& m) {
+      : topic_(topic), depth_(depth), kept_(depth), sub_(node.subscribe<T>(topic, qos, [this](const T& m) {
           std::lock_guard lock(mutex_);
           kept_.add(m);
         })) {}
 
-  /// The newest message stamped at or before `t`, if one is kept.
+  /// The newest message stamped at or before `t`, if one is kept. Says
+  /// once, as an error, when the depth is too shallow to ever reach `t`.
   std::optional<T> as_of(Nanos t) const {
     std::lock_guard lock(mutex_);
     const T* m = kept_.as_of(t);
+    if (!m && !said_too_shallow_ && kept_.too_shallow_for(t)) {
+      said_too_shallow_ = true;
+      log::error("{}: its {} kept messages span {:.3f} s and never reach back to t = {:.3f} s, so it reads as if "
+                 "none came: its depth must cover kSettled ({:.1f} s) and a period",
+                 topic_, depth_, to_seconds(kept_.span()), to_seconds(t), to_seconds(kSettled));
+    }
     return m ? std::optional<T>(*m) : std::nullopt;
   }
   /// What every lockstep run had at tick `t`: as_of(t - kSettled).
@@ -86,7 +101,10 @@ template <class T> class History {
   const Subscriber<T>& subscriber() const { return *sub_; }
 
  private:
+  std::string topic_;
+  std::size_t depth_;
   mutable std::mutex mutex_;
+  mutable bool said_too_shallow_{false};
   StampedHistory<T> kept_;
   std::unique_ptr<Subscriber<T>> sub_;  // last: it may add as soon as it exists
 };

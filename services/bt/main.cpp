@@ -63,14 +63,17 @@ int main(int argc, char** argv) {
       context.ik = &ik;
       context.arm = &arm;
       // Eight stamps span dds::kSettled and a period of each (the maps come
-      // every 0.25 s, the detections every 0.5 s); the pose keeps a second.
+      // every 0.25 s, the detections every 0.5 s); gripper/state comes every
+      // 0.01 s and needs 51 (with 8, a jar in the hand read as 0 N after a
+      // restart); the pose keeps a second.
       constexpr std::size_t kKept = 8;
+      constexpr std::size_t kGripperKept = 64;
       dds::History<tiago_msgs::msg::Detections> detections(node, "detections", dds::Qos::latched(), kKept);
       const dds::PoseSource pose(node, robot);
       dds::History<nav_msgs::msg::OccupancyGrid> map(node, "map", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> cspace(node, "cspace", dds::Qos::latched(), kKept);
       dds::History<nav_msgs::msg::OccupancyGrid> height_map(node, "height_map", dds::Qos::latched(), kKept);
-      dds::History<tiago_msgs::msg::GripperState> gripper(node, "gripper/state", dds::Qos::reliable(5), kKept);
+      dds::History<tiago_msgs::msg::GripperState> gripper(node, "gripper/state", dds::Qos::reliable(5), kGripperKept);
       bt::Checkpoint checkpointed;  // as last written
       std::unique_ptr<dds::NavigateClient> navigate;
       std::unique_ptr<dds::ManipulateClient> manipulate;

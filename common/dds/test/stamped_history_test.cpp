@@ -41,5 +41,18 @@ TEST(StampedHistory, KeepsOnlyItsDepthAndDropsTheOldest) {
   EXPECT_THROW(StampedHistory<geometry_msgs::msg::PointStamped>(0), std::invalid_argument);
 }
 
+TEST(StampedHistory, SaysWhenItsDepthCannotReachBackToATime) {
+  StampedHistory<geometry_msgs::msg::PointStamped> h(3);
+  h.add(at(1s, 1));
+  EXPECT_FALSE(h.too_shallow_for(500ms)) << "not full: nothing older has come yet";
+  h.add(at(1010ms, 2));
+  h.add(at(1020ms, 3));
+  h.add(at(1030ms, 4));
+  EXPECT_TRUE(h.too_shallow_for(500ms)) << "full, and 0.5 s is older than all three";
+  EXPECT_EQ(h.as_of(500ms), nullptr);
+  EXPECT_FALSE(h.too_shallow_for(1015ms));
+  EXPECT_EQ(h.span(), std::chrono::milliseconds(20));
+}
+
 }  // namespace
 }  // namespace tiago::dds
