@@ -287,8 +287,9 @@ void ManipulationNode::start_locked(const tiago_msgs::msg::ManipulateGoal& g, Na
   if (g.max_force() > 0) c.grasp_force = g.max_force();
   // The way out of where the last request stopped comes first, and the
   // plan starts where it ends.
+  constexpr double kStillThere = 0.05;  // rad (m for the torso): no joint moved more since
   const auto arm_moved = [&](const Eigen::VectorXd& from) {
-    return from.size() != state->q.size() || (from - state->q).cwiseAbs().maxCoeff() > 0.05;
+    return from.size() != state->q.size() || (from - state->q).cwiseAbs().maxCoeff() > kStillThere;
   };
   if (!way_out_.steps.empty() && arm_moved(way_out_.from)) way_out_ = {};
   Eigen::VectorXd start = state->q;
