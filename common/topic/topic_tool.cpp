@@ -474,13 +474,40 @@ int pub(const PubOptions& options, std::ostream& out) {
       std::any_of(endpoints.begin(), endpoints.end(), [](const Endpoint& e) { return !e.writer && e.transient_local; });
   Writer writer(node, topic, fdds::TypeSupport(new EncodedType(dds_type)),
                 latched ? dds::Qos::latched(10) : dds::Qos::reliable(10));
+  // A reader that accepts XCDR2 only is matched by a Fast DDS 2.9 writer
+  // all the same, and drops every XCDR1 sample it gets: once such readers
+  // have been the only ones for a second, that is said rather than
+  // published into the void.
+  const auto readers = [&] {
+    std::pair<int, int> plain_xcdr2{0, 0};
+    for (const auto& e : discovery.wait_for_endpoints(topic, 0ms))
+      if (!e.writer) ++(e.plain_cdr ? plain_xcdr2.first : plain_xcdr2.second);
+    return plain_xcdr2;
+  };
   const auto until = SteadyClock::now() + to_ms(options.wait_s);
-  while (writer.matched() == 0) {
-    if (SteadyClock::now() >= until)
+  constexpr auto kNever = SteadyClock::time_point::max();
+  auto only_xcdr2_since = kNever;
+  int xcdr2 = 0;
+  for (;;) {
+    const auto now = SteadyClock::now();
+    const auto [plain, only_xcdr2] = readers();
+    xcdr2 = only_xcdr2;
+    if (writer.matched() > 0 && (plain > 0 || xcdr2 == 0)) break;
+    if (plain > 0 || xcdr2 == 0) only_xcdr2_since = kNever;
+    else if (only_xcdr2_since == kNever) only_xcdr2_since = now;
+    if (only_xcdr2_since != kNever && (now - only_xcdr2_since >= 1s || now >= until))
+      throw TopicError(fmt::format("the {} subscriber(s) of '{}' read XCDR2 only, which Fast DDS 2.9 and tiago_topic "
+                                   "cannot write: make them accept XCDR1 (plain CDR, ROS 2's encoding); nothing was "
+                                   "published",
+                                   xcdr2, user_topic(topic)));
+    if (now >= until)
       throw TopicError(fmt::format("no subscriber of '{}' matched within {} s: nothing was published",
                                    user_topic(topic), options.wait_s));
     if (shutdown::wait_for(20ms)) return 0;
   }
+  if (xcdr2 > 0)
+    log::warn("{} subscriber(s) of '{}' read XCDR2 only and get nothing of this (tiago_topic writes XCDR1)", xcdr2,
+              user_topic(topic));
   const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(1.0 / options.rate_hz));
   for (int n = 1; options.count == 0 || n <= options.count; ++n) {

@@ -74,5 +74,24 @@ TEST(Interop, TiagoTopicEchoNamesAWriterItCannotReadInsteadOfWaitingInSilence) {
       << test::read_file(echo_log);
 }
 
+TEST(Interop, TiagoTopicPubNamesASubscriberItCannotWriteToInsteadOfWaitingInSilence) {
+  const int domain = test::test_domain(41);
+  auto env = test::dds_env(domain);
+  env["TIAGO_DDS_PROFILE"] = "udp";
+  const auto peer_log = test::temp_log("interop_xcdr2_reader");
+  // Its reader of rt/scan accepts XCDR2 only; it waits for a scan that never comes.
+  ChildProcess peer({TIAGO_CYCLONE_PEER, "--domain", std::to_string(domain), "--scans", "1", "--xcdr2", "--drive",
+                     "0"},
+                    env, peer_log);
+  const auto pub_log = test::temp_log("interop_pub");
+  const auto start = std::chrono::steady_clock::now();
+  ChildProcess pub({TIAGO_TOPIC, "pub", "scan", "{range_min: 0.1}", "--once", "--wait", "15"}, env, pub_log);
+  EXPECT_EQ(pub.wait(20s), std::optional<int>(1)) << test::read_file(pub_log);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s) << "said, not waited out";
+  EXPECT_NE(test::read_file(pub_log).find("the 1 subscriber(s) of 'scan' read XCDR2 only"), std::string::npos)
+      << test::read_file(pub_log);
+  EXPECT_EQ(test::read_file(pub_log).find("publishing #"), std::string::npos) << test::read_file(pub_log);
+}
+
 }  // namespace
 }  // namespace tiago::dds

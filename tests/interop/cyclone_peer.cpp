@@ -6,9 +6,9 @@
 // then drives the base on rt/cmd/wheels with Cyclone's default writer QoS
 // (reliable, volatile, an infinite liveliness lease), as `ros2 topic pub`
 // would, and says what it got. The integration test checks, through Fast
-// DDS, that the robot moved. With --xcdr2 it writes its wheel commands in
-// XCDR2 only, which Fast DDS 2.9 cannot read: a writer tiago_topic must
-// name rather than wait on in silence.
+// DDS, that the robot moved. With --xcdr2 it reads its scans and writes
+// its wheel commands in XCDR2 only, which Fast DDS 2.9 can neither write
+// nor read: endpoints tiago_topic must name rather than wait on in silence.
 #include "sensor_msgs.h"
 #include "tiago_robot.h"
 
@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
   app.add_option("--drive", drive, "s of wall time to drive forward, commands at 20 Hz")->check(CLI::Range(0.0, 60.0));
   app.add_option("--speed", speed, "rad/s of both wheels")->check(CLI::Range(-10.0, 10.0));
   app.add_flag("--xcdr2", xcdr2,
-               "write the wheel commands in XCDR2 only, without waiting for a reader (none of Fast DDS 2.9 matches)");
+               "read the scans and write the wheel commands in XCDR2 only, without waiting for a reader of them "
+               "(none of Fast DDS 2.9 matches)");
   CLI11_PARSE(app, argc, argv);
 
   const auto participant = checked(dds_create_participant(domain, nullptr, nullptr), "participant");
@@ -100,15 +101,14 @@ int main(int argc, char** argv) {
   const auto wheels_topic = checked(
       dds_create_topic(participant, &tiago_msgs_msg_dds__WheelSpeeds__desc, "rt/cmd/wheels", nullptr, nullptr),
       "topic rt/cmd/wheels");
+  const dds_data_representation_id_t only_xcdr2[] = {DDS_DATA_REPRESENTATION_XCDR2};
   dds_qos_t* sensor = dds_create_qos();
   dds_qset_reliability(sensor, DDS_RELIABILITY_BEST_EFFORT, 0);
+  if (xcdr2) dds_qset_data_representation(sensor, 1, only_xcdr2);
   const auto scan_reader = checked(dds_create_reader(participant, scan_topic, sensor, nullptr), "reader of rt/scan");
   dds_delete_qos(sensor);
   dds_qos_t* wheels_qos = dds_create_qos();  // Cyclone's defaults, but for XCDR2 if asked
-  if (xcdr2) {
-    const dds_data_representation_id_t only[] = {DDS_DATA_REPRESENTATION_XCDR2};
-    dds_qset_data_representation(wheels_qos, 1, only);
-  }
+  if (xcdr2) dds_qset_data_representation(wheels_qos, 1, only_xcdr2);
   const auto wheels_writer =
       checked(dds_create_writer(participant, wheels_topic, wheels_qos, nullptr), "writer of rt/cmd/wheels");
   dds_delete_qos(wheels_qos);
