@@ -108,19 +108,8 @@ std::vector<Step> Task::way_out() const {
   // Undone newest first: a close (begun, or done before this step) by
   // opening, a move by going back to where it started, the target of the
   // move before it; the last is the move that led into the run.
-  const auto back = [&](const Step& s) {
-    Step b = s;
-    b.name = "back out";
-    b.scale = config_.slow_scale;
-    b.fine = true;
-    b.leave = Step::Leave::kOn;
-    return b;
-  };
-  const auto open = [&] {
-    Step g = gripper("open", config_.open_position, 0.5);
-    g.leave = Step::Leave::kOn;
-    return g;
-  };
+  const auto back = [&](const Step& s) { return leaving(slow("back out", s.target, config_), Step::Leave::kOn); };
+  const auto open = [&] { return leaving(gripper("open", config_.open_position, 0.5), Step::Leave::kOn); };
   if (started_ && steps_[index_].kind == Step::Kind::kGripper) out.push_back(open());
   for (std::size_t i = index_; i-- > 0;) {
     const Step& s = steps_[i];

@@ -3,7 +3,8 @@
 // lidar and drives its base over the udp profile, with Cyclone's default
 // writer QoS (ROS 2's: reliable, an infinite liveliness lease). This test
 // watches the base through Fast DDS, as any robot service would. And
-// tiago_topic, beside a writer it cannot read (XCDR2 only), says so.
+// tiago_topic, beside a writer it cannot read or a reader it cannot write
+// to (XCDR2 only), says so.
 #include "common/dds/node.hpp"
 #include "common/dds/types.hpp"
 #include "tests/support/process.hpp"
@@ -22,10 +23,16 @@ using namespace std::chrono_literals;
 using test::ChildProcess;
 using test::eventually;
 
-TEST(Interop, ACycloneDdsProgramReadsTheScansAndDrivesTheBaseOverUdp) {
-  const int domain = test::test_domain(38);
+/// The environment of a process of the test on `domain` over the udp profile.
+std::map<std::string, std::string> udp_env(int domain) {
   auto env = test::dds_env(domain);
   env["TIAGO_DDS_PROFILE"] = "udp";
+  return env;
+}
+
+TEST(Interop, ACycloneDdsProgramReadsTheScansAndDrivesTheBaseOverUdp) {
+  const int domain = test::test_domain(38);
+  const auto env = udp_env(domain);
   const auto sim_log = test::temp_log("interop_sim");
   ChildProcess sim({TIAGO_SIM, "--mode", "realtime", "--rtf", "1", "--no-camera", "--duration", "90"}, env, sim_log);
 
@@ -61,8 +68,7 @@ TEST(Interop, ACycloneDdsProgramReadsTheScansAndDrivesTheBaseOverUdp) {
 
 TEST(Interop, TiagoTopicEchoNamesAWriterItCannotReadInsteadOfWaitingInSilence) {
   const int domain = test::test_domain(39);
-  auto env = test::dds_env(domain);
-  env["TIAGO_DDS_PROFILE"] = "udp";
+  const auto env = udp_env(domain);
   const auto peer_log = test::temp_log("interop_xcdr2");
   ChildProcess peer({TIAGO_CYCLONE_PEER, "--domain", std::to_string(domain), "--scans", "0", "--xcdr2", "--drive",
                      "20", "--speed", "0"},
@@ -76,8 +82,7 @@ TEST(Interop, TiagoTopicEchoNamesAWriterItCannotReadInsteadOfWaitingInSilence) {
 
 TEST(Interop, TiagoTopicPubNamesASubscriberItCannotWriteToInsteadOfWaitingInSilence) {
   const int domain = test::test_domain(41);
-  auto env = test::dds_env(domain);
-  env["TIAGO_DDS_PROFILE"] = "udp";
+  const auto env = udp_env(domain);
   const auto peer_log = test::temp_log("interop_xcdr2_reader");
   // Its reader of rt/scan accepts XCDR2 only; it waits for a scan that never comes.
   ChildProcess peer({TIAGO_CYCLONE_PEER, "--domain", std::to_string(domain), "--scans", "1", "--xcdr2", "--drive",
