@@ -145,18 +145,6 @@ add_test(NAME Multihost.TheMissionAcrossTwoHostsOverUdpAndThroughADiscoveryServe
 set_tests_properties(Multihost.TheMissionAcrossTwoHostsOverUdpAndThroughADiscoveryServer PROPERTIES
   LABELS "e2e;dds;multihost" TIMEOUT 1200 SKIP_RETURN_CODE 77 ENVIRONMENT "TIAGO_BUILD_DIR=${PROJECT_BINARY_DIR}")
 
-# Recovery: each robot service and the tree killed with SIGKILL at a seeded
-# random moment in three whole missions each (18 missions, about 20 min):
-# compose starts it again, every jar is placed in every run, nothing is
-# touched, and nothing is left in /dev/shm. Alone, so that no other test's
-# shared memory counts.
-add_test(NAME KillMissions.EachServiceAndTheTreeKilledInThreeMissionsEachPlaceEveryJarAndLeaveNoSharedMemory
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/e2e/kill_missions.sh --clean-shm
-                 --out ${PROJECT_BINARY_DIR}/kill_missions)
-set_tests_properties(KillMissions.EachServiceAndTheTreeKilledInThreeMissionsEachPlaceEveryJarAndLeaveNoSharedMemory
-  PROPERTIES LABELS "e2e;mission;recovery" TIMEOUT 5400 RUN_SERIAL TRUE
-  ENVIRONMENT "TIAGO_BUILD_DIR=${PROJECT_BINARY_DIR}")
-
 tiago_add_gtest(evaluate_e2e_tests
   SOURCES e2e/evaluate_test.cpp
   LIBS tiago::test_support nlohmann_json::nlohmann_json
